@@ -1,0 +1,13 @@
+# The harness: scene files, trajectory, truth, the sweep loop, outputs, the CLI.
+file(GLOB MVRP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(REMOVE_ITEM MVRP_SIM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+add_library(mvrp_sim ${MVRP_SIM_SOURCES})
+target_include_directories(mvrp_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(mvrp_sim PRIVATE MVRP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           MVRP_VERSION="${PROJECT_VERSION}" MVRP_GIT_COMMIT="${MVRP_GIT_COMMIT}")
+target_link_libraries(mvrp_sim PUBLIC mvrp_estimator mvrp_vision mvrp_render
+                      PRIVATE yaml-cpp mvrp_warnings)
+
+# CLI11 is included by main.cc alone (it costs ~10 s per translation unit).
+add_executable(mvrp main.cc)
+target_link_libraries(mvrp PRIVATE mvrp_sim CLI11::CLI11 mvrp_warnings)

@@ -1,0 +1,17 @@
+// The `mvrp` sub-commands as plain functions (main.cc only parses the command line with CLI11).
+// Each returns the process exit status: 0 on success, 2 on bad input, 1 on a run-time failure.
+// Errors are printed to stderr as one line.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mvrp {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitFailure = 1;
+
+int RunSceneCommand(const std::string& scene_path);
+int RunTruthCommand(const std::string& scene_path);
+
+}  // namespace mvrp

@@ -1,0 +1,34 @@
+// mvrp: the command-line front end. Parses arguments (CLI11, included here alone) and calls the
+// sub-command functions of sim/commands.h.
+#include <malloc.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "sim/commands.h"
+
+int main(int argc, char** argv) {
+  // Page faults are expensive on our machines: keep large per-frame buffers on the heap.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+
+  CLI::App app{"mvrp: monocular vision-based relative pose (MVRP) simulation harness"};
+  app.require_subcommand(1);
+  std::string scene;
+
+  auto* scene_cmd = app.add_subcommand("scene", "print the resolved scene as JSON");
+  scene_cmd->add_option("scene", scene, "scene file (default: scenes/paper.yaml)");
+
+  auto* truth_cmd = app.add_subcommand("truth", "print every beacon's truth projection as CSV");
+  truth_cmd->add_option("scene", scene, "scene file (default: scenes/paper.yaml)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : mvrp::kExitBadInput;
+  }
+  if (*scene_cmd) return mvrp::RunSceneCommand(scene);
+  if (*truth_cmd) return mvrp::RunTruthCommand(scene);
+  return mvrp::kExitBadInput;
+}

@@ -1,0 +1,49 @@
+#include "sim/truth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "sim/scene.h"
+
+namespace mvrp {
+
+std::vector<BeaconTruth> FrameTruth(const Scene& scene, const Pose& truth, const cv::Mat& depth) {
+  const Eigen::Matrix4d c_from_t = CameraFromTanker(truth, scene.pitch_deg);
+  std::vector<BeaconTruth> out;
+  out.reserve(scene.beacons.size());
+  for (const auto& b : scene.beacons) {
+    const Projection p = Project(scene.intrinsics, c_from_t, b);
+    BeaconTruth t;
+    t.uv = p.uv;
+    t.depth = p.depth;
+    t.in_view = p.in_image;
+    t.visible = t.in_view;
+    if (t.in_view && !depth.empty()) {
+      const int u = std::clamp(static_cast<int>(std::lround(p.uv.x())), 0, depth.cols - 1);
+      const int v = std::clamp(static_cast<int>(std::lround(p.uv.y())), 0, depth.rows - 1);
+      const float d = depth.at<float>(v, u);
+      t.visible = d <= 0.f || d >= p.depth - kOcclusionToleranceM;
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::string TruthCsvHeader(const std::string& visible_column) {
+  return "frame,beacon,u,v,depth,"  + visible_column + "\n";
+}
+
+std::string TruthCsvRows(int frame, const std::vector<BeaconTruth>& truth, bool use_visible) {
+  std::string out;
+  char line[160];
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const auto& t = truth[i];
+    std::snprintf(line, sizeof line, "%d,%zu,%.4f,%.4f,%.4f,%d\n", frame, i, t.uv.x(), t.uv.y(),
+                  t.depth, (use_visible ? t.visible : t.in_view) ? 1 : 0);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace mvrp

@@ -1,0 +1,34 @@
+# One gtest executable per module folder (tests mirror sources); *_gl_test.cc need a GL context
+# (OSMesa, llvmpipe) and run in CI like the others.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(mvrp_test_suite module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cc)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(mvrp_${module}_tests ${sources})
+  target_link_libraries(mvrp_${module}_tests PRIVATE ${ARGN} GTest::gtest_main GTest::gmock mvrp_warnings)
+  target_compile_definitions(mvrp_${module}_tests PRIVATE MVRP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             MVRP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(mvrp_${module}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "MVRP_EXE=$<TARGET_FILE:mvrp>")
+endfunction()
+
+mvrp_test_suite(estimator mvrp_estimator Ceres::ceres ${OpenCV_LIBS})
+mvrp_test_suite(vision mvrp_vision)
+mvrp_test_suite(render mvrp_render mvrp_sim)
+mvrp_test_suite(sim mvrp_sim)
+mvrp_test_suite(regression mvrp_sim)
+
+if(MVRP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
+  if(NOT bench_sources)
+    return()
+  endif()
+  add_executable(mvrp_bench ${bench_sources})
+  target_link_libraries(mvrp_bench PRIVATE mvrp_sim Ceres::ceres benchmark::benchmark mvrp_warnings)
+  target_compile_definitions(mvrp_bench PRIVATE MVRP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
