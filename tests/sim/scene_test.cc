@@ -1,0 +1,244 @@
+// The scene loader: the paper scene, the three trajectory forms, and every kind of bad input.
+#include "sim/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "sim/truth.h"
+
+namespace mvrp {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kPaper = std::string(MVRP_SOURCE_DIR) + "/scenes/paper.yaml";
+
+class SceneFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("mvrp_scene_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  // A valid minimal scene with `extra` appended (and `replace` substituted for the trajectory).
+  std::string Minimal(const std::string& extra = "",
+                      const std::string& trajectory =
+                          "trajectory:\n  poses:\n    - [0, 80, 60, 0, 0, 0]\n") {
+    return "camera:\n  width: 512\n  height: 384\n  hfov_deg: 55\n"
+           "beacons:\n  - [0, 15.79, -1.83]\n  - [2.69, 6.75, 0.11]\n  - [-2.69, 6.75, 0.11]\n" +
+           trajectory + extra;
+  }
+  std::string Error(const std::string& text) {
+    Scene s;
+    return LoadScene(Write("s.yaml", text), &s);
+  }
+  fs::path dir_;
+};
+
+TEST(PaperScene, ResolvesTheSetUpOfSection51) {
+  Scene s;
+  ASSERT_EQ(LoadScene(kPaper, &s), "");
+  EXPECT_EQ(s.intrinsics.width, 512);
+  EXPECT_EQ(s.intrinsics.height, 384);
+  EXPECT_EQ(s.intrinsics.cx, 256);
+  EXPECT_EQ(s.intrinsics.cy, 192);
+  EXPECT_EQ(s.pitch_deg, 38);
+  ASSERT_EQ(s.beacons.size(), 7u);
+  EXPECT_EQ(s.beacons[3], Eigen::Vector3d(16.12, -6.98, -0.94));
+  ASSERT_EQ(s.trajectory.size(), 71u);
+  EXPECT_EQ(s.trajectory.front().Vector(), Pose({0, 80, 60, 0, 0, 0}).Vector());
+  EXPECT_EQ(s.trajectory.back().Vector(), Pose({0, 45, 25, 0, 0, 0}).Vector());
+  EXPECT_NEAR(s.trajectory[1].y, 79.5, 1e-12);
+  EXPECT_NEAR(s.trajectory[1].z, 59.5, 1e-12);
+  EXPECT_EQ(s.estimator.at("t1_px"), 5);
+  EXPECT_EQ(s.estimator.at("t2_percent"), 50);
+  EXPECT_TRUE(fs::exists(s.render.mesh)) << s.render.mesh;
+}
+
+TEST(PaperScene, EveryBeaconStaysInsideTheImageAlongTheTrajectory) {
+  Scene s;
+  ASSERT_EQ(LoadScene(kPaper, &s), "");
+  for (size_t f = 0; f < s.trajectory.size(); ++f) {
+    const auto truth = FrameTruth(s, s.trajectory[f]);
+    for (size_t b = 0; b < truth.size(); ++b) {
+      EXPECT_TRUE(truth[b].in_view) << "frame " << f << " beacon " << b;
+      // Margin for the detectors' borders (radius 3 circles, 5x5 windows).
+      EXPECT_GT(truth[b].uv.x(), 20);
+      EXPECT_LT(truth[b].uv.x(), 512 - 20);
+      EXPECT_GT(truth[b].uv.y(), 20);
+      EXPECT_LT(truth[b].uv.y(), 384 - 20);
+    }
+  }
+}
+
+TEST(PaperScene, JsonHasTheRequiredKeys) {
+  Scene s;
+  ASSERT_EQ(LoadScene(kPaper, &s), "");
+  const std::string j = SceneToJson(s);
+  for (const char* key : {"\"width\": 512", "\"height\": 384", "\"fx\":", "\"fy\":", "\"cx\": 256",
+                          "\"cy\": 192", "\"pitch_deg\": 38", "\"beacons\": [[0, 15.79, -1.83]",
+                          "\"trajectory\": [", "[0, 45, 25, 0, 0, 0]"})
+    EXPECT_NE(j.find(key), std::string::npos) << key;
+}
+
+TEST_F(SceneFiles, ExplicitFocalLengthsAndPrincipalPoint) {
+  Scene s;
+  const std::string p = Write("f.yaml",
+                              "camera: {width: 640, height: 480, fx: 600, fy: 610, cx: 320.5, "
+                              "cy: 240.25, pitch_deg: 30}\n"
+                              "beacons: [[0,0,0],[1,0,0],[0,1,0]]\ntrajectory: {poses: [[0,50,30,0,0,0]]}\n");
+  ASSERT_EQ(LoadScene(p, &s), "");
+  EXPECT_EQ(s.intrinsics.fx, 600);
+  EXPECT_EQ(s.intrinsics.fy, 610);
+  EXPECT_EQ(s.intrinsics.cx, 320.5);
+  EXPECT_EQ(s.intrinsics.cy, 240.25);
+  EXPECT_EQ(s.pitch_deg, 30);
+}
+
+TEST_F(SceneFiles, CsvTrajectoryRelativeToTheSceneFile) {
+  Write("flight.csv", "x,y,z,psi,theta,phi\n0,80,60,0,0,0\n0.5,79,59,1,-1,2\n");
+  Scene s;
+  ASSERT_EQ(LoadScene(Write("c.yaml", Minimal("", "trajectory:\n  csv: flight.csv\n")), &s), "");
+  ASSERT_EQ(s.trajectory.size(), 2u);
+  EXPECT_EQ(s.trajectory[1].Vector(), Pose({0.5, 79, 59, 1, -1, 2}).Vector());
+}
+
+TEST_F(SceneFiles, SegmentsJoinWithoutRepeatingTheJoint) {
+  Scene s;
+  ASSERT_EQ(LoadScene(Write("g.yaml", Minimal("", "trajectory:\n  segments:\n"
+                                                  "    - {from: [0,80,60,0,0,0], to: [0,79,59,0,0,0], step: [0,-0.5,-0.5,0,0,0]}\n"
+                                                  "    - {from: [0,79,59,0,0,0], to: [0,79,59,0,0,4], step: [0,0,0,0,0,2]}\n")),
+                      &s),
+            "");
+  ASSERT_EQ(s.trajectory.size(), 5u);
+  EXPECT_EQ(s.trajectory[4].phi, 4);
+}
+
+// Each bad input names file, line:column, the key and what was expected.
+TEST_F(SceneFiles, MalformedYaml) {
+  const std::string e = Error("camera: [width: 3\n");
+  EXPECT_NE(e.find("s.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("malformed YAML"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, UnknownKeyAnywhere) {
+  EXPECT_NE(Error(Minimal("colour: red\n")).find("s.yaml:12:1: colour: unknown key"), std::string::npos)
+      << Error(Minimal("colour: red\n"));
+  const std::string e = Error(Minimal("render:\n  sensor:\n    noise_sigmaa: 2\n"));
+  EXPECT_NE(e.find("s.yaml:14:5: render.sensor.noise_sigmaa: unknown key"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, WrongType) {
+  const std::string e = Error(
+      "camera:\n  width: wide\n  height: 384\n  hfov_deg: 55\nbeacons: [[0,0,0],[1,0,0],[0,1,0]]\n"
+      "trajectory: {poses: [[0,50,30,0,0,0]]}\n");
+  EXPECT_NE(e.find("s.yaml:2:10: camera.width: expected a number, got 'wide'"), std::string::npos) << e;
+  const std::string b = Error(Minimal("", "trajectory:\n  poses:\n    - [0, 80, sixty, 0, 0, 0]\n"));
+  EXPECT_NE(b.find("trajectory.poses[0][2]: expected a number, got 'sixty'"), std::string::npos) << b;
+}
+
+TEST_F(SceneFiles, MissingRequiredFields) {
+  EXPECT_NE(Error("beacons: [[0,0,0],[1,0,0],[0,1,0]]\ntrajectory: {poses: [[0,50,30,0,0,0]]}\n")
+                .find("camera: expected a camera section (required)"),
+            std::string::npos);
+  const std::string e = Error(
+      "camera: {width: 512, hfov_deg: 55}\nbeacons: [[0,0,0],[1,0,0],[0,1,0]]\n"
+      "trajectory: {poses: [[0,50,30,0,0,0]]}\n");
+  EXPECT_NE(e.find("camera.height: expected a positive integer (required)"), std::string::npos) << e;
+  EXPECT_NE(Error(Minimal("", "")).find("trajectory: expected a trajectory"), std::string::npos);
+}
+
+TEST_F(SceneFiles, OutOfRangeValues) {
+  auto cam = [&](const std::string& c) {
+    return Error("camera: {" + c + "}\nbeacons: [[0,0,0],[1,0,0],[0,1,0]]\n"
+                 "trajectory: {poses: [[0,50,30,0,0,0]]}\n");
+  };
+  EXPECT_NE(cam("width: 0, height: 384, hfov_deg: 55").find("camera.width: expected a positive integer, got '0'"),
+            std::string::npos);
+  EXPECT_NE(cam("width: 512, height: -4, hfov_deg: 55").find("camera.height: expected a positive integer"),
+            std::string::npos);
+  EXPECT_NE(cam("width: 512, height: 384, hfov_deg: 180").find("camera.hfov_deg: expected a field of view in (0, 180)"),
+            std::string::npos);
+  EXPECT_NE(cam("width: 512, height: 384, fx: -3, fy: 4").find("camera.fx: expected a positive focal length"),
+            std::string::npos);
+  EXPECT_NE(cam("width: 512, height: 384, hfov_deg: 55, fx: 3").find("exactly one of the two"),
+            std::string::npos);
+  EXPECT_NE(Error("camera: {width: 5, height: 5, hfov_deg: 50}\nbeacons: [[0,0,0],[1,0,0]]\n"
+                  "trajectory: {poses: [[0,50,30,0,0,0]]}\n")
+                .find("s.yaml:2:10: beacons: expected a list of at least 3 beacons"),
+            std::string::npos);
+  EXPECT_NE(Error(Minimal("prior: {sigma: [1, 1, -1, 1, 1, 1]}\n")).find("prior.sigma: expected non-negative"),
+            std::string::npos);
+}
+
+TEST_F(SceneFiles, StepThatNeverReachesItsEnd) {
+  const std::string e = Error(Minimal(
+      "", "trajectory:\n  segments:\n    - from: [0, 80, 60, 0, 0, 0]\n      to: [0, 45, 25, 0, 0, 0]\n"
+          "      step: [0, -0.3, -0.5, 0, 0, 0]\n"));
+  EXPECT_NE(e.find("s.yaml:13:13: trajectory.segments[0].step: expected"), std::string::npos) << e;
+  const std::string away = Error(Minimal(
+      "", "trajectory:\n  segments:\n    - {from: [0,80,60,0,0,0], to: [0,45,25,0,0,0], step: [0,0.5,0.5,0,0,0]}\n"));
+  EXPECT_NE(away.find("whole number of steps"), std::string::npos) << away;
+}
+
+TEST_F(SceneFiles, MissingCsvAndBadCsvRow) {
+  const std::string e = Error(Minimal("", "trajectory:\n  csv: nowhere.csv\n"));
+  EXPECT_NE(e.find("s.yaml:10:8: trajectory.csv: expected a readable CSV file"), std::string::npos) << e;
+  Write("bad.csv", "0,80,60,0,0,0\n0,79,59,0,zero,0\n");
+  const std::string b = Error(Minimal("", "trajectory:\n  csv: bad.csv\n"));
+  EXPECT_NE(b.find("bad.csv:2: trajectory.csv: expected 6 numbers"), std::string::npos) << b;
+}
+
+TEST_F(SceneFiles, MissingFile) {
+  Scene s;
+  EXPECT_NE(LoadScene((dir_ / "none.yaml").string(), &s).find("none.yaml: cannot open scene file"),
+            std::string::npos);
+}
+
+TEST_F(SceneFiles, CommandLineExitsWithStatus2AndOneLine) {
+  const char* exe = std::getenv("MVRP_EXE");
+  if (!exe) GTEST_SKIP() << "MVRP_EXE not set (run through ctest)";
+  const std::string bad = Write("bad.yaml", Minimal("colour: red\n"));
+  const std::string err = (dir_ / "err.txt").string();
+  for (const char* cmd : {"scene", "truth"}) {
+    const int rc = std::system((std::string(exe) + " " + cmd + " " + bad + " >/dev/null 2>" + err).c_str());
+    ASSERT_TRUE(WIFEXITED(rc));
+    EXPECT_EQ(WEXITSTATUS(rc), 2);
+    std::ifstream in(err);
+    std::string line, rest;
+    std::getline(in, line);
+    EXPECT_NE(line.find("colour: unknown key"), std::string::npos) << line;
+    EXPECT_FALSE(std::getline(in, rest)) << "one line only, got also: " << rest;
+  }
+}
+
+TEST(TruthCli, DefaultSceneWorksWithoutArguments) {
+  const char* exe = std::getenv("MVRP_EXE");
+  if (!exe) GTEST_SKIP() << "MVRP_EXE not set (run through ctest)";
+  FILE* p = ::popen((std::string(exe) + " truth").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[256];
+  int lines = 0;
+  std::string header;
+  while (std::fgets(buf, sizeof buf, p)) {
+    if (lines == 0) header = buf;
+    ++lines;
+  }
+  EXPECT_EQ(::pclose(p), 0);
+  EXPECT_EQ(header, "frame,beacon,u,v,depth,in_view\n");
+  EXPECT_EQ(lines, 1 + 71 * 7);
+}
+
+}  // namespace
+}  // namespace mvrp
