@@ -27,7 +27,7 @@ struct RenderOptions {
   double sun_azimuth_deg = 30.0;    // UAV frame: from +Y toward +X
   double sun_elevation_deg = 60.0;  // above the X-Y plane
   Eigen::Vector3d sun_color{0.85, 0.83, 0.78};
-  Eigen::Vector3d ambient_color{0.28, 0.31, 0.36};  // sky light on the hull
+  Eigen::Vector3d ambient_color{0.78, 0.80, 0.86};  // sky and ground light on the hull
   Eigen::Vector3d sky_zenith{0.20, 0.38, 0.72};
   Eigen::Vector3d sky_horizon{0.62, 0.72, 0.84};
   Eigen::Vector3d hull_color{0.62, 0.64, 0.66};     // albedo where the mesh has no material

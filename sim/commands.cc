@@ -1,8 +1,13 @@
 #include "sim/commands.h"
 
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <opencv2/imgproc.hpp>
 
+#include "sim/output.h"
 #include "sim/scene.h"
+#include "sim/scene_renderer.h"
 #include "sim/truth.h"
 
 namespace mvrp {
@@ -12,6 +17,25 @@ bool Load(const std::string& path, Scene* scene) {
   const std::string err = LoadScene(path.empty() ? DefaultScenePath() : path, scene);
   if (!err.empty()) std::cerr << "mvrp: " << err << "\n";
   return err.empty();
+}
+
+// The renderer's RGB as an image file (OpenCV writes B, G, R).
+cv::Mat ToBgr(const cv::Mat& rgb) {
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+// Depth in millimetres, 16 bit (0 = sky; depths beyond 65.535 m saturate at 65535).
+cv::Mat DepthMillimetres(const cv::Mat& depth) {
+  cv::Mat mm;
+  depth.convertTo(mm, CV_16U, 1000.0);  // saturates at 65535
+  return mm;
+}
+
+std::string DepthPath(const std::string& png) {
+  const std::filesystem::path p(png);
+  return (p.parent_path() / (p.stem().string() + "_depth.png")).string();
 }
 
 }  // namespace
@@ -30,6 +54,83 @@ int RunTruthCommand(const std::string& scene_path) {
   for (size_t f = 0; f < scene.trajectory.size(); ++f)
     out += TruthCsvRows(static_cast<int>(f), FrameTruth(scene, scene.trajectory[f]), false);
   std::cout << out;
+  return 0;
+}
+
+int RunRenderCommand(const RenderCommandOptions& o) {
+  Scene scene;
+  if (!Load(o.scene, &scene)) return kExitBadInput;
+  const int n = static_cast<int>(scene.trajectory.size());
+  if (o.all == (o.frame >= 0)) {
+    std::cerr << "mvrp render: give exactly one of --frame K or --all\n";
+    return kExitBadInput;
+  }
+  if (!o.all && o.frame >= n) {
+    std::cerr << "mvrp render: --frame " << o.frame << ": the scene has frames 0.." << n - 1 << "\n";
+    return kExitBadInput;
+  }
+  if (o.out.empty()) {
+    std::cerr << "mvrp render: --out is required\n";
+    return kExitBadInput;
+  }
+  if (!o.all && std::filesystem::path(o.out).extension() != ".png") {
+    std::cerr << "mvrp render: --out " << o.out << ": expected a .png file name\n";
+    return kExitBadInput;
+  }
+  std::unique_ptr<StagedDir> staged;
+  if (o.all) {
+    staged = std::make_unique<StagedDir>(o.out, o.force);
+    if (!staged->error().empty()) {
+      std::cerr << "mvrp render: " << staged->error() << "\n";
+      return kExitBadInput;
+    }
+  } else {
+    const auto dir = std::filesystem::path(o.out).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir)) {
+      std::cerr << "mvrp render: " << o.out << ": cannot write (directory " << dir.string()
+                << " does not exist)\n";
+      return kExitBadInput;
+    }
+  }
+  std::string err;
+  auto renderer = SceneRenderer::Create(scene, &err);
+  if (!renderer) {
+    std::cerr << "mvrp render: " << err << "\n";
+    return kExitFailure;
+  }
+  RenderedFrame frame;
+  if (!o.all) {
+    renderer->Render(o.frame, scene.trajectory[o.frame], &frame);
+    err = WriteImageAtomic(o.out, ToBgr(frame.rgb));
+    if (err.empty() && o.depth) err = WriteImageAtomic(DepthPath(o.out), DepthMillimetres(frame.depth));
+    if (!err.empty()) {
+      std::cerr << "mvrp render: " << err << "\n";
+      return kExitFailure;
+    }
+    return 0;
+  }
+  std::string truth = TruthCsvHeader("visible");
+  char name[64];
+  for (int f = 0; f < n; ++f) {
+    renderer->Render(f, scene.trajectory[f], &frame);
+    std::snprintf(name, sizeof name, "frame_%04d.png", f);
+    err = WriteImageAtomic(staged->Path(name), ToBgr(frame.rgb));
+    if (err.empty() && o.depth) {
+      std::snprintf(name, sizeof name, "frame_%04d_depth.png", f);
+      err = WriteImageAtomic(staged->Path(name), DepthMillimetres(frame.depth));
+    }
+    if (!err.empty()) {
+      std::cerr << "mvrp render: " << err << "\n";
+      return kExitFailure;
+    }
+    truth += TruthCsvRows(f, FrameTruth(scene, scene.trajectory[f], &frame.beacon_visible), true);
+  }
+  err = WriteFileAtomic(staged->Path("truth.csv"), truth);
+  if (err.empty()) err = staged->Commit();
+  if (!err.empty()) {
+    std::cerr << "mvrp render: " << err << "\n";
+    return kExitFailure;
+  }
   return 0;
 }
 

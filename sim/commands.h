@@ -14,4 +14,14 @@ constexpr int kExitFailure = 1;
 int RunSceneCommand(const std::string& scene_path);
 int RunTruthCommand(const std::string& scene_path);
 
+struct RenderCommandOptions {
+  std::string scene;
+  int frame = -1;      // --frame K
+  bool all = false;    // --all
+  std::string out;     // FILE.png for one frame, DIR for --all
+  bool depth = false;  // also write depth (16-bit PNG, millimetres)
+  bool force = false;  // replace an existing non-empty DIR
+};
+int RunRenderCommand(const RenderCommandOptions& o);
+
 }  // namespace mvrp

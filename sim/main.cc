@@ -22,6 +22,15 @@ int main(int argc, char** argv) {
   auto* truth_cmd = app.add_subcommand("truth", "print every beacon's truth projection as CSV");
   truth_cmd->add_option("scene", scene, "scene file (default: scenes/paper.yaml)");
 
+  mvrp::RenderCommandOptions render;
+  auto* render_cmd = app.add_subcommand("render", "render frames to PNG (with truth.csv for --all)");
+  render_cmd->add_option("scene", render.scene, "scene file (default: scenes/paper.yaml)");
+  render_cmd->add_option("--frame", render.frame, "render frame K (from 0)")->check(CLI::NonNegativeNumber);
+  render_cmd->add_flag("--all", render.all, "render every frame into DIR");
+  render_cmd->add_option("--out", render.out, "FILE.png (--frame) or DIR (--all)")->required();
+  render_cmd->add_flag("--depth", render.depth, "also write depth as 16-bit PNG in millimetres");
+  render_cmd->add_flag("--force", render.force, "replace an existing DIR");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -30,5 +39,6 @@ int main(int argc, char** argv) {
   }
   if (*scene_cmd) return mvrp::RunSceneCommand(scene);
   if (*truth_cmd) return mvrp::RunTruthCommand(scene);
+  if (*render_cmd) return mvrp::RunRenderCommand(render);
   return mvrp::kExitBadInput;
 }

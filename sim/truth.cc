@@ -1,14 +1,13 @@
 #include "sim/truth.h"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 
 #include "sim/scene.h"
 
 namespace mvrp {
 
-std::vector<BeaconTruth> FrameTruth(const Scene& scene, const Pose& truth, const cv::Mat& depth) {
+std::vector<BeaconTruth> FrameTruth(const Scene& scene, const Pose& truth,
+                                    const std::vector<bool>* rendered_visible) {
   const Eigen::Matrix4d c_from_t = CameraFromTanker(truth, scene.pitch_deg);
   std::vector<BeaconTruth> out;
   out.reserve(scene.beacons.size());
@@ -18,13 +17,7 @@ std::vector<BeaconTruth> FrameTruth(const Scene& scene, const Pose& truth, const
     t.uv = p.uv;
     t.depth = p.depth;
     t.in_view = p.in_image;
-    t.visible = t.in_view;
-    if (t.in_view && !depth.empty()) {
-      const int u = std::clamp(static_cast<int>(std::lround(p.uv.x())), 0, depth.cols - 1);
-      const int v = std::clamp(static_cast<int>(std::lround(p.uv.y())), 0, depth.rows - 1);
-      const float d = depth.at<float>(v, u);
-      t.visible = d <= 0.f || d >= p.depth - kOcclusionToleranceM;
-    }
+    t.visible = t.in_view && (!rendered_visible || (*rendered_visible)[out.size()]);
     out.push_back(t);
   }
   return out;

@@ -1,0 +1,49 @@
+// A current OpenGL context behind a small RAII, move-only interface (pyrender platforms/base.py,
+// Magnum Windowless*Context). The renderer never creates one: it is handed a context and draws
+// through the GlApi the context loaded.
+//
+// OsMesaContext is the default, headless implementation: Mesa's llvmpipe through libOSMesa,
+// GL 3.3+ core, no display needed. libOSMesa is opened at run time (dlopen) so that a machine
+// without it gets a one-line error instead of a loader failure, and so that no binary links two
+// GL libraries. MVRP_OSMESA_LIBRARY overrides the library path.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "render/gl_api.h"
+
+namespace mvrp {
+
+class GlContext {
+ public:
+  virtual ~GlContext() = default;
+  GlContext(const GlContext&) = delete;
+  GlContext& operator=(const GlContext&) = delete;
+
+  // Makes the context current on the calling thread.
+  virtual bool MakeCurrent() = 0;
+  // The GL functions, loaded through this context.
+  const GlApi& gl() const { return gl_; }
+  // What the driver says it is ("llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6").
+  std::string Description() const;
+
+ protected:
+  GlContext() = default;
+  GlApi gl_;
+};
+
+class OsMesaContext final : public GlContext {
+ public:
+  // Creates a GL 3.3+ core context and makes it current. nullptr and *error on failure.
+  static std::unique_ptr<OsMesaContext> Create(std::string* error);
+  ~OsMesaContext() override;
+  bool MakeCurrent() override;
+
+ private:
+  struct Impl;
+  explicit OsMesaContext(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mvrp
