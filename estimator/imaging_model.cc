@@ -70,6 +70,34 @@ Eigen::Matrix4d CameraFromTanker(const Pose& X, double pitch_deg) {
   return CameraFromUav(pitch_deg) * UavFromTanker(X);
 }
 
+Pose PoseFromUavFromTanker(const Eigen::Matrix4d& m) {
+  const Eigen::Matrix3d R = m.block<3, 3>(0, 0);
+  Pose X;
+  X.x = m(0, 3);
+  X.y = m(1, 3);
+  X.z = m(2, 3);
+  // R = Rz(psi) Rx(theta) Ry(phi): row 2 = (-cos(theta) sin(phi), sin(theta), cos(theta) cos(phi)),
+  // column 1 = (-sin(psi) cos(theta), cos(psi) cos(theta), sin(theta)).
+  X.theta = RadToDeg(std::atan2(R(2, 1), std::hypot(R(2, 0), R(2, 2))));
+  X.phi = RadToDeg(std::atan2(-R(2, 0), R(2, 2)));
+  X.psi = RadToDeg(std::atan2(-R(0, 1), R(1, 1)));
+  return X;
+}
+
+Pose PoseFromCameraFromTanker(const Eigen::Matrix4d& camera_from_tanker, double pitch_deg) {
+  // camera_from_uav is a rotation: its inverse is its transpose.
+  Eigen::Matrix4d uav_from_camera = Eigen::Matrix4d::Identity();
+  uav_from_camera.block<3, 3>(0, 0) = CameraFromUav(pitch_deg).block<3, 3>(0, 0).transpose();
+  return PoseFromUavFromTanker(uav_from_camera * camera_from_tanker);
+}
+
+double WrapDegrees(double deg) {
+  double w = std::fmod(deg, 360.0);
+  if (w <= -180.0) w += 360.0;
+  if (w > 180.0) w -= 360.0;
+  return w;
+}
+
 Projection Project(const Intrinsics& K, const Eigen::Matrix4d& camera_from_tanker,
                    const Eigen::Vector3d& p_tanker) {
   const Eigen::Vector3d pc =

@@ -95,6 +95,15 @@ Eigen::Matrix4d CameraFromUav(double pitch_deg);
 Eigen::Matrix4d UavFromTanker(const Pose& tanker_in_uav);
 Eigen::Matrix4d CameraFromTanker(const Pose& tanker_in_uav, double pitch_deg);
 
+// The inverse of UavFromTanker / CameraFromTanker: the pose (m, deg) of a rigid transform whose
+// rotation is R = Rz(psi) Rx(theta) Ry(phi). From R: sin(theta) = R21, tan(phi) = -R20 / R22,
+// tan(psi) = -R01 / R11; theta in [-90, 90], psi and phi in (-180, 180]. Degenerate at theta = ±90.
+Pose PoseFromUavFromTanker(const Eigen::Matrix4d& uav_from_tanker);
+Pose PoseFromCameraFromTanker(const Eigen::Matrix4d& camera_from_tanker, double pitch_deg);
+
+// An angle in degrees wrapped to (-180, 180].
+double WrapDegrees(double deg);
+
 // A tanker-frame point's image.
 struct Projection {
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();  // pixels, valid only when in_front

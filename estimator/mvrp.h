@@ -1,0 +1,97 @@
+// The MVRP method (paper §4): per frame, starting from an initial pose (§4.3: GPS/INS prior at
+// k = 1, the previous estimate after), repeat
+//   steps 1-2  project the beacons with the current estimate (imaging model, §4.1),
+//   step 4     match projections to the extracted points (mutual nearest neighbour, matching.h) and
+//              eliminate gross errors (T1, T2; gross_error.h),
+//   step 5     solve the pose by Levenberg–Marquardt on the reprojection error (lm_pose.h),
+// until the pose change of one pass is below `tolerance` (metres and radians, max-norm over the six
+// parameters) or `max_iterations` passes. Step 3 (feature extraction) is the caller's: the
+// estimator takes the extracted pixels and never sees an image.
+//
+// Outcome (FrameEstimate::status):
+//   lost      fewer than 3 pairs survive elimination in some pass (LM needs N_M >= 3): the pose is
+//             `initial`, carried forward;
+//   diverged  the final reprojection RMS exceeds diverged_rms_px, or the position moved more than
+//             diverged_step_m (Euclidean) from `initial`, or any angle more than diverged_step_deg
+//             (wrapped), or the solver failed: the pose is the solver's (the caller decides what to
+//             chain);
+//   ok        otherwise.
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "estimator/covariance.h"
+#include "estimator/gross_error.h"
+#include "estimator/imaging_model.h"
+#include "estimator/matching.h"
+
+namespace mvrp {
+
+struct MvrpOptions {
+  double t1_px = 5.0;               // §4.2 T1
+  double t2_percent = 50.0;         // §4.2 T2
+  int max_iterations = 20;          // cap on the outer loop of §4 steps 1-5
+  double tolerance = 1e-6;          // stop when the pose change (metres; radians) is below this
+  int lm_max_iterations = 50;       // Ceres LM iterations per solve
+  double diverged_rms_px = 3.0;     // final reprojection RMS above this -> diverged
+  double diverged_step_m = 10.0;    // position change from the initial value above this -> diverged
+  double diverged_step_deg = 30.0;  // any angle change above this -> diverged
+
+  // "" when valid, else the first problem ("expected ... for <key>, got ...").
+  std::string Check() const;
+};
+
+// Scene files set options by key (the field names above). Returns "" or
+// "expected ..., got ..."; *o is unchanged on error. Integer keys need an integral value.
+std::string SetMvrpOption(MvrpOptions* o, const std::string& key, double value);
+// Every resolved value by key.
+std::map<std::string, double> MvrpOptionValues(const MvrpOptions& o);
+
+enum class FrameStatus { kOk, kLost, kDiverged };
+const char* ToString(FrameStatus s);  // "ok", "lost", "diverged"
+
+struct FrameEstimate {
+  Pose pose;
+  FrameStatus status = FrameStatus::kLost;
+  std::vector<Match> pairs;     // final surviving pairs (distance_px: at the last pass's matching)
+  std::vector<Match> rejected;  // pairs removed as gross errors in the final pass
+  int iterations = 0;           // outer passes run (== max_iterations: did not settle)
+  double reproj_rms_px = 0;     // RMS of the pairs' 2-D reprojection distances at `pose`
+  double t_match_ms = 0;        // steps 1-2 and 4 (projection, matching, elimination), all passes
+  double t_lm_ms = 0;           // step 5, all passes
+};
+
+class MvrpEstimator {
+ public:
+  MvrpEstimator(const Intrinsics& K, double pitch_deg, std::vector<Eigen::Vector3d> beacons_tanker,
+                const MvrpOptions& o);
+
+  // extracted: points from a detector (pixels). initial: §4.3 initial value (GPS/INS prior or
+  // previous estimate). Thread-safe (const, no shared state).
+  FrameEstimate Estimate(const std::vector<Eigen::Vector2d>& extracted, const Pose& initial) const;
+
+  const Intrinsics& intrinsics() const { return K_; }
+  double pitch_deg() const { return pitch_deg_; }
+  const std::vector<Eigen::Vector3d>& beacons() const { return beacons_; }
+  const MvrpOptions& options() const { return options_; }
+
+ private:
+  Intrinsics K_;
+  double pitch_deg_;
+  std::vector<Eigen::Vector3d> beacons_;
+  MvrpOptions options_;
+};
+
+// The same final correspondences solved by cv::solvePnP (SOLVEPNP_ITERATIVE, useExtrinsicGuess with
+// `initial`), converted back to the paper's (x,y,z,psi,theta,phi). Fills status (same rules as
+// Estimate), pairs, reproj_rms_px and t_lm_ms (the solvePnP call); iterations = 1, no rejections.
+FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
+                               const std::vector<Eigen::Vector3d>& beacons,
+                               const std::vector<Eigen::Vector2d>& extracted,
+                               const std::vector<Match>& pairs, const Pose& initial,
+                               const MvrpOptions& o);
+
+}  // namespace mvrp
