@@ -16,6 +16,15 @@
 //             (wrapped), or the solver failed: the pose is the solver's (the caller decides what to
 //             chain);
 //   ok        otherwise.
+//
+// Capture range (tests/estimator/mvrp_test.cc): mutual nearest-neighbour matching needs the
+// initial projections within about half a beacon spacing of their images (beacons 2 and 3 are
+// 5.4 m apart, ~50 px at contact). Exact points converge from 3 m / 3 deg in any direction at
+// pre-contact and 1 m / 1 deg at contact; 5 m along the line of sight with 5 deg converges, 5 m
+// across it does not (lost). Limitation: with exactly 3 surviving pairs the fit is exactly
+// determined, its RMS is 0 whatever the correspondences, and a wrong-correspondence solution
+// within the step bounds is reported "ok"; with 4 or more pairs, wrong minima can still fit a
+// near-symmetric layout to 1-3 px, under the default RMS bound, when the step bounds are opened.
 #pragma once
 
 #include <Eigen/Core>
