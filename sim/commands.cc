@@ -8,7 +8,12 @@
 #include "sim/output.h"
 #include "sim/scene.h"
 #include "sim/scene_renderer.h"
+#include "sim/sweep.h"
 #include "sim/truth.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <unistd.h>
 
 namespace mvrp {
 namespace {
@@ -131,6 +136,105 @@ int RunRenderCommand(const RenderCommandOptions& o) {
     std::cerr << "mvrp render: " << err << "\n";
     return kExitFailure;
   }
+  return 0;
+}
+
+namespace {
+
+std::string ShellQuote(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+
+std::string FileSafe(const std::string& name) {
+  std::string o;
+  for (char c : name) o += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '+') ? c : '_';
+  return o;
+}
+
+}  // namespace
+
+int RunSweepCommand(const SweepCommandOptions& o) {
+  Scene scene;
+  if (!Load(o.scene, &scene)) return kExitBadInput;
+  if (o.has_seed) {
+    scene.seed = o.seed;
+    scene.prior.seed = DeriveSeed(o.seed, /*stream=*/2, 0);
+  }
+  SweepConfig config;
+  std::string err = ParseDetectorList(o.detectors, &config.detectors);
+  if (err.empty() && !o.frames.empty())
+    err = ParseFrameRange(o.frames, static_cast<int>(scene.trajectory.size()), &config.frames);
+  if (err.empty() && o.out.empty()) err = "--out DIR is required";
+  if (!err.empty()) {
+    std::cerr << "mvrp sweep: " << err << "\n";
+    return kExitBadInput;
+  }
+  StagedDir staged(o.out, o.force);
+  if (!staged.error().empty()) {
+    std::cerr << "mvrp sweep: " << staged.error() << "\n";
+    return kExitBadInput;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const bool tty = isatty(STDERR_FILENO);
+  if (!o.quiet) {
+    config.progress = [&](int done, int total) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double eta = done > 0 ? el / done * (total - done) : 0;
+      if (tty || done == total || done % 10 == 0) {
+        std::fprintf(stderr, "%ssweep: frame %d of %d, elapsed %.1f s, ETA %.1f s%s", tty ? "\r" : "",
+                     done, total, el, eta, tty && done < total ? "" : "\n");
+        std::fflush(stderr);
+      }
+    };
+  }
+  SweepResult result;
+  err = RunSweep(scene, config, &result);
+  if (!err.empty()) {
+    std::cerr << "mvrp sweep: " << err << "\n";
+    return kExitFailure;
+  }
+  std::string scene_json = SceneToJson(scene);
+  scene_json.insert(2, "\"mvrp_version\": \"" MVRP_VERSION "\",\n  \"git_commit\": \"" MVRP_GIT_COMMIT
+                       "\",\n  \"command_line\": \"" + [&] {
+                         std::string q;
+                         for (char c : o.command_line) q += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+                         return q;
+                       }() + "\",\n  \"renderer\": \"" + result.context + "\",\n  ");
+  std::vector<std::pair<std::string, std::string>> files = {
+      {"frames.csv", FramesCsv(result.rows)},
+      {"truth.csv", result.truth_csv},
+      {"scene.json", scene_json},
+      {"summary.csv", SummaryCsv(scene, result.rows)},
+      {"summary.md", SummaryMarkdown(scene, result.rows)},
+      {"trajectory_truth.tum", TumTrajectory(result.rows, "", "")}};
+  for (const auto& d : config.detectors) {
+    files.push_back({"trajectory_" + FileSafe(d) + ".tum", TumTrajectory(result.rows, d, "mvrp")});
+    files.push_back({"trajectory_" + FileSafe(d) + "_solvepnp.tum", TumTrajectory(result.rows, d, "solvepnp")});
+  }
+  for (const auto& [name, data] : files) {
+    err = WriteFileAtomic(staged.Path(name), data);
+    if (!err.empty()) {
+      std::cerr << "mvrp sweep: " << err << "\n";
+      return kExitFailure;
+    }
+  }
+  if (o.plots) {
+    const std::string cmd = "MPLBACKEND=Agg /usr/bin/python3 " +
+                            ShellQuote(std::string(MVRP_SOURCE_DIR) + "/scripts/plot_errors.py") + " " +
+                            ShellQuote(staged.Path("")) + (o.quiet ? " 2>/dev/null" : "") + " >/dev/null";
+    if (std::system(cmd.c_str()) != 0)
+      std::cerr << "mvrp sweep: warning: plotting failed (scripts/plot_errors.py); the CSV results are complete\n";
+  }
+  err = staged.Commit();
+  if (!err.empty()) {
+    std::cerr << "mvrp sweep: " << err << "\n";
+    return kExitFailure;
+  }
+  if (!o.quiet)
+    std::fprintf(stderr, "sweep: wrote %s in %.1f s\n", o.out.c_str(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return 0;
 }
 

@@ -24,4 +24,16 @@ struct RenderCommandOptions {
 };
 int RunRenderCommand(const RenderCommandOptions& o);
 
+struct SweepCommandOptions {
+  std::string scene;
+  std::string out;                             // DIR
+  std::string detectors = "harris,susan,fast"; // or "all"
+  bool has_seed = false;
+  unsigned long long seed = 0;                 // --seed N replaces the scene's master and prior seeds
+  std::string frames;                          // --frames RANGE ("" = all)
+  bool quiet = false, force = false, plots = true;
+  std::string command_line;
+};
+int RunSweepCommand(const SweepCommandOptions& o);
+
 }  // namespace mvrp

@@ -31,6 +31,18 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--depth", render.depth, "also write depth as 16-bit PNG in millimetres");
   render_cmd->add_flag("--force", render.force, "replace an existing DIR");
 
+  mvrp::SweepCommandOptions sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "the paper's comparison along the trajectory");
+  sweep_cmd->add_option("scene", sweep.scene, "scene file (default: scenes/paper.yaml)");
+  sweep_cmd->add_option("--out", sweep.out, "output directory")->required();
+  sweep_cmd->add_option("--detectors", sweep.detectors, "comma-separated detectors, or all")
+      ->capture_default_str();
+  sweep_cmd->add_option("--seed", sweep.seed, "master seed (replaces the scene's seeds)");
+  sweep_cmd->add_option("--frames", sweep.frames, "START:END[:STEP] (inclusive) or i,j,k");
+  sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress on stderr");
+  sweep_cmd->add_flag("--force", sweep.force, "replace an existing DIR");
+  sweep_cmd->add_flag("!--no-plots", sweep.plots, "skip the matplotlib plots");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -40,5 +52,10 @@ int main(int argc, char** argv) {
   if (*scene_cmd) return mvrp::RunSceneCommand(scene);
   if (*truth_cmd) return mvrp::RunTruthCommand(scene);
   if (*render_cmd) return mvrp::RunRenderCommand(render);
+  if (*sweep_cmd) {
+    sweep.has_seed = sweep_cmd->count("--seed") > 0;
+    for (int i = 0; i < argc; ++i) sweep.command_line += (i ? " " : "") + std::string(argv[i]);
+    return mvrp::RunSweepCommand(sweep);
+  }
   return mvrp::kExitBadInput;
 }

@@ -2,6 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "estimator/mvrp.h"
+#include "vision/detector.h"
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -368,18 +372,43 @@ void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
   o.mesh = m.lexically_normal().string();
 }
 
+// The estimator and detector sections are validated by their own modules' option setters; errors
+// point at the offending key.
 void ReadParamSections(MapReader& root, Scene* s) {
   if (root.Has("estimator")) {
     MapReader e(root.file(), root.Node("estimator"), "estimator");
     s->estimator = e.Params();
+    MvrpOptions o;
+    const auto known = MvrpOptionValues(o);
+    for (const auto& [key, value] : s->estimator) {
+      const std::string err = SetMvrpOption(&o, key, value);
+      if (!err.empty())
+        throw SceneError(Where(root.file(), e.MarkOf(key)) + ": estimator." + key + ": " +
+                         (known.count(key) ? err : "unknown key (" + err + ")"));
+    }
+    if (const std::string err = o.Check(); !err.empty())
+      throw SceneError(Where(root.file(), e.Mark()) + ": estimator: " + err);
   }
   if (root.Has("detectors")) {
     YAML::Node d = root.Node("detectors");
     MapReader dm(root.file(), d, "detectors");
+    const auto names = DetectorNames();
     for (const auto& kv : d) {
       const std::string name = kv.first.Scalar();
+      if (std::find(names.begin(), names.end(), name) == names.end()) {
+        std::string known;
+        for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+        throw SceneError(Where(root.file(), kv.first.Mark()) + ": detectors." + name +
+                         ": unknown detector (known: " + known + ")");
+      }
       MapReader one(root.file(), dm.Node(name), "detectors." + name);
       s->detectors[name] = one.Params();
+      std::string err, bad_key;
+      if (!CreateDetector(name, DetectorParamsFor(*s, name), &err, &bad_key)) {
+        const YAML::Mark m = bad_key.empty() ? kv.first.Mark() : one.MarkOf(bad_key);
+        throw SceneError(Where(root.file(), m) + ": detectors." + name +
+                         (bad_key.empty() ? "" : "." + bad_key) + ": " + err);
+      }
     }
   }
 }
@@ -455,6 +484,25 @@ std::string Params(const ParamMap& p) {
 }
 }  // namespace
 
+MvrpOptions EstimatorOptions(const Scene& scene) {
+  MvrpOptions o;
+  for (const auto& [key, value] : scene.estimator) SetMvrpOption(&o, key, value);  // validated on load
+  return o;
+}
+
+ParamMap DetectorParamsFor(const Scene& scene, const std::string& detector) {
+  ParamMap p;
+  const auto plus = detector.find('+');
+  if (plus != std::string::npos) {
+    const auto base = scene.detectors.find(detector.substr(0, plus));
+    if (base != scene.detectors.end()) p = base->second;
+  }
+  const auto own = scene.detectors.find(detector);
+  if (own != scene.detectors.end())
+    for (const auto& [k, v] : own->second) p[k] = v;
+  return p;
+}
+
 std::string SceneToJson(const Scene& s) {
   std::ostringstream j;
   const Intrinsics& k = s.intrinsics;
@@ -476,9 +524,15 @@ std::string SceneToJson(const Scene& s) {
   j << "  ],\n  \"prior\": {\"sigma\": [";
   for (int c = 0; c < 6; ++c) j << (c ? ", " : "") << Num(s.prior.sigma[c]);
   j << "], \"seed\": " << s.prior.seed << "},\n";
-  j << "  \"estimator\": " << Params(s.estimator) << ",\n  \"detectors\": {";
-  for (auto it = s.detectors.begin(); it != s.detectors.end(); ++it)
-    j << (it == s.detectors.begin() ? "" : ", ") << Quote(it->first) << ": " << Params(it->second);
+  j << "  \"estimator\": " << Params(MvrpOptionValues(EstimatorOptions(s))) << ",\n  \"detectors\": {";
+  bool first = true;
+  for (const auto& name : DetectorNames()) {
+    auto d = CreateDetector(name, DetectorParamsFor(s, name), nullptr, nullptr);
+    if (!d) continue;
+    j << (first ? "\n    " : ",\n    ") << Quote(name) << ": " << Params(d->Params());
+    first = false;
+  }
+  j << "\n  ";
   const RenderOptions& r = s.render;
   j << "},\n  \"render\": {\"mesh\": " << Quote(r.mesh) << ", \"msaa_samples\": " << r.msaa_samples
     << ", \"sun_azimuth_deg\": " << Num(r.sun_azimuth_deg)

@@ -57,7 +57,15 @@ std::string LoadScene(const std::string& path, Scene* scene);
 // install, whichever exists.
 std::string DefaultScenePath();
 
-// Resolved scene as JSON (the output of `mvrp scene`).
+// Resolved scene as JSON (the output of `mvrp scene`), with every estimator option and every
+// registered detector's resolved parameters.
 std::string SceneToJson(const Scene& scene);
+
+// The estimator's options: defaults overridden by the `estimator:` section (validated on load).
+struct MvrpOptions;
+MvrpOptions EstimatorOptions(const Scene& scene);
+// A detector's parameters from the `detectors:` section; `name+subpix` inherits `name`'s entry and
+// its own entry overrides it.
+ParamMap DetectorParamsFor(const Scene& scene, const std::string& detector);
 
 }  // namespace mvrp

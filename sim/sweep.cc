@@ -1,0 +1,434 @@
+#include "sim/sweep.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <sstream>
+
+#include "estimator/covariance.h"
+#include "estimator/mvrp.h"
+#include "sim/scene_renderer.h"
+#include "sim/truth.h"
+#include "vision/detector.h"
+#include "vision/v_channel.h"
+
+namespace mvrp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+const char* kOracle = "oracle";
+const char* kOracleInt = "oracle-int";
+
+// One detector's state along the trajectory: its detector (or an oracle) and its estimate chain.
+struct Chain {
+  std::string name;
+  std::unique_ptr<Detector> detector;  // null for the oracles
+  Pose next_initial;
+  std::vector<FeaturePoint> points;
+  std::vector<Eigen::Vector2d> extracted;
+};
+
+// The §4.3 prior for frame 0: truth plus seeded Gaussian noise per component.
+Pose PriorPose(const Scene& scene, const Pose& truth) {
+  std::mt19937_64 rng(scene.prior.seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Matrix<double, 6, 1> v = truth.Vector();
+  for (int i = 0; i < 6; ++i) v[i] += scene.prior.sigma[i] * n(rng);
+  return Pose::FromVector(v);
+}
+
+}  // namespace
+
+std::vector<std::string> AllDetectorNames() {
+  std::vector<std::string> names = DetectorNames();
+  // The paper's three first, in the paper's order, then the rest as registered.
+  std::vector<std::string> out = {"harris", "susan", "fast"};
+  for (const auto& n : names)
+    if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+  out.push_back(kOracle);
+  out.push_back(kOracleInt);
+  return out;
+}
+
+std::string ParseDetectorList(const std::string& text, std::vector<std::string>* names) {
+  names->clear();
+  if (text == "all") {
+    *names = AllDetectorNames();
+    return "";
+  }
+  const auto known = AllDetectorNames();
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    if (std::find(known.begin(), known.end(), item) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      return "--detectors: unknown detector '" + item + "' (known: " + list + ", or all)";
+    }
+    if (std::find(names->begin(), names->end(), item) == names->end()) names->push_back(item);
+  }
+  if (names->empty()) return "--detectors: expected a comma-separated list of detectors or all";
+  return "";
+}
+
+std::string ParseFrameRange(const std::string& text, int n, std::vector<int>* frames) {
+  frames->clear();
+  auto bad = [&](const std::string& why) {
+    return "--frames " + text + ": " + why + " (expected START:END[:STEP] or i,j,k within 0.." +
+           std::to_string(n - 1) + ")";
+  };
+  auto number = [](const std::string& s, int* v) {
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 9) return false;
+    *v = std::stoi(s);
+    return true;
+  };
+  if (text.find(':') != std::string::npos) {
+    std::vector<std::string> parts;
+    std::stringstream ss(text);
+    std::string p;
+    while (std::getline(ss, p, ':')) parts.push_back(p);
+    int a = 0, b = 0, step = 1;
+    if (parts.size() < 2 || parts.size() > 3 || !number(parts[0], &a) || !number(parts[1], &b) ||
+        (parts.size() == 3 && (!number(parts[2], &step) || step == 0)))
+      return bad("not a range");
+    if (a > b || b >= n) return bad("out of range");
+    for (int f = a; f <= b; f += step) frames->push_back(f);
+    return "";
+  }
+  std::stringstream ss(text);
+  std::string p;
+  while (std::getline(ss, p, ',')) {
+    int f = 0;
+    if (!number(p, &f)) return bad("not a frame number: '" + p + "'");
+    if (f >= n) return bad("out of range");
+    if (!frames->empty() && f <= frames->back()) return bad("frames must increase");
+    frames->push_back(f);
+  }
+  if (frames->empty()) return bad("empty");
+  return "";
+}
+
+std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult* result) {
+  const int n_frames = static_cast<int>(scene.trajectory.size());
+  std::vector<int> frames = config.frames;
+  if (frames.empty())
+    for (int f = 0; f < n_frames; ++f) frames.push_back(f);
+
+  const MvrpOptions options = EstimatorOptions(scene);
+  const MvrpEstimator estimator(scene.intrinsics, scene.pitch_deg, scene.beacons, options);
+  const Pose prior = PriorPose(scene, scene.trajectory[frames.front()]);
+
+  std::vector<Chain> chains;
+  for (const auto& name : config.detectors) {
+    Chain c;
+    c.name = name;
+    c.next_initial = prior;
+    if (name != kOracle && name != kOracleInt) {
+      std::string err, bad_key;
+      c.detector = CreateDetector(name, DetectorParamsFor(scene, name), &err, &bad_key);
+      if (!c.detector) return "detector " + name + ": " + (bad_key.empty() ? "" : bad_key + ": ") + err;
+    }
+    chains.push_back(std::move(c));
+  }
+
+  std::string err;
+  auto renderer = SceneRenderer::Create(scene, &err);
+  if (!renderer) return err;
+  result->context = renderer->ContextDescription();
+  result->rows.clear();
+  result->truth_csv = TruthCsvHeader("visible");
+
+  RenderedFrame frame;
+  cv::Mat v;
+  for (size_t fi = 0; fi < frames.size(); ++fi) {
+    const int f = frames[fi];
+    const Pose& truth_pose = scene.trajectory[f];
+    renderer->Render(f, truth_pose, &frame);
+    const auto truth = FrameTruth(scene, truth_pose, &frame.beacon_visible);
+    result->truth_csv += TruthCsvRows(f, truth, true);
+    VChannel(frame.rgb, &v);
+
+    // Visible beacons and the Cramér–Rao bound (unit pixel sigma) with them, shared by all chains.
+    std::vector<Eigen::Vector3d> visible_beacons;
+    int n_visible = 0;
+    for (size_t b = 0; b < truth.size(); ++b)
+      if (truth[b].visible) {
+        ++n_visible;
+        visible_beacons.push_back(scene.beacons[b]);
+      }
+    Eigen::Matrix<double, 6, 1> crb = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 6> cov;
+    if (visible_beacons.size() >= 3 &&
+        PoseCovariance(scene.intrinsics, scene.pitch_deg, visible_beacons, truth_pose, 1.0, &cov))
+      crb = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+
+    for (Chain& c : chains) {
+      // Step 3: feature extraction (FE).
+      c.extracted.clear();
+      double t_fe = 0;
+      if (c.detector) {
+        const auto t0 = Clock::now();
+        c.detector->Detect(v, &c.points);
+        t_fe = Ms(Clock::now() - t0);
+        for (const auto& p : c.points) c.extracted.emplace_back(p.pt.x, p.pt.y);
+      } else {
+        for (const auto& t : truth)
+          if (t.visible)
+            c.extracted.push_back(c.name == kOracle ? t.uv
+                                                    : Eigen::Vector2d(std::round(t.uv.x()), std::round(t.uv.y())));
+      }
+      // N_miss: visible beacons with no extracted point within T1 of their truth projection.
+      int n_miss = 0;
+      for (const auto& t : truth) {
+        if (!t.visible) continue;
+        bool found = false;
+        for (const auto& e : c.extracted)
+          if ((e - t.uv).norm() <= options.t1_px) {
+            found = true;
+            break;
+          }
+        n_miss += !found;
+      }
+
+      const Pose initial = c.next_initial;
+      const FrameEstimate mv = estimator.Estimate(c.extracted, initial);
+      const FrameEstimate pnp = SolvePnpEstimate(scene.intrinsics, scene.pitch_deg, scene.beacons,
+                                                 c.extracted, mv.pairs, initial, options);
+      // The chain continues from a trusted estimate only; a lost or diverged frame carries the
+      // frame's initial value forward.
+      c.next_initial = mv.status == FrameStatus::kOk ? mv.pose : initial;
+
+      double err_sq = 0;
+      int err_n = 0;
+      for (const auto& m : mv.pairs) {
+        if (!truth[m.beacon].visible) continue;
+        const double d2 = (c.extracted[m.point] - truth[m.beacon].uv).squaredNorm();
+        if (d2 <= options.t1_px * options.t1_px) {
+          err_sq += d2;
+          ++err_n;
+        }
+      }
+      for (const FrameEstimate* e : {&mv, &pnp}) {
+        FrameRow r;
+        r.frame = f;
+        r.detector = c.name;
+        r.estimator = e == &mv ? "mvrp" : "solvepnp";
+        r.truth = truth_pose;
+        r.estimate = e->pose;
+        r.n_visible = n_visible;
+        r.n_extracted = static_cast<int>(c.extracted.size());
+        r.n_miss = n_miss;
+        r.n_matched = static_cast<int>(e->pairs.size());
+        r.n_rejected = static_cast<int>(mv.rejected.size());
+        r.reproj_rms_px = e->reproj_rms_px;
+        r.iterations = e->iterations;
+        r.status = ToString(e->status);
+        r.t_fe_ms = t_fe;
+        r.t_match_ms = mv.t_match_ms;
+        r.t_lm_ms = e->t_lm_ms;
+        r.pixel_err_sq_sum = err_sq;
+        r.pixel_err_count = err_n;
+        r.crb_unit_sigma = crb;
+        result->rows.push_back(std::move(r));
+      }
+    }
+    if (config.progress) config.progress(static_cast<int>(fi) + 1, static_cast<int>(frames.size()));
+  }
+  return "";
+}
+
+namespace {
+
+std::string Fmt(const char* fmt, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+Eigen::Matrix<double, 6, 1> AbsError(const FrameRow& r) {
+  Eigen::Matrix<double, 6, 1> e = r.estimate.Vector() - r.truth.Vector();
+  for (int i = 3; i < 6; ++i) e[i] = WrapDegrees(e[i]);
+  return e.cwiseAbs();
+}
+
+}  // namespace
+
+std::string FramesCsv(const std::vector<FrameRow>& rows) {
+  std::string out =
+      "frame,detector,estimator,x,y,z,psi,theta,phi,x_est,y_est,z_est,psi_est,theta_est,phi_est,"
+      "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,t_fe_ms,"
+      "t_match_ms,t_lm_ms\n";
+  char line[640];
+  for (const auto& r : rows) {
+    const auto t = r.truth.Vector(), e = r.estimate.Vector();
+    std::snprintf(line, sizeof line,
+                  "%d,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d,%d,"
+                  "%.4f,%d,%s,%.4f,%.4f,%.4f\n",
+                  r.frame, r.detector.c_str(), r.estimator.c_str(), t[0], t[1], t[2], t[3], t[4], t[5],
+                  e[0], e[1], e[2], e[3], e[4], e[5], r.n_visible, r.n_extracted, r.n_miss,
+                  r.n_matched, r.n_rejected, r.reproj_rms_px, r.iterations, r.status.c_str(),
+                  r.t_fe_ms, r.t_match_ms, r.t_lm_ms);
+    out += line;
+  }
+  return out;
+}
+
+std::vector<SummaryRow> Summarize(const std::vector<FrameRow>& rows) {
+  std::vector<SummaryRow> out;
+  std::map<std::pair<std::string, std::string>, size_t> index;
+  std::vector<double> err_sq, err_n;
+  for (const auto& r : rows) {
+    const auto key = std::make_pair(r.detector, r.estimator);
+    auto it = index.find(key);
+    if (it == index.end()) {
+      it = index.emplace(key, out.size()).first;
+      out.push_back(SummaryRow{r.detector, r.estimator});
+      err_sq.push_back(0);
+      err_n.push_back(0);
+    }
+    SummaryRow& s = out[it->second];
+    ++s.frames;
+    s.t_fe_ms += r.t_fe_ms;
+    s.t_match_ms += r.t_match_ms;
+    s.t_lm_ms += r.t_lm_ms;
+    s.n_miss += r.n_miss;
+    s.mean_abs_error += AbsError(r);
+    s.share_ok += r.status == "ok";
+    s.share_lost += r.status == "lost";
+    s.share_diverged += r.status == "diverged";
+    err_sq[it->second] += r.pixel_err_sq_sum;
+    err_n[it->second] += r.pixel_err_count;
+  }
+  for (size_t i = 0; i < out.size(); ++i) {
+    SummaryRow& s = out[i];
+    const double n = std::max(1, s.frames);
+    s.t_fe_ms /= n;
+    s.t_match_ms /= n;
+    s.t_lm_ms /= n;
+    s.n_miss /= n;
+    s.mean_abs_error /= n;
+    s.share_ok /= n;
+    s.share_lost /= n;
+    s.share_diverged /= n;
+    // 2-D distances: E[d^2] = 2 sigma^2 for an isotropic per-axis sigma.
+    s.pixel_sigma = err_n[i] > 0 ? std::sqrt(err_sq[i] / (2.0 * err_n[i])) : 0.0;
+  }
+  // Cramér–Rao: mean over frames of E|e_i| = sqrt(2/pi) * sigma_px * crb_i(1 px).
+  for (const auto& r : rows) {
+    SummaryRow& s = out[index[{r.detector, r.estimator}]];
+    s.crb_mean_abs += std::sqrt(2.0 / kPi) * s.pixel_sigma * r.crb_unit_sigma / std::max(1, s.frames);
+  }
+  return out;
+}
+
+namespace {
+
+// Li, Mu, Wang, Peng, Tables 2 and 3.
+struct PaperRow {
+  const char* detector;
+  double t_fe_ms, n_miss, e[6];
+};
+const PaperRow kPaperRows[] = {{"harris", 93.4, 0.90, {0.01, 0.25, 0.15, 0.15, 0.41, 0.14}},
+                               {"susan", 45.3, 0.03, {0.04, 0.49, 0.29, 0.23, 0.53, 0.26}},
+                               {"fast", 45.5, 1.72, {0.03, 0.32, 0.17, 0.30, 0.90, 0.24}}};
+
+bool IsPaperScene(const Scene& s) { return s.name == "paper"; }
+
+}  // namespace
+
+std::string SummaryCsv(const Scene& scene, const std::vector<FrameRow>& rows) {
+  std::string out =
+      "detector,estimator,frames,t_fe_ms,t_match_ms,t_lm_ms,n_miss,e_x,e_y,e_z,e_psi,e_theta,e_phi,"
+      "share_ok,share_lost,share_diverged,pixel_sigma,crb_x,crb_y,crb_z,crb_psi,crb_theta,crb_phi\n";
+  char line[640];
+  for (const auto& s : Summarize(rows)) {
+    const auto& e = s.mean_abs_error;
+    const auto& c = s.crb_mean_abs;
+    std::snprintf(line, sizeof line,
+                  "%s,%s,%d,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.5f,"
+                  "%.5f,%.5f,%.5f,%.5f,%.5f\n",
+                  s.detector.c_str(), s.estimator.c_str(), s.frames, s.t_fe_ms, s.t_match_ms, s.t_lm_ms,
+                  s.n_miss, e[0], e[1], e[2], e[3], e[4], e[5], s.share_ok, s.share_lost,
+                  s.share_diverged, s.pixel_sigma, c[0], c[1], c[2], c[3], c[4], c[5]);
+    out += line;
+  }
+  if (IsPaperScene(scene))
+    for (const auto& p : kPaperRows) {
+      std::snprintf(line, sizeof line,
+                    "%s,paper,71,%.4f,,,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,,,,,,,,,,\n", p.detector,
+                    p.t_fe_ms, p.n_miss, p.e[0], p.e[1], p.e[2], p.e[3], p.e[4], p.e[5]);
+      out += line;
+    }
+  return out;
+}
+
+std::string SummaryMarkdown(const Scene& scene, const std::vector<FrameRow>& rows) {
+  const auto summary = Summarize(rows);
+  const bool paper = IsPaperScene(scene);
+  std::ostringstream md;
+  int frames = 0;
+  if (!summary.empty()) frames = summary.front().frames;
+  md << "# Sweep of " << scene.name << " (" << frames << " frames)\n\n";
+  md << "## Table 2: time of feature extraction\n\n| detector | t_FE (ms) | t_match (ms) | t_LM mvrp (ms) |\n|---|---|---|---|\n";
+  for (const auto& s : summary)
+    if (s.estimator == "mvrp")
+      md << "| " << s.detector << " | " << Fmt("%.2f", s.t_fe_ms) << " | " << Fmt("%.3f", s.t_match_ms)
+         << " | " << Fmt("%.3f", s.t_lm_ms) << " |\n";
+  if (paper)
+    for (const auto& p : kPaperRows)
+      md << "| " << p.detector << " (paper) | " << Fmt("%.1f", p.t_fe_ms) << " | | |\n";
+  md << "\n## Table 3: accuracy (mean over frames)\n\n"
+        "| detector | estimator | N_miss | e_x (m) | e_y (m) | e_z (m) | e_psi (°) | e_theta (°) | e_phi (°) | ok | lost | diverged |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : summary) {
+    md << "| " << s.detector << " | " << s.estimator << " | " << Fmt("%.2f", s.n_miss);
+    for (int i = 0; i < 6; ++i) md << " | " << Fmt("%.3f", s.mean_abs_error[i]);
+    md << " | " << Fmt("%.0f%%", 100 * s.share_ok) << " | " << Fmt("%.0f%%", 100 * s.share_lost)
+       << " | " << Fmt("%.0f%%", 100 * s.share_diverged) << " |\n";
+  }
+  if (paper)
+    for (const auto& p : kPaperRows) {
+      md << "| " << p.detector << " | paper | " << Fmt("%.2f", p.n_miss);
+      for (int i = 0; i < 6; ++i) md << " | " << Fmt("%.2f", p.e[i]);
+      md << " | | | |\n";
+    }
+  md << "\n## Cramér–Rao bound at each detector's measured pixel error\n\n"
+        "Mean over frames of sqrt(2/pi)·sigma_i, the expected |e| of an efficient estimator, where "
+        "sigma_i comes from (JᵀJ)⁻¹σ² at the truth with the visible beacons and σ is the detector's "
+        "per-axis pixel error (RMS of its inlier matched points against the truth projections).\n\n"
+        "| detector | σ (px) | x (m) | y (m) | z (m) | psi (°) | theta (°) | phi (°) |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : summary) {
+    if (s.estimator != "mvrp") continue;
+    md << "| " << s.detector << " | " << Fmt("%.3f", s.pixel_sigma);
+    for (int i = 0; i < 6; ++i) md << " | " << Fmt("%.4f", s.crb_mean_abs[i]);
+    md << " |\n";
+  }
+  return md.str();
+}
+
+std::string TumTrajectory(const std::vector<FrameRow>& rows, const std::string& detector,
+                          const std::string& estimator) {
+  std::string out = "# t tx ty tz qx qy qz qw  (tanker in the UAV frame; t = frame index)\n";
+  char line[256];
+  int last_frame = -1;
+  for (const auto& r : rows) {
+    const bool truth = detector.empty();
+    if (truth ? r.frame == last_frame : (r.detector != detector || r.estimator != estimator)) continue;
+    last_frame = r.frame;
+    const Pose& p = truth ? r.truth : r.estimate;
+    const Eigen::Quaterniond q(Eigen::Matrix3d(UavFromTanker(p).block<3, 3>(0, 0)));
+    std::snprintf(line, sizeof line, "%d %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", r.frame, p.x, p.y,
+                  p.z, q.x(), q.y(), q.z(), q.w());
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace mvrp

@@ -1,0 +1,85 @@
+// The trajectory sweep (the paper's §5 comparison): render each frame once, run every chosen
+// detector on its V channel and the MVRP estimator on the points, frame by frame along the
+// trajectory, each detector keeping its own estimate chain (§4.3: frame 0 starts from the GPS/INS
+// prior, later frames from the previous estimate). Each detector's final correspondences are also
+// solved by solvePnP for comparison.
+//
+// Besides the vision registry, two references computed from the truth: `oracle` (the exact
+// projections of the visible beacons) and `oracle-int` (the same rounded to whole pixels). They
+// separate the error the detector adds from the error the estimator adds.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "estimator/imaging_model.h"
+#include "sim/scene.h"
+
+namespace mvrp {
+
+struct SweepConfig {
+  std::vector<std::string> detectors = {"harris", "susan", "fast"};
+  std::vector<int> frames;  // frame indices in order; empty = all
+  // Called after each frame with (frames done, frames total); may be empty.
+  std::function<void(int, int)> progress;
+};
+
+// One row of frames.csv: one frame, one detector, one estimator.
+struct FrameRow {
+  int frame = 0;
+  std::string detector, estimator;  // estimator: "mvrp" or "solvepnp"
+  Pose truth, estimate;
+  int n_visible = 0, n_extracted = 0, n_miss = 0, n_matched = 0, n_rejected = 0;
+  double reproj_rms_px = 0;
+  int iterations = 0;
+  std::string status;
+  double t_fe_ms = 0, t_match_ms = 0, t_lm_ms = 0;
+  // Squared distances from inlier matched points (within T1 of their beacon's truth) to the truth
+  // projection: the detector's measured pixel error, for the Cramér–Rao bound.
+  double pixel_err_sq_sum = 0;
+  int pixel_err_count = 0;
+  // Cramér–Rao standard deviations (m, deg) of the six components at the truth with the visible
+  // beacons, for a pixel sigma of 1 px (scale by the measured sigma); 0 when singular.
+  Eigen::Matrix<double, 6, 1> crb_unit_sigma = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+struct SweepResult {
+  std::vector<FrameRow> rows;  // frame-major, then detector, then estimator
+  std::string truth_csv;       // as `mvrp render --all` writes it (visible column)
+  std::string context;         // GL renderer description
+};
+
+// Names `--detectors all` expands to: the vision registry (paper's first) and the oracles.
+std::vector<std::string> AllDetectorNames();
+// Parses "a,b,c" or "all"; "" and *names on success, else the error.
+std::string ParseDetectorList(const std::string& text, std::vector<std::string>* names);
+// Parses "START:END[:STEP]" (inclusive) or "i,j,k" against n frames.
+std::string ParseFrameRange(const std::string& text, int n, std::vector<int>* frames);
+
+// Runs the sweep in memory. "" on success, else a one-line error.
+std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult* result);
+
+// Output formatting.
+std::string FramesCsv(const std::vector<FrameRow>& rows);
+std::string SummaryCsv(const Scene& scene, const std::vector<FrameRow>& rows);
+std::string SummaryMarkdown(const Scene& scene, const std::vector<FrameRow>& rows);
+// TUM trajectory (t tx ty tz qx qy qz qw) of one detector's estimator, or of the truth when
+// detector is empty; t = frame index.
+std::string TumTrajectory(const std::vector<FrameRow>& rows, const std::string& detector,
+                          const std::string& estimator);
+
+// Per detector and estimator: the means the paper's Tables 2 and 3 report.
+struct SummaryRow {
+  std::string detector, estimator;
+  int frames = 0;
+  double t_fe_ms = 0, t_match_ms = 0, t_lm_ms = 0, n_miss = 0;
+  Eigen::Matrix<double, 6, 1> mean_abs_error = Eigen::Matrix<double, 6, 1>::Zero();
+  double share_ok = 0, share_lost = 0, share_diverged = 0;
+  double pixel_sigma = 0;  // measured per-axis pixel error of the detector's inlier points
+  Eigen::Matrix<double, 6, 1> crb_mean_abs = Eigen::Matrix<double, 6, 1>::Zero();
+};
+std::vector<SummaryRow> Summarize(const std::vector<FrameRow>& rows);
+
+}  // namespace mvrp
