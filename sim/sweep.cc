@@ -10,7 +10,6 @@
 #include <sstream>
 
 #include "estimator/covariance.h"
-#include "estimator/mvrp.h"
 #include "sim/scene_renderer.h"
 #include "sim/truth.h"
 #include "vision/detector.h"
@@ -25,16 +24,8 @@ double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(
 const char* kOracle = "oracle";
 const char* kOracleInt = "oracle-int";
 
-// One detector's state along the trajectory: its detector (or an oracle) and its estimate chain.
-struct Chain {
-  std::string name;
-  std::unique_ptr<Detector> detector;  // null for the oracles
-  Pose next_initial;
-  std::vector<FeaturePoint> points;
-  std::vector<Eigen::Vector2d> extracted;
-};
+}  // namespace
 
-// The §4.3 prior for frame 0: truth plus seeded Gaussian noise per component.
 Pose PriorPose(const Scene& scene, const Pose& truth) {
   std::mt19937_64 rng(scene.prior.seed);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -43,7 +34,74 @@ Pose PriorPose(const Scene& scene, const Pose& truth) {
   return Pose::FromVector(v);
 }
 
-}  // namespace
+struct DetectorChain::Impl {
+  const Scene* scene = nullptr;
+  MvrpOptions options;
+  std::unique_ptr<MvrpEstimator> estimator;
+  std::unique_ptr<Detector> detector;  // null for the oracles
+  Pose next_initial;
+  std::vector<FeaturePoint> points;
+};
+
+DetectorChain::~DetectorChain() = default;
+
+std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const std::string& name,
+                                                     const Pose& prior, std::string* error) {
+  std::unique_ptr<DetectorChain> c(new DetectorChain);
+  c->name_ = name;
+  c->impl_ = std::make_unique<Impl>();
+  Impl& m = *c->impl_;
+  m.scene = &scene;
+  m.options = EstimatorOptions(scene);
+  m.estimator = std::make_unique<MvrpEstimator>(scene.intrinsics, scene.pitch_deg, scene.beacons, m.options);
+  m.next_initial = prior;
+  if (name != kOracle && name != kOracleInt) {
+    std::string err, bad_key;
+    m.detector = CreateDetector(name, DetectorParamsFor(scene, name), &err, &bad_key);
+    if (!m.detector) {
+      *error = "detector " + name + ": " + (bad_key.empty() ? "" : bad_key + ": ") + err;
+      return nullptr;
+    }
+  }
+  return c;
+}
+
+const DetectorChain::Frame& DetectorChain::Step(const cv::Mat& v, const std::vector<BeaconTruth>& truth) {
+  Impl& m = *impl_;
+  Frame& f = frame_;
+  f.extracted.clear();
+  f.t_fe_ms = 0;
+  if (m.detector) {
+    const auto t0 = Clock::now();
+    m.detector->Detect(v, &m.points);
+    f.t_fe_ms = Ms(Clock::now() - t0);
+    for (const auto& p : m.points) f.extracted.emplace_back(p.pt.x, p.pt.y);
+  } else {
+    for (const auto& t : truth)
+      if (t.visible)
+        f.extracted.push_back(name_ == kOracle ? t.uv : Eigen::Vector2d(std::round(t.uv.x()), std::round(t.uv.y())));
+  }
+  // N_miss: visible beacons with no extracted point within T1 of their truth projection.
+  f.n_visible = 0;
+  f.n_miss = 0;
+  for (const auto& t : truth) {
+    if (!t.visible) continue;
+    ++f.n_visible;
+    bool found = false;
+    for (const auto& e : f.extracted)
+      if ((e - t.uv).norm() <= m.options.t1_px) {
+        found = true;
+        break;
+      }
+    f.n_miss += !found;
+  }
+  f.initial = m.next_initial;
+  f.mvrp = m.estimator->Estimate(f.extracted, f.initial);
+  f.pnp = SolvePnpEstimate(m.scene->intrinsics, m.scene->pitch_deg, m.scene->beacons, f.extracted,
+                           f.mvrp.pairs, f.initial, m.options);
+  m.next_initial = f.mvrp.status == FrameStatus::kOk ? f.mvrp.pose : f.initial;
+  return f;
+}
 
 std::vector<std::string> AllDetectorNames() {
   std::vector<std::string> names = DetectorNames();
@@ -121,24 +179,14 @@ std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult*
   if (frames.empty())
     for (int f = 0; f < n_frames; ++f) frames.push_back(f);
 
-  const MvrpOptions options = EstimatorOptions(scene);
-  const MvrpEstimator estimator(scene.intrinsics, scene.pitch_deg, scene.beacons, options);
   const Pose prior = PriorPose(scene, scene.trajectory[frames.front()]);
-
-  std::vector<Chain> chains;
-  for (const auto& name : config.detectors) {
-    Chain c;
-    c.name = name;
-    c.next_initial = prior;
-    if (name != kOracle && name != kOracleInt) {
-      std::string err, bad_key;
-      c.detector = CreateDetector(name, DetectorParamsFor(scene, name), &err, &bad_key);
-      if (!c.detector) return "detector " + name + ": " + (bad_key.empty() ? "" : bad_key + ": ") + err;
-    }
-    chains.push_back(std::move(c));
-  }
-
+  const double t1 = EstimatorOptions(scene).t1_px;
   std::string err;
+  std::vector<std::unique_ptr<DetectorChain>> chains;
+  for (const auto& name : config.detectors) {
+    chains.push_back(DetectorChain::Create(scene, name, prior, &err));
+    if (!chains.back()) return err;
+  }
   auto renderer = SceneRenderer::Create(scene, &err);
   if (!renderer) return err;
   result->context = renderer->ContextDescription();
@@ -155,83 +203,46 @@ std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult*
     result->truth_csv += TruthCsvRows(f, truth, true);
     VChannel(frame.rgb, &v);
 
-    // Visible beacons and the Cramér–Rao bound (unit pixel sigma) with them, shared by all chains.
+    // The Cramér–Rao bound (unit pixel sigma) with the visible beacons, shared by all chains.
     std::vector<Eigen::Vector3d> visible_beacons;
-    int n_visible = 0;
     for (size_t b = 0; b < truth.size(); ++b)
-      if (truth[b].visible) {
-        ++n_visible;
-        visible_beacons.push_back(scene.beacons[b]);
-      }
+      if (truth[b].visible) visible_beacons.push_back(scene.beacons[b]);
     Eigen::Matrix<double, 6, 1> crb = Eigen::Matrix<double, 6, 1>::Zero();
     Eigen::Matrix<double, 6, 6> cov;
     if (visible_beacons.size() >= 3 &&
         PoseCovariance(scene.intrinsics, scene.pitch_deg, visible_beacons, truth_pose, 1.0, &cov))
       crb = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
 
-    for (Chain& c : chains) {
-      // Step 3: feature extraction (FE).
-      c.extracted.clear();
-      double t_fe = 0;
-      if (c.detector) {
-        const auto t0 = Clock::now();
-        c.detector->Detect(v, &c.points);
-        t_fe = Ms(Clock::now() - t0);
-        for (const auto& p : c.points) c.extracted.emplace_back(p.pt.x, p.pt.y);
-      } else {
-        for (const auto& t : truth)
-          if (t.visible)
-            c.extracted.push_back(c.name == kOracle ? t.uv
-                                                    : Eigen::Vector2d(std::round(t.uv.x()), std::round(t.uv.y())));
-      }
-      // N_miss: visible beacons with no extracted point within T1 of their truth projection.
-      int n_miss = 0;
-      for (const auto& t : truth) {
-        if (!t.visible) continue;
-        bool found = false;
-        for (const auto& e : c.extracted)
-          if ((e - t.uv).norm() <= options.t1_px) {
-            found = true;
-            break;
-          }
-        n_miss += !found;
-      }
-
-      const Pose initial = c.next_initial;
-      const FrameEstimate mv = estimator.Estimate(c.extracted, initial);
-      const FrameEstimate pnp = SolvePnpEstimate(scene.intrinsics, scene.pitch_deg, scene.beacons,
-                                                 c.extracted, mv.pairs, initial, options);
-      // The chain continues from a trusted estimate only; a lost or diverged frame carries the
-      // frame's initial value forward.
-      c.next_initial = mv.status == FrameStatus::kOk ? mv.pose : initial;
-
+    for (auto& chain : chains) {
+      const DetectorChain::Frame& cf = chain->Step(v, truth);
+      // The detector's pixel error: inlier pairs (within T1 of their beacon's truth projection).
       double err_sq = 0;
       int err_n = 0;
-      for (const auto& m : mv.pairs) {
+      for (const auto& m : cf.mvrp.pairs) {
         if (!truth[m.beacon].visible) continue;
-        const double d2 = (c.extracted[m.point] - truth[m.beacon].uv).squaredNorm();
-        if (d2 <= options.t1_px * options.t1_px) {
+        const double d2 = (cf.extracted[m.point] - truth[m.beacon].uv).squaredNorm();
+        if (d2 <= t1 * t1) {
           err_sq += d2;
           ++err_n;
         }
       }
-      for (const FrameEstimate* e : {&mv, &pnp}) {
+      for (const FrameEstimate* e : {&cf.mvrp, &cf.pnp}) {
         FrameRow r;
         r.frame = f;
-        r.detector = c.name;
-        r.estimator = e == &mv ? "mvrp" : "solvepnp";
+        r.detector = chain->name();
+        r.estimator = e == &cf.mvrp ? "mvrp" : "solvepnp";
         r.truth = truth_pose;
         r.estimate = e->pose;
-        r.n_visible = n_visible;
-        r.n_extracted = static_cast<int>(c.extracted.size());
-        r.n_miss = n_miss;
+        r.n_visible = cf.n_visible;
+        r.n_extracted = static_cast<int>(cf.extracted.size());
+        r.n_miss = cf.n_miss;
         r.n_matched = static_cast<int>(e->pairs.size());
-        r.n_rejected = static_cast<int>(mv.rejected.size());
+        r.n_rejected = static_cast<int>(cf.mvrp.rejected.size());
         r.reproj_rms_px = e->reproj_rms_px;
         r.iterations = e->iterations;
         r.status = ToString(e->status);
-        r.t_fe_ms = t_fe;
-        r.t_match_ms = mv.t_match_ms;
+        r.t_fe_ms = cf.t_fe_ms;
+        r.t_match_ms = cf.mvrp.t_match_ms;
         r.t_lm_ms = e->t_lm_ms;
         r.pixel_err_sq_sum = err_sq;
         r.pixel_err_count = err_n;
@@ -266,8 +277,13 @@ std::string FramesCsv(const std::vector<FrameRow>& rows) {
       "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,t_fe_ms,"
       "t_match_ms,t_lm_ms\n";
   char line[640];
+  // Rounded to the printed precision (+ 0.0 turns -0 into 0) so that "-0.000000" never appears.
+  auto clean = [](Eigen::Matrix<double, 6, 1> v, double scale) {
+    for (int i = 0; i < 6; ++i) v[i] = std::round(v[i] * scale) / scale + 0.0;
+    return v;
+  };
   for (const auto& r : rows) {
-    const auto t = r.truth.Vector(), e = r.estimate.Vector();
+    const auto t = clean(r.truth.Vector(), 1e4), e = clean(r.estimate.Vector(), 1e6);
     std::snprintf(line, sizeof line,
                   "%d,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d,%d,"
                   "%.4f,%d,%s,%.4f,%.4f,%.4f\n",

@@ -14,8 +14,13 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+#include <opencv2/core.hpp>
+
 #include "estimator/imaging_model.h"
+#include "estimator/mvrp.h"
 #include "sim/scene.h"
+#include "sim/truth.h"
 
 namespace mvrp {
 
@@ -49,6 +54,39 @@ struct SweepResult {
   std::vector<FrameRow> rows;  // frame-major, then detector, then estimator
   std::string truth_csv;       // as `mvrp render --all` writes it (visible column)
   std::string context;         // GL renderer description
+};
+
+// The §4.3 prior for the first frame: truth plus the scene's seeded GPS/INS noise.
+Pose PriorPose(const Scene& scene, const Pose& truth);
+
+// One detector's pipeline along the trajectory: feature extraction on the V channel (step 3), then
+// the MVRP estimator (steps 1-2, 4, 5) from the chain's initial value, and solvePnP on the same
+// final correspondences. The chain continues from a trusted (`ok`) estimate only; a lost or
+// diverged frame carries its initial value forward. Used by the sweep and the viewer.
+class DetectorChain {
+ public:
+  struct Frame {
+    std::vector<Eigen::Vector2d> extracted;  // the detector's points (or the oracle's)
+    Pose initial;                            // the estimate chain's value going in
+    FrameEstimate mvrp, pnp;
+    int n_visible = 0, n_miss = 0;
+    double t_fe_ms = 0;
+  };
+  // nullptr and *error when the detector name or its parameters are invalid.
+  static std::unique_ptr<DetectorChain> Create(const Scene& scene, const std::string& name,
+                                               const Pose& prior, std::string* error);
+  ~DetectorChain();
+  // Runs one frame: v is the frame's V channel, truth its beacons' truth (for the oracles and N_miss).
+  const Frame& Step(const cv::Mat& v, const std::vector<BeaconTruth>& truth);
+  const std::string& name() const { return name_; }
+  const Frame& last() const { return frame_; }
+
+ private:
+  struct Impl;
+  DetectorChain() = default;
+  std::string name_;
+  std::unique_ptr<Impl> impl_;
+  Frame frame_;
 };
 
 // Names `--detectors all` expands to: the vision registry (paper's first) and the oracles.

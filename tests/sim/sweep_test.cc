@@ -1,0 +1,180 @@
+// The sweep: argument parsing, the oracle reference, determinism, and the CLI's outputs.
+#include "sim/sweep.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace mvrp {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kPaper = std::string(MVRP_SOURCE_DIR) + "/scenes/paper.yaml";
+
+Scene Paper() {
+  Scene s;
+  EXPECT_EQ(LoadScene(kPaper, &s), "");
+  return s;
+}
+
+// frames.csv without the three timing columns (measurements, not results).
+std::string WithoutTimings(const std::string& csv) {
+  std::stringstream in(csv), out;
+  std::string line;
+  while (std::getline(in, line)) {
+    for (int k = 0; k < 3; ++k) line = line.substr(0, line.rfind(','));
+    out << line << "\n";
+  }
+  return out.str();
+}
+
+TEST(SweepArgs, FrameRanges) {
+  std::vector<int> f;
+  EXPECT_EQ(ParseFrameRange("0:70:5", 71, &f), "");
+  EXPECT_EQ(f.size(), 15u);
+  EXPECT_EQ(f.back(), 70);
+  EXPECT_EQ(ParseFrameRange("3:5", 71, &f), "");
+  EXPECT_EQ(f, (std::vector<int>{3, 4, 5}));
+  EXPECT_EQ(ParseFrameRange("0,35,70", 71, &f), "");
+  EXPECT_EQ(f, (std::vector<int>{0, 35, 70}));
+  EXPECT_NE(ParseFrameRange("0:71", 71, &f).find("out of range"), std::string::npos);
+  EXPECT_NE(ParseFrameRange("5:1", 71, &f), "");
+  EXPECT_NE(ParseFrameRange("a:b", 71, &f), "");
+  EXPECT_NE(ParseFrameRange("0:10:0", 71, &f), "");
+  EXPECT_NE(ParseFrameRange("4,2", 71, &f).find("increase"), std::string::npos);
+}
+
+TEST(SweepArgs, DetectorLists) {
+  std::vector<std::string> d;
+  EXPECT_EQ(ParseDetectorList("harris,susan,fast", &d), "");
+  EXPECT_EQ(d, (std::vector<std::string>{"harris", "susan", "fast"}));
+  EXPECT_EQ(ParseDetectorList("all", &d), "");
+  EXPECT_EQ(d, AllDetectorNames());
+  for (const char* n : {"harris+subpix", "fast9-cv", "harris-cv", "shi-tomasi-cv", "oracle", "oracle-int"})
+    EXPECT_NE(std::find(d.begin(), d.end(), n), d.end()) << n;
+  const std::string e = ParseDetectorList("harris,sussan", &d);
+  EXPECT_NE(e.find("unknown detector 'sussan'"), std::string::npos) << e;
+}
+
+TEST(Sweep, OracleRecoversTheTruthAndRowsAreComplete) {
+  const Scene scene = Paper();
+  SweepConfig c;
+  c.detectors = {"oracle", "oracle-int", "fast"};
+  c.frames = {0, 1, 2};
+  SweepResult r;
+  ASSERT_EQ(RunSweep(scene, c, &r), "");
+  ASSERT_EQ(r.rows.size(), 3u * 3u * 2u);
+  for (const auto& row : r.rows) {
+    EXPECT_EQ(row.n_visible, 7);
+    if (row.detector == "oracle") {
+      EXPECT_EQ(row.status, "ok");
+      EXPECT_EQ(row.n_miss, 0);
+      EXPECT_EQ(row.n_matched, 7);
+      EXPECT_LT((row.estimate.Vector() - row.truth.Vector()).norm(), 1e-5) << row.frame << row.estimator;
+    }
+  }
+  // The frame 0 prior is off the truth (GPS/INS noise), so the oracle's 0 error is the estimator's.
+  const std::string csv = FramesCsv(r.rows);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "frame,detector,estimator,x,y,z,psi,theta,phi,x_est,y_est,z_est,psi_est,theta_est,phi_est,"
+            "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,t_fe_ms,"
+            "t_match_ms,t_lm_ms");
+}
+
+TEST(Sweep, SameSceneAndSeedSameResults) {
+  Scene scene = Paper();
+  scene.render.sensor.noise_sigma = 1.5;
+  SweepConfig c;
+  c.detectors = {"harris", "fast"};
+  c.frames = {0, 10, 20};
+  SweepResult a, b, other;
+  ASSERT_EQ(RunSweep(scene, c, &a), "");
+  ASSERT_EQ(RunSweep(scene, c, &b), "");
+  EXPECT_EQ(WithoutTimings(FramesCsv(a.rows)), WithoutTimings(FramesCsv(b.rows)));
+  EXPECT_EQ(a.truth_csv, b.truth_csv);
+  scene.seed += 1;
+  scene.prior.seed += 1;
+  ASSERT_EQ(RunSweep(scene, c, &other), "");
+  EXPECT_NE(WithoutTimings(FramesCsv(a.rows)), WithoutTimings(FramesCsv(other.rows)));
+}
+
+TEST(Sweep, SummaryHasThePapersRowsAndOneRowPerDetectorAndEstimator) {
+  const Scene scene = Paper();
+  SweepConfig c;
+  c.detectors = {"oracle", "harris"};
+  c.frames = {0, 1};
+  SweepResult r;
+  ASSERT_EQ(RunSweep(scene, c, &r), "");
+  const auto s = Summarize(r.rows);
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(s[0].frames, 2);
+  EXPECT_NEAR(s[0].mean_abs_error.norm(), 0.0, 1e-5);
+  const std::string csv = SummaryCsv(scene, r.rows);
+  EXPECT_NE(csv.find("\nharris,paper,71,93.4000,,,0.9000,0.01000,0.25000"), std::string::npos) << csv;
+  const std::string md = SummaryMarkdown(scene, r.rows);
+  EXPECT_NE(md.find("Table 2"), std::string::npos);
+  EXPECT_NE(md.find("| fast | paper | 1.72 |"), std::string::npos);
+  const std::string tum = TumTrajectory(r.rows, "", "");
+  EXPECT_NE(tum.find("\n0 0.000000 80.000000 60.000000 0.000000000 0.000000000 0.000000000 1.000000000\n"),
+            std::string::npos) << tum;
+  EXPECT_EQ(std::count(tum.begin(), tum.end(), '\n'), 3);
+}
+
+// Frames 35 m apart are beyond the capture range of §4.2's matching: the chain reports `lost` and
+// carries its estimate forward instead of returning a wrong pose as `ok`.
+TEST(Sweep, AJumpBeyondTheCaptureRangeIsLostNotOk) {
+  const Scene scene = Paper();
+  SweepConfig c;
+  c.detectors = {"oracle"};
+  c.frames = {0, 70};
+  SweepResult r;
+  ASSERT_EQ(RunSweep(scene, c, &r), "");
+  for (const auto& row : r.rows) {
+    if (row.frame != 70) continue;
+    const double err = (row.estimate.Vector() - row.truth.Vector()).head<3>().norm();
+    if (row.status == "ok") EXPECT_LT(err, 0.01) << row.estimator;
+    else EXPECT_GT(err, 10.0) << "carried forward";
+  }
+}
+
+int RunCli(const std::string& args, std::string* err) {
+  const char* exe = std::getenv("MVRP_EXE");
+  const fs::path e = fs::temp_directory_path() / ("mvrp_sweep_err_" + std::to_string(::getpid()));
+  const int rc = std::system((std::string(exe) + " " + args + " >/dev/null 2>" + e.string()).c_str());
+  std::ifstream in(e);
+  std::getline(in, *err);
+  fs::remove(e);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(SweepCli, WritesEveryOutputAndRefusesAnExistingDirectory) {
+  if (!std::getenv("MVRP_EXE")) GTEST_SKIP() << "MVRP_EXE not set (run through ctest)";
+  const fs::path dir = fs::temp_directory_path() / ("mvrp_sweep_cli_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  std::string err;
+  ASSERT_EQ(RunCli("sweep --quiet --frames 0,70 --detectors fast,oracle --out " + dir.string(), &err), 0) << err;
+  for (const char* f : {"frames.csv", "truth.csv", "scene.json", "summary.csv", "summary.md",
+                        "errors.png", "errors_x.png", "errors_phi.png", "trajectory_truth.tum",
+                        "trajectory_fast.tum", "trajectory_oracle.tum"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  std::ifstream js(dir / "scene.json");
+  std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"git_commit\""), std::string::npos);
+  EXPECT_NE(json.find("\"command_line\": \""), std::string::npos);
+  EXPECT_NE(json.find("\"mvrp_version\""), std::string::npos);
+  EXPECT_EQ(RunCli("sweep --quiet --frames 0 --out " + dir.string(), &err), 2);
+  EXPECT_NE(err.find("--force"), std::string::npos) << err;
+  EXPECT_EQ(RunCli("sweep --quiet --frames 0 --detectors fast --force --no-plots --out " + dir.string(), &err), 0) << err;
+  EXPECT_FALSE(fs::exists(dir / "errors.png")) << "--force replaced the directory";
+  EXPECT_EQ(RunCli("sweep --quiet --detectors nope --out " + (dir / "x").string(), &err), 2);
+  EXPECT_NE(err.find("unknown detector 'nope'"), std::string::npos) << err;
+  // Nothing but the result directory is left beside it (no staging leftovers).
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
+    EXPECT_EQ(e.path().filename().string().find("." + dir.filename().string() + ".partial"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace mvrp
