@@ -1,0 +1,107 @@
+#include "vision/detector.h"
+
+#include "vision/fast.h"
+#include "vision/harris.h"
+#include "vision/opencv_baselines.h"
+#include "vision/params.h"
+#include "vision/subpixel.h"
+#include "vision/susan.h"
+
+namespace mvrp {
+namespace {
+
+constexpr const char kSubpixSuffix[] = "+subpix";
+constexpr const char kSubpixPrefix[] = "subpix_";
+
+using Factory = std::unique_ptr<Detector> (*)(const DetectorParams&, std::string*, std::string*);
+
+template <class Options, class Impl>
+std::unique_ptr<Detector> Make(const DetectorParams& params, std::string* error,
+                               std::string* bad_key) {
+  Options options;
+  *error = ApplyParams(params, &options, bad_key);
+  if (!error->empty()) return nullptr;
+  return std::make_unique<Impl>(options);
+}
+
+struct Entry {
+  const char* name;
+  Factory make;
+};
+
+const Entry kBases[] = {
+    {"harris", &Make<HarrisOptions, HarrisDetector>},
+    {"susan", &Make<SusanOptions, SusanDetector>},
+    {"fast", &Make<FastOptions, FastDetector>},
+    {"fast9-cv", &Make<Fast9CvOptions, Fast9CvDetector>},
+    {"harris-cv", &Make<HarrisCvOptions, HarrisCvDetector>},
+    {"shi-tomasi-cv", &Make<ShiTomasiCvOptions, ShiTomasiCvDetector>},
+};
+
+const Entry* FindBase(const std::string& name) {
+  for (const Entry& e : kBases)
+    if (name == e.name) return &e;
+  return nullptr;
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+std::vector<std::string> DetectorNames() {
+  std::vector<std::string> names;
+  for (const Entry& e : kBases) {
+    names.push_back(e.name);
+    names.push_back(std::string(e.name) + kSubpixSuffix);
+  }
+  return names;
+}
+
+std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params,
+                                         std::string* error, std::string* bad_key) {
+  std::string error_local, bad_key_local;
+  if (!error) error = &error_local;
+  if (!bad_key) bad_key = &bad_key_local;
+  error->clear();
+  bad_key->clear();
+
+  const bool subpix = EndsWith(name, kSubpixSuffix);
+  const Entry* base = FindBase(subpix ? name.substr(0, name.size() - 7) : name);
+  if (!base) {
+    std::string known;
+    for (const std::string& n : DetectorNames()) known += (known.empty() ? "" : ", ") + n;
+    *error = "expected a detector name (" + known + "), got \"" + name + "\"";
+    return nullptr;
+  }
+
+  // Unknown keys first, against the resolved defaults, so the message lists every valid key.
+  std::string ignored_error, ignored_key;
+  std::unique_ptr<Detector> defaults = base->make({}, &ignored_error, &ignored_key);
+  DetectorParams known = defaults->Params();
+  if (subpix)
+    for (const auto& [key, value] : ToParams(SubpixelOptions(), kSubpixPrefix)) known[key] = value;
+  for (const auto& [key, value] : params) {
+    if (known.count(key)) continue;
+    std::string keys;
+    for (const auto& [k, v] : known) keys += (keys.empty() ? "" : ", ") + k;
+    *bad_key = key;
+    *error = "expected one of " + keys + ", got unknown key \"" + key + "\"";
+    return nullptr;
+  }
+
+  DetectorParams base_params, subpix_params;
+  for (const auto& [key, value] : params)
+    (subpix && key.rfind(kSubpixPrefix, 0) == 0 ? subpix_params : base_params)[key] = value;
+  std::unique_ptr<Detector> detector = base->make(base_params, error, bad_key);
+  if (!detector) return nullptr;
+  if (!subpix) return detector;
+  SubpixelOptions options;
+  *error = ApplyParams(subpix_params, &options, bad_key, kSubpixPrefix);
+  if (!error->empty()) return nullptr;
+  return std::make_unique<SubpixelDetector>(std::move(detector), options);
+}
+
+}  // namespace mvrp

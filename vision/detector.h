@@ -1,0 +1,54 @@
+// Feature point extraction (§3): one interface for every corner detector and a registry by name.
+//
+// The MVRP pipeline (§4) takes the feature points of the V channel (vision/v_channel.h) as PFP
+// candidates; which detector produces them is chosen by name in the scene file (`detectors:`) or on
+// the command line. Registered names: the paper's `harris` (§3.1), `susan` (§3.2) and `fast`
+// (§3.3, FAST-12), the OpenCV baselines `fast9-cv`, `harris-cv` and `shi-tomasi-cv`, and for each
+// of them `<name>+subpix`, the same detector followed by the sub-pixel refinement of
+// vision/subpixel.h.
+//
+// Pixel convention: OpenCV's, integer coordinates at pixel centres, origin top-left, v down.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace mvrp {
+
+// One extracted point: position (sub-pixel capable) and the detector's corner response (larger is
+// stronger; units are the detector's own).
+struct FeaturePoint {
+  cv::Point2f pt;
+  float response = 0;
+};
+
+// Option values by key; booleans as 0/1, integers as whole numbers.
+using DetectorParams = std::map<std::string, double>;
+
+class Detector {
+ public:
+  virtual ~Detector() = default;
+  // Registry name, e.g. "susan+subpix".
+  virtual const std::string& name() const = 0;
+  // v: CV_8UC1 V-channel image. Clears and fills *out, strongest first, at most max_points.
+  // Reuses internal buffers across calls (no per-call large allocations after the first).
+  virtual void Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) = 0;
+  // Every resolved option value (for printing the resolved scene).
+  virtual DetectorParams Params() const = 0;
+};
+
+// All registered names, including the +subpix variants.
+std::vector<std::string> DetectorNames();
+
+// Creates a registered detector; params override its defaults. On failure returns nullptr, sets
+// *error to "expected ..., got ..." text and *bad_key to the offending parameter key (empty when
+// the name itself is unknown; then *error lists the known names). Unknown parameter keys are
+// errors. error and bad_key may be null.
+std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params,
+                                         std::string* error, std::string* bad_key);
+
+}  // namespace mvrp

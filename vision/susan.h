@@ -1,0 +1,89 @@
+// SUSAN corner detector (§3.2; Smith and Brady 1997) with the 37-pixel circular mask.
+//
+//   c(r, r0) = exp(−((I(r) − I(r0)) / t)⁶),   n(r0) = Σ_r c(r, r0)   (37 pixels, nucleus included,
+//   so max n = 37),   R(r0) = g − n(r0) where n(r0) < g, else 0,   g = ½·max n = 18.5,
+//
+// then non-maximum suppression in a 5×5 window (nms_radius = 2). c comes from a 511-entry look-up
+// table indexed by I(r) − I(r0) + 255. Smith's false-corner tests (the USAN centroid must lie at
+// least centroid_min_dist from the nucleus, and the mask pixels on the line from the nucleus
+// towards it must belong to the USAN) are an option, off by default because the paper does not use
+// them; note they reject the centre of a symmetric blob, i.e. a beacon.
+//
+// Speed: n < g needs many dissimilar pixels, and two vectorised tests reject the rest exactly.
+// (1) With D the largest difference with c(D) ≥ (g − 1)/36, a nucleus whose 7×7 neighbourhood lies
+// within [I(r0) − D, I(r0) + D] has n ≥ 1 + 36·c(D) ≥ g (7×7 max and min: cv::dilate, cv::erode).
+// (2) With q0 = ⌊g − 1⌋ + 1 and D' the largest difference with c(D') ≥ (g − 1)/q0, q0 or more mask
+// pixels within D' of the nucleus prove n ≥ g (counted 16 nuclei at a time). Only the remaining
+// pixels (near edges and spots) get the exact table sum (fixed point, 2⁻²⁰ resolution), which stops
+// as soon as the partial sum reaches g; the result is the definition's.
+//
+// Defaults and why: a beacon is a bright blob, at its centre the nucleus is the brightest pixel and
+// its USAN only the blob's top, n ≈ 1–13 < g, so SUSAN fires at the blob. t = 25 keeps that true
+// for a blob of contrast ≈ 50 (a beacon on the bright sky, V ≈ 200) while the hull's smooth shading
+// (a few grey levels per pixel) stays one USAN. On a straight step edge n ≈ 22 ≥ g: no corner;
+// a blurred edge's middle pixels can still fire (the false-corner tests remove those).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "vision/detector.h"
+
+namespace mvrp {
+
+struct SusanOptions {
+  double t = 60;                      // brightness difference threshold t, grey levels
+  double g = 18.5;                    // geometric threshold, ½ max n for the 37-pixel mask
+  bool false_corner_tests = false;    // Smith's centroid-distance and contiguity tests
+  double centroid_min_dist = 0.7071;  // for those tests: min |USAN centroid − nucleus|, px
+  double min_response = 0;            // R > min_response (R ≤ g)
+  int nms_radius = 2;                 // 5×5 (§3.2)
+  int border = 4;                     // px from the image edge; at least the mask radius 3
+  int max_points = 200;               // keep the strongest
+
+  std::string Check() const;
+  template <class V>
+  void Visit(V&& v) {
+    v("t", t), v("g", g), v("false_corner_tests", false_corner_tests);
+    v("centroid_min_dist", centroid_min_dist), v("min_response", min_response);
+    v("nms_radius", nms_radius), v("border", border), v("max_points", max_points);
+  }
+};
+
+// The 37 offsets (dx, dy) of the circular mask, rows of 3, 5, 7, 7, 7, 5, 3; the nucleus is (0, 0).
+const std::array<cv::Point, 37>& SusanMask();
+
+// n(r0) at pixel (x, y), at least 3 px from the image edge, computed directly from the definition
+// (std::exp, no table, no early rejection): for tests.
+double SusanUsanArea(const cv::Mat& v, int x, int y, double t);
+
+class SusanDetector : public Detector {
+ public:
+  explicit SusanDetector(const SusanOptions& options, std::string name = "susan");
+  const std::string& name() const override { return name_; }
+  void Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) override;
+  DetectorParams Params() const override;
+
+ private:
+  bool PassesFalseCornerTests(const uchar* nucleus, size_t step, float n) const;
+
+  SusanOptions options_;
+  std::string name_;
+  std::array<float, 511> lut_;          // c for I(r) − I(r0) + 255
+  std::array<int32_t, 511> lut_fixed_;  // the same, times 2^20, rounded
+  int similar_max_diff_ = -1;           // D (−1: no rejection possible)
+  int count_max_diff_ = -1;             // D' (−1: no rejection by count)
+  int reject_count_ = 37;               // q0
+  std::array<int, 36> offsets_;         // byte offsets of the non-nucleus mask pixels (for step_)
+  size_t step_ = 0;
+  cv::Mat kernel7_;      // 7×7 ones, the structuring element
+  cv::Mat max7_, min7_;  // CV_8UC1, max and min over each pixel's 7×7 neighbourhood
+  cv::Mat response_;     // CV_32FC1, zero except at the current candidates
+  std::vector<cv::Point> candidates_;
+};
+
+}  // namespace mvrp
