@@ -82,6 +82,20 @@ TEST(PaperScene, EveryBeaconStaysInsideTheImageAlongTheTrajectory) {
   }
 }
 
+TEST(ShippedScenes, EveryFileLoadsAndKeepsItsBeaconsInView) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(std::string(MVRP_SOURCE_DIR) + "/scenes")) {
+    if (e.path().extension() != ".yaml") continue;
+    Scene s;
+    ASSERT_EQ(LoadScene(e.path().string(), &s), "") << e.path();
+    EXPECT_GE(s.trajectory.size(), 2u) << e.path();
+    for (size_t f = 0; f < s.trajectory.size(); ++f)
+      for (const auto& t : FrameTruth(s, s.trajectory[f])) EXPECT_TRUE(t.in_view) << e.path() << " frame " << f;
+    ++n;
+  }
+  EXPECT_GE(n, 4);
+}
+
 TEST(PaperScene, JsonHasTheRequiredKeys) {
   Scene s;
   ASSERT_EQ(LoadScene(kPaper, &s), "");
