@@ -17,11 +17,16 @@
 // pixels (near edges and spots) get the exact table sum (fixed point, 2⁻²⁰ resolution), which stops
 // as soon as the partial sum reaches g; the result is the definition's.
 //
-// Defaults and why: a beacon is a bright blob, at its centre the nucleus is the brightest pixel and
-// its USAN only the blob's top, n ≈ 1–13 < g, so SUSAN fires at the blob. t = 25 keeps that true
-// for a blob of contrast ≈ 50 (a beacon on the bright sky, V ≈ 200) while the hull's smooth shading
-// (a few grey levels per pixel) stays one USAN. On a straight step edge n ≈ 22 ≥ g: no corner;
-// a blurred edge's middle pixels can still fire (the false-corner tests remove those).
+// Defaults and why: t = 60 (Smith used 20–25 on natural images). In the rendered frames a beacon
+// (V ≈ 255) sits on the hull (V ≈ 90–170), a contrast ≥ 85 > t, so the blob stays dissimilar from
+// its surroundings and SUSAN fires at it: at the peak of a small blob the USAN is the blob's top
+// (n ≈ 1–13 < g); on a larger, flat-topped (saturated) beacon the smallest USANs are its rim
+// pixels, whose intermediate values match nothing, so the point lands on the rim, 1.5–3 px from the
+// centre (this is the definition's behaviour, and the paper's SUSAN is the least accurate, Table
+// 3). The renderer's anti-aliased silhouettes (hull ≈ 90 against sky ≈ 190) have one middle pixel ≈
+// 50 from both sides: t above half the edge contrast makes it similar to both, so silhouettes are
+// not "corners" (with t = 25 they fill max_points and crowd the beacons out). On a sharp straight
+// step n ≈ 22 ≥ g: no corner. A beacon seen against the bright sky (contrast < t) is not found.
 #pragma once
 
 #include <array>
