@@ -10,11 +10,13 @@
 // score in a 3×3 window (nms_radius = 1).
 //
 // Defaults and why: at the centre of a beacon (a bright blob of radius 1.5–4 px) the radius-3 ring
-// is darker all round, by about 0.7·(peak − background) or more: ≥ 35 grey levels even on the
-// bright sky (V ≈ 200 under a peak of 255), so ε = 20 keeps every beacon while the hull's smooth
-// shading (a few grey levels over 3 px) never passes. A straight edge gives at most 9 contiguous
-// pixels (no FAST-12 corner); a square 90° corner gives 11, so FAST-12, by its definition, fires
-// only on corners sharper than about 90° and on blobs.
+// is darker all round, by about 0.7·(peak − background) or more (≥ 35 grey levels even on the
+// bright sky). ε = 10 also keeps more of the larger, saturated beacons, whose ring reaches their
+// bright rim (over the paper's 71 frames ε = 20 missed 22 of 497 beacon images by > 2 px, ε = 10
+// 14: a ring pixel within ε of the saturated peak breaks the arc, by definition), while the hull's
+// smooth shading (a few grey levels over 3 px) never passes. A straight edge gives at most 9
+// contiguous pixels (no FAST-12 corner); a square 90° corner gives 11, so FAST-12, by its
+// definition, fires only on corners sharper than about 90° and on blobs.
 #pragma once
 
 #include <array>
