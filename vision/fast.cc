@@ -108,7 +108,15 @@ void FastSegmentTest(const cv::Mat& v, int threshold, int arc, int border,
     auto simd_row = [&](auto need_constant) {
       constexpr int kNeed = decltype(need_constant)::value;
       const cv::v_uint8x16 veps = cv::v_setall_u8(eps), zero = cv::v_setzero_u8();
-      for (; x + 16 <= x1; x += 16) {
+      // Blocks of 16; the last block overlaps the previous one instead of a scalar tail, its
+      // lanes already tested are skipped.
+      for (int first = x; x < x1; x += 16) {
+        int skip = 0;
+        if (x + 16 > x1) {
+          if (x1 - 16 < first) break;  // narrower than one block: scalar loop below
+          skip = x - (x1 - 16);
+          x = x1 - 16;
+        }
         const cv::v_uint8x16 p = cv::v_load(c + x);
         const cv::v_uint8x16 a = cv::v_load(up + x), r = cv::v_load(c + x + 3);
         const cv::v_uint8x16 b = cv::v_load(down + x), l = cv::v_load(c + x - 3);
@@ -123,7 +131,7 @@ void FastSegmentTest(const cv::Mat& v, int threshold, int arc, int border,
         const cv::v_uint8x16 pass = over != zero;
         if (!cv::v_check_any(pass)) continue;
         cv::v_store(f, pass);
-        for (int i = 0; i < 16; ++i)
+        for (int i = skip; i < 16; ++i)
           if (f[i]) full_test(c + x + i, x + i, y);
       }
     };
