@@ -42,7 +42,11 @@ namespace mvrp {
   X(PFNGLDELETEBUFFERSPROC, DeleteBuffers) X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer) \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)                                \
   X(PFNGLDRAWELEMENTSPROC, DrawElements) X(PFNGLDRAWARRAYSPROC, DrawArrays)                   \
-  X(PFNGLGETINTEGERVPROC, GetIntegerv) X(PFNGLBLENDEQUATIONPROC, BlendEquation)
+  X(PFNGLGETINTEGERVPROC, GetIntegerv) X(PFNGLBLENDEQUATIONPROC, BlendEquation)              \
+  X(PFNGLGENTEXTURESPROC, GenTextures) X(PFNGLBINDTEXTUREPROC, BindTexture)                   \
+  X(PFNGLTEXIMAGE2DPROC, TexImage2D) X(PFNGLTEXSUBIMAGE2DPROC, TexSubImage2D)                 \
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri) X(PFNGLDELETETEXTURESPROC, DeleteTextures)         \
+  X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)
 
 struct GlApi {
 #define MVRP_GL_MEMBER(type, name) type name = nullptr;

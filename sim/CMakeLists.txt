@@ -1,6 +1,7 @@
 # The harness: scene files, trajectory, truth, the sweep loop, outputs, the CLI.
 file(GLOB MVRP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(REMOVE_ITEM MVRP_SIM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+list(REMOVE_ITEM MVRP_SIM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/view_main.cc ${CMAKE_CURRENT_SOURCE_DIR}/viewer.cc)
 add_library(mvrp_sim ${MVRP_SIM_SOURCES})
 target_include_directories(mvrp_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(mvrp_sim PRIVATE MVRP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -8,6 +9,13 @@ target_compile_definitions(mvrp_sim PRIVATE MVRP_SOURCE_DIR="${PROJECT_SOURCE_DI
 target_link_libraries(mvrp_sim PUBLIC mvrp_estimator mvrp_vision mvrp_render
                       PRIVATE yaml-cpp mvrp_warnings)
 
-# CLI11 is included by main.cc alone (it costs ~10 s per translation unit).
+# CLI11 is included by main.cc and view_main.cc alone (it costs ~10 s per translation unit).
 add_executable(mvrp main.cc)
 target_link_libraries(mvrp PRIVATE mvrp_sim CLI11::CLI11 mvrp_warnings)
+
+# The live viewer (`mvrp view` execs it): the only target that links GLFW, which opens libGL at
+# run time; the windowed GL context (render/glfw_context.cc) is compiled in here alone.
+find_package(glfw3 REQUIRED)
+add_executable(mvrp-view view_main.cc viewer.cc ${PROJECT_SOURCE_DIR}/render/glfw_context.cc)
+target_link_libraries(mvrp-view PRIVATE mvrp_sim glfw CLI11::CLI11 mvrp_warnings)
+add_dependencies(mvrp mvrp-view)

@@ -1,6 +1,8 @@
 #include "sim/commands.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/imgproc.hpp>
@@ -236,6 +238,20 @@ int RunSweepCommand(const SweepCommandOptions& o) {
     std::fprintf(stderr, "sweep: wrote %s in %.1f s\n", o.out.c_str(),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return 0;
+}
+
+int RunViewCommand(int argc, char** argv) {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string viewer =
+      ((ec ? std::filesystem::path() : self.parent_path()) / "mvrp-view").string();
+  std::vector<char*> args = {const_cast<char*>(viewer.c_str())};
+  for (int i = 0; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  execv(viewer.c_str(), args.data());
+  std::cerr << "mvrp view: cannot run " << viewer << ": " << std::strerror(errno)
+            << " (build the mvrp-view target)\n";
+  return kExitFailure;
 }
 
 }  // namespace mvrp

@@ -36,4 +36,8 @@ struct SweepCommandOptions {
 };
 int RunSweepCommand(const SweepCommandOptions& o);
 
+// `mvrp view ARGS...`: runs the live viewer, the mvrp-view executable beside this one (it links
+// GLFW, mvrp does not), with ARGS (execv; returns only when that fails, with kExitFailure).
+int RunViewCommand(int argc, char** argv);
+
 }  // namespace mvrp

@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 
+  // `mvrp view ...` runs the viewer executable (GLFW) with the rest of the arguments.
+  if (argc >= 2 && std::string(argv[1]) == "view") return mvrp::RunViewCommand(argc - 2, argv + 2);
+
   CLI::App app{"mvrp: monocular vision-based relative pose (MVRP) simulation harness"};
   app.require_subcommand(1);
   std::string scene;
@@ -42,6 +45,10 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress on stderr");
   sweep_cmd->add_flag("--force", sweep.force, "replace an existing DIR");
   sweep_cmd->add_flag("!--no-plots", sweep.plots, "skip the matplotlib plots");
+
+  // Listed for --help only: "view" is dispatched above, before parsing (see `mvrp view --help`).
+  app.add_subcommand("view", "live viewer: play the trajectory with the pipeline's overlays (GLFW)")
+      ->allow_extras();
 
   try {
     app.parse(argc, argv);

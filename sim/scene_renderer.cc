@@ -15,6 +15,14 @@ std::uint64_t DeriveSeed(std::uint64_t master, std::uint64_t stream, std::uint64
 }
 
 std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene, std::string* error) {
+  std::unique_ptr<GlContext> context = OsMesaContext::Create(error);
+  if (!context) return nullptr;
+  return Create(scene, std::move(context), error);
+}
+
+std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene,
+                                                     std::unique_ptr<GlContext> context,
+                                                     std::string* error) {
   std::unique_ptr<SceneRenderer> r(new SceneRenderer);
   r->scene_ = &scene;
   const auto& hc = scene.render.hull_color;
@@ -24,8 +32,7 @@ std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene, std::st
     *error = e;
     return nullptr;
   }
-  r->context_ = OsMesaContext::Create(error);
-  if (!r->context_) return nullptr;
+  r->context_ = std::move(context);
   r->renderer_ = Renderer::Create(r->context_.get(), r->mesh_, scene.render, scene.intrinsics.width,
                                   scene.intrinsics.height, error);
   if (!r->renderer_) return nullptr;

@@ -15,6 +15,10 @@ class SceneRenderer {
  public:
   // nullptr and *error (one line) when OSMesa, the mesh or the renderer cannot be set up.
   static std::unique_ptr<SceneRenderer> Create(const Scene& scene, std::string* error);
+  // The same with a given (current) context, e.g. a window's (render/glfw_context.h).
+  static std::unique_ptr<SceneRenderer> Create(const Scene& scene,
+                                               std::unique_ptr<GlContext> context,
+                                               std::string* error);
 
   // Renders frame `index` at pose `truth` (normally scene.trajectory[index]).
   void Render(int index, const Pose& truth, RenderedFrame* out);
@@ -26,7 +30,7 @@ class SceneRenderer {
  private:
   SceneRenderer() = default;
   const Scene* scene_ = nullptr;
-  std::unique_ptr<OsMesaContext> context_;
+  std::unique_ptr<GlContext> context_;
   MeshData mesh_;
   std::unique_ptr<Renderer> renderer_;
 };

@@ -1,0 +1,30 @@
+// mvrp-view: the live viewer's executable (sim/viewer.h), run by `mvrp view ...` (which execs it
+// with the arguments after "view") so that mvrp itself never links GLFW. Parses the command line
+// (CLI11, included here and in main.cc alone) and calls RunViewer.
+#include <CLI/CLI.hpp>
+
+#include "sim/commands.h"
+#include "sim/viewer.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "mvrp view: play the trajectory in a window with the pipeline's overlays "
+      "(space play/pause, left/right step, tab next detector, s screenshot, q quit)"};
+  app.name("mvrp view");
+  mvrp::ViewerOptions o;
+  app.add_option("scene", o.scene, "scene file (default: scenes/paper.yaml)");
+  app.add_option("--detector", o.detector, "detector shown first (tab cycles)")
+      ->capture_default_str();
+  app.add_option("--frames", o.frames, "with --screenshot: START:END[:STEP] (inclusive) or i,j,k");
+  app.add_option("--screenshot", o.screenshot_dir,
+                 "write DIR/view_FRAME.png for the frames (all without --frames) and exit");
+  app.add_flag("--force", o.force, "replace an existing DIR");
+  app.add_option("--fps", o.fps, "playback rate")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : mvrp::kExitBadInput;
+  }
+  return mvrp::RunViewer(o);
+}
