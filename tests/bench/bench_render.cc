@@ -28,8 +28,8 @@ void BM_Render(benchmark::State& state) {
     benchmark::DoNotOptimize(frame.rgb.data);
     k = (k + 1) % scene.trajectory.size();
   }
-  state.counters["frames"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                benchmark::Counter::kIsRate);
+  state.counters["frames"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Render)->ArgName("msaa")->Arg(0)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 

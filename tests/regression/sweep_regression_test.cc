@@ -1,0 +1,71 @@
+// Accuracy regression of the whole pipeline: a reduced sweep of the paper scene (every 5th frame,
+// the paper's three detectors and the oracle) against committed tolerances. A change that makes
+// N_miss or any mean |e| worse than its tolerance fails CI. Tolerances (tolerances.csv) were set
+// from measured values with a stated margin; see that file's header.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "sim/sweep.h"
+
+namespace mvrp {
+namespace {
+
+struct Tolerance {
+  double n_miss;
+  double e[6];
+};
+
+std::map<std::string, Tolerance> ReadTolerances(const std::string& path) {
+  std::map<std::string, Tolerance> t;
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << path;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("detector,", 0) == 0) continue;
+    std::stringstream ss(line);
+    std::string name, cell;
+    std::getline(ss, name, ',');
+    Tolerance tol{};
+    std::getline(ss, cell, ',');
+    tol.n_miss = std::stod(cell);
+    for (double& e : tol.e) {
+      std::getline(ss, cell, ',');
+      e = std::stod(cell);
+    }
+    t[name] = tol;
+  }
+  return t;
+}
+
+TEST(SweepRegression, PaperEvery5thFrameWithinCommittedTolerances) {
+  Scene scene;
+  ASSERT_EQ(LoadScene(std::string(MVRP_SOURCE_DIR) + "/scenes/paper.yaml", &scene), "");
+  const auto tolerances =
+      ReadTolerances(std::string(MVRP_SOURCE_DIR) + "/tests/regression/tolerances.csv");
+  ASSERT_EQ(tolerances.size(), 4u);
+  SweepConfig config;
+  config.detectors = {"harris", "susan", "fast", "oracle"};
+  ASSERT_EQ(ParseFrameRange("0:70:5", static_cast<int>(scene.trajectory.size()), &config.frames), "");
+  SweepResult result;
+  ASSERT_EQ(RunSweep(scene, config, &result), "");
+  const char* names[6] = {"x", "y", "z", "psi", "theta", "phi"};
+  int checked = 0;
+  for (const auto& s : Summarize(result.rows)) {
+    if (s.estimator != "mvrp") continue;
+    const auto it = tolerances.find(s.detector);
+    ASSERT_NE(it, tolerances.end()) << s.detector;
+    std::ostringstream measured;
+    measured << s.detector << " measured: n_miss " << s.n_miss << ", |e| " << s.mean_abs_error.transpose();
+    EXPECT_LE(s.n_miss, it->second.n_miss) << measured.str();
+    for (int i = 0; i < 6; ++i)
+      EXPECT_LE(s.mean_abs_error[i], it->second.e[i]) << names[i] << ": " << measured.str();
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+}
+
+}  // namespace
+}  // namespace mvrp
