@@ -25,6 +25,11 @@
 // determined, its RMS is 0 whatever the correspondences, and a wrong-correspondence solution
 // within the step bounds is reported "ok"; with 4 or more pairs, wrong minima can still fit a
 // near-symmetric layout to 1-3 px, under the default RMS bound, when the step bounds are opened.
+//
+// Default attitude bound, 6 deg: the relative attitude of tanker and receiver changes by far less
+// between two frames of a refuelling approach (and the GPS/INS prior is good to ~1 deg), while the
+// wrong-correspondence minima seen in the sweep (e.g. fast9-cv+subpix locking onto nacelle edges at
+// frame 0, 13 deg off) jump by more. It does not catch a wrong solution that drifts slowly.
 #pragma once
 
 #include <Eigen/Core>
@@ -47,7 +52,7 @@ struct MvrpOptions {
   int lm_max_iterations = 50;       // Ceres LM iterations per solve
   double diverged_rms_px = 3.0;     // final reprojection RMS above this -> diverged
   double diverged_step_m = 10.0;    // position change from the initial value above this -> diverged
-  double diverged_step_deg = 30.0;  // any angle change above this -> diverged
+  double diverged_step_deg = 6.0;   // any angle change above this -> diverged (see below)
 
   // "" when valid, else the first problem ("expected ... for <key>, got ...").
   std::string Check() const;
