@@ -21,6 +21,11 @@ import sys
 METRICS = ["t_fe_ms", "n_miss", "e_x", "e_y", "e_z", "e_psi", "e_theta", "e_phi", "share_ok"]
 
 
+def mean_sd(v):
+    mean = sum(v) / len(v)
+    return mean, math.sqrt(sum((x - mean) ** 2 for x in v) / (len(v) - 1))
+
+
 def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
@@ -55,28 +60,19 @@ def main():
                 d = values.setdefault((row["detector"], row["estimator"]), {m: [] for m in METRICS})
                 for m in METRICS:
                     d[m].append(float(row[m]))
+    stats = {key: {m: mean_sd(v) for m, v in d.items()} for key, d in values.items()}
     with open(os.path.join(staging, "monte_carlo.csv"), "w") as f:
         f.write("detector,estimator,seeds," + ",".join(f"{m}_mean,{m}_sd" for m in METRICS) + "\n")
-        for (det, est), d in values.items():
-            cells = []
-            for m in METRICS:
-                v = d[m]
-                mean = sum(v) / len(v)
-                sd = math.sqrt(sum((x - mean) ** 2 for x in v) / (len(v) - 1))
-                cells += [f"{mean:.5f}", f"{sd:.5f}"]
-            f.write(f"{det},{est},{len(d[METRICS[0]])}," + ",".join(cells) + "\n")
+        for (det, est), d in stats.items():
+            cells = [f"{x:.5f}" for m in METRICS for x in d[m]]
+            f.write(f"{det},{est},{args.seeds}," + ",".join(cells) + "\n")
     with open(os.path.join(staging, "monte_carlo.md"), "w") as f:
         f.write(f"# Monte Carlo over {args.seeds} seeds: {os.path.basename(args.scene)}\n\n")
         f.write("Mean ± standard deviation over seeds of each sweep's mean.\n\n")
         f.write("| detector | estimator | " + " | ".join(METRICS) + " |\n")
         f.write("|---|---|" + "---|" * len(METRICS) + "\n")
-        for (det, est), d in values.items():
-            cells = []
-            for m in METRICS:
-                v = d[m]
-                mean = sum(v) / len(v)
-                sd = math.sqrt(sum((x - mean) ** 2 for x in v) / (len(v) - 1))
-                cells.append(f"{mean:.3f} ± {sd:.3f}")
+        for (det, est), d in stats.items():
+            cells = [f"{d[m][0]:.3f} ± {d[m][1]:.3f}" for m in METRICS]
             f.write(f"| {det} | {est} | " + " | ".join(cells) + " |\n")
     shutil.rmtree(args.out, ignore_errors=True)
     os.rename(staging, args.out)

@@ -32,3 +32,7 @@ if(MVRP_BUILD_BENCHMARKS)
   target_link_libraries(mvrp_bench PRIVATE mvrp_sim Ceres::ceres benchmark::benchmark mvrp_warnings)
   target_compile_definitions(mvrp_bench PRIVATE MVRP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The Python tools (Monte Carlo driver, plots), with Debian's python3 that has matplotlib.
+add_test(NAME PythonTools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/scripts_test.py
+                                  $<TARGET_FILE:mvrp>)

@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Tests of the Python tools: the Monte Carlo driver and the error plots (run by ctest).
+
+    /usr/bin/python3 tests/scripts/scripts_test.py MVRP_EXE
+"""
+import csv
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+MVRP = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(ROOT, "build", "sim", "mvrp")
+PY = "/usr/bin/python3"
+
+
+class Tools(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="mvrp_scripts_")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def test_monte_carlo_aggregates_over_seeds(self):
+        out = os.path.join(self.tmp, "mc")
+        r = subprocess.run([PY, os.path.join(ROOT, "scripts", "monte_carlo.py"), "--seeds", "2",
+                            "--frames", "0:2", "--detectors", "fast,oracle", "--out", out,
+                            "--mvrp", MVRP], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(out, "monte_carlo.csv"), newline="") as f:
+            rows = {(x["detector"], x["estimator"]): x for x in csv.DictReader(f)}
+        self.assertEqual(set(rows), {("fast", "mvrp"), ("fast", "solvepnp"), ("oracle", "mvrp"),
+                                     ("oracle", "solvepnp")})
+        self.assertEqual(rows[("oracle", "mvrp")]["seeds"], "2")
+        self.assertLess(float(rows[("oracle", "mvrp")]["e_y_mean"]), 1e-5)
+        # The seeds drive sensor noise: the detector's error differs between them.
+        self.assertGreater(float(rows[("fast", "mvrp")]["e_y_sd"]), 0.0)
+        self.assertTrue(os.path.isdir(os.path.join(out, "seed_2")))
+        self.assertFalse(os.path.exists(out + ".partial"))
+
+    def test_monte_carlo_refuses_one_seed(self):
+        r = subprocess.run([PY, os.path.join(ROOT, "scripts", "monte_carlo.py"), "--seeds", "1",
+                            "--mvrp", MVRP], capture_output=True, text=True)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--seeds", r.stderr)
+
+    def test_plots_are_redrawn_from_a_sweep_directory(self):
+        out = os.path.join(self.tmp, "sweep")
+        r = subprocess.run([MVRP, "sweep", "--quiet", "--no-plots", "--frames", "0:3",
+                            "--detectors", "harris,oracle", "--out", out], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(out, "errors.png")))
+        r = subprocess.run([PY, os.path.join(ROOT, "scripts", "plot_errors.py"), out],
+                           capture_output=True, text=True, env=dict(os.environ, MPLBACKEND="Agg"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for c in ["x", "y", "z", "psi", "theta", "phi"]:
+            p = os.path.join(out, f"errors_{c}.png")
+            with open(p, "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n", p)
+        self.assertGreater(os.path.getsize(os.path.join(out, "errors.png")), 10000)
+
+    def test_plots_of_a_missing_directory_fail_with_one_line(self):
+        r = subprocess.run([PY, os.path.join(ROOT, "scripts", "plot_errors.py"),
+                            os.path.join(self.tmp, "none")], capture_output=True, text=True)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("frames.csv: no such file", r.stderr)
+        self.assertEqual(len(r.stderr.strip().splitlines()), 1)
+
+
+if __name__ == "__main__":
+    unittest.main()
