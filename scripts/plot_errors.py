@@ -39,9 +39,15 @@ def read(path, estimator):
 
 
 def draw(ax, series, comp, unit):
+    # One colour per base detector (tab20 has enough for every registered one); its +subpix
+    # variant dashed, the oracles dotted.
+    bases = sorted({n.split("+")[0] for n in series})
+    colors = plt.get_cmap("tab20" if len(bases) > 10 else "tab10")
     for name, s in series.items():
-        style = "--" if name.startswith("oracle") else "-"
-        ax.plot(s["frame"], s[comp], style, linewidth=1.2, label=name)
+        base = name.split("+")[0]
+        style = ":" if name.startswith("oracle") else "--" if "+subpix" in name else "-"
+        ax.plot(s["frame"], s[comp], style, color=colors(bases.index(base) % colors.N),
+                linewidth=1.2, label=name)
     ax.axhline(0.0, color="0.6", linewidth=0.6)
     ax.set_xlabel("frame")
     ax.set_ylabel(f"error of {comp} ({unit})")
