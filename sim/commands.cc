@@ -162,6 +162,7 @@ int RunSweepCommand(const SweepCommandOptions& o) {
   if (!Load(o.scene, &scene)) return kExitBadInput;
   if (o.has_seed) {
     scene.seed = o.seed;
+    scene.sensor_seed = o.seed;
     scene.prior.seed = DeriveSeed(o.seed, /*stream=*/2, 0);
   }
   SweepConfig config;

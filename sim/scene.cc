@@ -363,6 +363,7 @@ void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
       o.sensor.exposure = n.Double("exposure", o.sensor.exposure, 0, 1000, "a non-negative gain");
       o.sensor.gamma = n.Double("gamma", o.sensor.gamma, 0.05, 20, "a gamma in [0.05, 20]");
       o.sensor.noise_sigma = n.Double("noise_sigma", o.sensor.noise_sigma, 0, 255, "a sigma in [0, 255] DN");
+      s->sensor_seed = n.Seed("seed", s->seed);
       n.RejectUnknown();
     }
     r.RejectUnknown();
@@ -433,6 +434,8 @@ std::string LoadScene(const std::string& path, Scene* scene) {
     const std::string dir = fs::path(path).parent_path().string();
     s.name = r.String("name", fs::path(path).stem().string());
     s.seed = r.Seed("seed", 1);
+    s.sensor_seed = s.seed;
+    s.prior.seed = s.seed;
     ReadCamera(r, &s);
     ReadBeacons(r, &s);
     ReadTrajectory(r, dir.empty() ? "." : dir, &s);
@@ -545,7 +548,8 @@ std::string SceneToJson(const Scene& s) {
     << ", \"intensity\": " << Num(r.beacon.intensity) << ", \"color\": " << Vec(r.beacon.color)
     << ", \"psf_sigma_px\": " << Num(r.beacon.psf_sigma_px) << "}"
     << ", \"sensor\": {\"exposure\": " << Num(r.sensor.exposure) << ", \"gamma\": "
-    << Num(r.sensor.gamma) << ", \"noise_sigma\": " << Num(r.sensor.noise_sigma) << "}}\n}\n";
+    << Num(r.sensor.gamma) << ", \"noise_sigma\": " << Num(r.sensor.noise_sigma)
+    << ", \"seed\": " << s.sensor_seed << "}}\n}\n";
   return j.str();
 }
 

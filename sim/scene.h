@@ -30,6 +30,9 @@ struct Scene {
   std::string path;  // the file it was read from ("" for built-in)
   std::string name;
   std::uint64_t seed = 1;  // master seed; every noise source derives its own from it
+  // Seed of the sensor's read noise (render.sensor.seed; the master seed when not given). Each
+  // frame's noise generator is seeded with DeriveSeed(sensor_seed, 1, frame).
+  std::uint64_t sensor_seed = 1;
 
   Intrinsics intrinsics;
   double pitch_deg = 38.0;

@@ -55,7 +55,7 @@ RenderView SceneRenderer::View(int index, const Pose& truth) const {
   const double az = DegToRad(s.render.sun_azimuth_deg), el = DegToRad(s.render.sun_elevation_deg);
   v.sun_camera = c_from_u * Eigen::Vector3d(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el),
                                             std::sin(el));
-  v.noise_seed = DeriveSeed(s.seed, /*stream=*/1, static_cast<std::uint64_t>(index));
+  v.noise_seed = DeriveSeed(s.sensor_seed, /*stream=*/1, static_cast<std::uint64_t>(index));
   return v;
 }
 

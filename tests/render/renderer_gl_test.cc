@@ -136,7 +136,7 @@ TEST(RendererGl, SameSeedSameBytesOtherSeedDiffers) {
   EXPECT_EQ(0, std::memcmp(a.rgb.data, b.rgb.data, a.rgb.total() * a.rgb.elemSize()));
   EXPECT_EQ(0, std::memcmp(a.depth.data, b.depth.data, a.depth.total() * a.depth.elemSize()));
   Scene other = scene;
-  other.seed = scene.seed + 1;
+  other.sensor_seed = scene.sensor_seed + 1;
   auto r3 = SceneRenderer::Create(other, &err);
   ASSERT_TRUE(r3) << err;
   r3->Render(10, scene.trajectory[10], &c);

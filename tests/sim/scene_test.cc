@@ -120,6 +120,19 @@ TEST_F(SceneFiles, ExplicitFocalLengthsAndPrincipalPoint) {
   EXPECT_EQ(s.pitch_deg, 30);
 }
 
+TEST_F(SceneFiles, SeedsDefaultToTheMasterSeedUnlessGiven) {
+  Scene a, b;
+  ASSERT_EQ(LoadScene(Write("a.yaml", Minimal("seed: 42\n")), &a), "");
+  EXPECT_EQ(a.seed, 42u);
+  EXPECT_EQ(a.sensor_seed, 42u);
+  EXPECT_EQ(a.prior.seed, 42u);
+  ASSERT_EQ(LoadScene(Write("b.yaml", Minimal("seed: 42\nprior: {seed: 3}\nrender: {sensor: {seed: 9}}\n")), &b), "");
+  EXPECT_EQ(b.sensor_seed, 9u);
+  EXPECT_EQ(b.prior.seed, 3u);
+  EXPECT_NE(Error(Minimal("render: {sensor: {seed: -1}}\n")).find("render.sensor.seed: expected a non-negative integer seed"),
+            std::string::npos);
+}
+
 TEST_F(SceneFiles, CsvTrajectoryRelativeToTheSceneFile) {
   Write("flight.csv", "x,y,z,psi,theta,phi\n0,80,60,0,0,0\n0.5,79,59,1,-1,2\n");
   Scene s;

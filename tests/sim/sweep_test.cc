@@ -94,7 +94,7 @@ TEST(Sweep, SameSceneAndSeedSameResults) {
   ASSERT_EQ(RunSweep(scene, c, &b), "");
   EXPECT_EQ(WithoutTimings(FramesCsv(a.rows)), WithoutTimings(FramesCsv(b.rows)));
   EXPECT_EQ(a.truth_csv, b.truth_csv);
-  scene.seed += 1;
+  scene.sensor_seed += 1;
   scene.prior.seed += 1;
   ASSERT_EQ(RunSweep(scene, c, &other), "");
   EXPECT_NE(WithoutTimings(FramesCsv(a.rows)), WithoutTimings(FramesCsv(other.rows)));
