@@ -173,7 +173,11 @@ struct Loader {
 
 std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
                          const std::array<float, 3>& default_color) {
-  if (!std::filesystem::is_regular_file(path)) return path + ": cannot open glTF file (no such file)";
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::is_regular_file(st))
+    return path + ": cannot open glTF file (" +
+           (ec ? ec.message() : std::filesystem::is_directory(st) ? "it is a directory" : "no such file") + ")";
   tinygltf::TinyGLTF gltf;
   tinygltf::Model model;
   std::string err, warn;

@@ -2,7 +2,8 @@
 """Monte Carlo sweep: the same scene over many seeds, aggregated.
 
     /usr/bin/python3 scripts/monte_carlo.py [--scene scenes/noisy_sensor.yaml] [--seeds 10]
-        [--detectors harris,susan,fast] [--frames RANGE] [--out results/monte_carlo] [--mvrp build/sim/mvrp]
+        [--detectors harris,susan,fast] [--frames RANGE] [--out results/monte_carlo] [--force]
+        [--mvrp build/sim/mvrp]
 
 Runs `mvrp sweep --seed S` for S = 1..N into OUT/seed_S (each a complete sweep directory), then
 writes OUT/monte_carlo.csv and OUT/monte_carlo.md: per detector and estimator, the mean and the
@@ -35,7 +36,13 @@ def main():
     ap.add_argument("--frames", default="")
     ap.add_argument("--out", default=os.path.join(root, "results", "monte_carlo"))
     ap.add_argument("--mvrp", default=os.path.join(root, "build", "sim", "mvrp"))
+    ap.add_argument("--force", action="store_true", help="replace an existing non-empty --out")
     args = ap.parse_args()
+    out_abs = os.path.realpath(args.out)
+    if os.getcwd() == out_abs or os.getcwd().startswith(out_abs.rstrip("/") + "/") or out_abs == "/":
+        sys.exit(f"monte_carlo.py: --out {args.out}: refusing to write over the working directory or a parent")
+    if os.path.isdir(args.out) and os.listdir(args.out) and not args.force:
+        sys.exit(f"monte_carlo.py: --out {args.out}: exists and is not empty (use --force to replace it)")
     if args.seeds < 2:
         sys.exit("monte_carlo.py: --seeds: expected at least 2")
     if not os.access(args.mvrp, os.X_OK):

@@ -93,9 +93,14 @@ int RunRenderCommand(const RenderCommandOptions& o) {
     }
   } else {
     const auto dir = std::filesystem::path(o.out).parent_path();
-    if (!dir.empty() && !std::filesystem::is_directory(dir)) {
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
       std::cerr << "mvrp render: " << o.out << ": cannot write (directory " << dir.string()
                 << " does not exist)\n";
+      return kExitBadInput;
+    }
+    if (::access(dir.empty() ? "." : dir.c_str(), W_OK) != 0) {
+      std::cerr << "mvrp render: " << o.out << ": cannot write (permission denied)\n";
       return kExitBadInput;
     }
   }
@@ -108,9 +113,12 @@ int RunRenderCommand(const RenderCommandOptions& o) {
   RenderedFrame frame;
   if (!o.all) {
     renderer->Render(o.frame, scene.trajectory[o.frame], &frame);
-    err = WriteImageAtomic(o.out, ToBgr(frame.rgb));
-    if (err.empty() && o.depth) err = WriteImageAtomic(DepthPath(o.out), DepthMillimetres(frame.depth));
+    // Depth first: if it fails, no image claims to be the complete output.
+    if (o.depth) err = WriteImageAtomic(DepthPath(o.out), DepthMillimetres(frame.depth));
+    if (err.empty()) err = WriteImageAtomic(o.out, ToBgr(frame.rgb));
     if (!err.empty()) {
+      std::error_code ec;
+      if (o.depth) std::filesystem::remove(DepthPath(o.out), ec);
       std::cerr << "mvrp render: " << err << "\n";
       return kExitFailure;
     }
@@ -161,13 +169,12 @@ int RunSweepCommand(const SweepCommandOptions& o) {
   Scene scene;
   if (!Load(o.scene, &scene)) return kExitBadInput;
   if (o.has_seed) {
-    scene.seed = o.seed;
-    scene.sensor_seed = o.seed;
-    scene.prior.seed = DeriveSeed(o.seed, /*stream=*/2, 0);
+    // As if the scene file said `seed: N` and nothing else about seeds.
+    scene.seed = scene.sensor_seed = scene.prior.seed = o.seed;
   }
   SweepConfig config;
   std::string err = ParseDetectorList(o.detectors, &config.detectors);
-  if (err.empty() && !o.frames.empty())
+  if (err.empty() && (o.has_frames || !o.frames.empty()))
     err = ParseFrameRange(o.frames, static_cast<int>(scene.trajectory.size()), &config.frames);
   if (err.empty() && o.out.empty()) err = "--out DIR is required";
   if (!err.empty()) {
@@ -199,12 +206,10 @@ int RunSweepCommand(const SweepCommandOptions& o) {
     return kExitFailure;
   }
   std::string scene_json = SceneToJson(scene);
-  scene_json.insert(2, "\"mvrp_version\": \"" MVRP_VERSION "\",\n  \"git_commit\": \"" MVRP_GIT_COMMIT
-                       "\",\n  \"command_line\": \"" + [&] {
-                         std::string q;
-                         for (char c : o.command_line) q += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-                         return q;
-                       }() + "\",\n  \"renderer\": \"" + result.context + "\",\n  ");
+  scene_json.insert(2, "\"mvrp_version\": " + JsonString(MVRP_VERSION) + ",\n  \"git_commit\": " +
+                           JsonString(MVRP_GIT_COMMIT) + ",\n  \"command_line\": " +
+                           JsonString(o.command_line) + ",\n  \"renderer\": " +
+                           JsonString(result.context) + ",\n  ");
   std::vector<std::pair<std::string, std::string>> files = {
       {"frames.csv", FramesCsv(result.rows)},
       {"truth.csv", result.truth_csv},

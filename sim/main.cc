@@ -7,7 +7,36 @@
 
 #include "sim/commands.h"
 
+namespace {
+
+// Validator for whole non-negative numbers, with a one-line message in the project's format.
+const CLI::Validator kWholeNumber(
+    [](std::string& s) {
+      if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos)
+        return "expected a non-negative whole number, got '" + s + "'";
+      return std::string();
+    },
+    "N");
+
+int Run(int argc, char** argv);
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {  // library code returns errors; this is the last resort
+    std::string what = e.what();
+    for (char& c : what)
+      if (c == '\n') c = ' ';
+    std::cerr << "mvrp: " << what << "\n";
+    return mvrp::kExitFailure;
+  }
+}
+
+namespace {
+
+int Run(int argc, char** argv) {
   // Page faults are expensive on our machines: keep large per-frame buffers on the heap.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
@@ -28,7 +57,7 @@ int main(int argc, char** argv) {
   mvrp::RenderCommandOptions render;
   auto* render_cmd = app.add_subcommand("render", "render frames to PNG (with truth.csv for --all)");
   render_cmd->add_option("scene", render.scene, "scene file (default: scenes/paper.yaml)");
-  render_cmd->add_option("--frame", render.frame, "render frame K (from 0)")->check(CLI::NonNegativeNumber);
+  render_cmd->add_option("--frame", render.frame, "render frame K (from 0)")->check(kWholeNumber);
   render_cmd->add_flag("--all", render.all, "render every frame into DIR");
   render_cmd->add_option("--out", render.out, "FILE.png (--frame) or DIR (--all)")->required();
   render_cmd->add_flag("--depth", render.depth, "also write depth as 16-bit PNG in millimetres");
@@ -40,7 +69,8 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--out", sweep.out, "output directory")->required();
   sweep_cmd->add_option("--detectors", sweep.detectors, "comma-separated detectors, or all")
       ->capture_default_str();
-  sweep_cmd->add_option("--seed", sweep.seed, "master seed (replaces the scene's seeds)");
+  sweep_cmd->add_option("--seed", sweep.seed, "master seed (replaces the scene's seeds)")
+      ->check(kWholeNumber);
   sweep_cmd->add_option("--frames", sweep.frames, "START:END[:STEP] (inclusive) or i,j,k");
   sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress on stderr");
   sweep_cmd->add_flag("--force", sweep.force, "replace an existing DIR");
@@ -53,16 +83,23 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : mvrp::kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::string what = e.what();
+    for (char& c : what)
+      if (c == '\n') c = ' ';
+    std::cerr << "mvrp: " << what << " (see mvrp --help)\n";
+    return mvrp::kExitBadInput;
   }
   if (*scene_cmd) return mvrp::RunSceneCommand(scene);
   if (*truth_cmd) return mvrp::RunTruthCommand(scene);
   if (*render_cmd) return mvrp::RunRenderCommand(render);
   if (*sweep_cmd) {
     sweep.has_seed = sweep_cmd->count("--seed") > 0;
+    sweep.has_frames = sweep_cmd->count("--frames") > 0;
     for (int i = 0; i < argc; ++i) sweep.command_line += (i ? " " : "") + std::string(argv[i]);
     return mvrp::RunSweepCommand(sweep);
   }
   return mvrp::kExitBadInput;
 }
+
+}  // namespace

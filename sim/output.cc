@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -22,7 +23,8 @@ std::string TempName(const fs::path& target) {
 std::string WriteFileAtomic(const std::string& path, const std::string& data) {
   const fs::path target = fs::path(path).lexically_normal();
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  if (!fs::is_directory(dir)) return path + ": cannot write (directory " + dir.string() + " does not exist)";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return path + ": cannot write (directory " + dir.string() + " does not exist)";
   const std::string tmp = TempName(target);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -30,12 +32,10 @@ std::string WriteFileAtomic(const std::string& path, const std::string& data) {
     out.write(data.data(), static_cast<std::streamsize>(data.size()));
     out.flush();
     if (!out) {
-      std::error_code ec;
       fs::remove(tmp, ec);
       return path + ": write failed (disk full?)";
     }
   }
-  std::error_code ec;
   fs::rename(tmp, target, ec);
   if (ec) {
     fs::remove(tmp, ec);
@@ -60,6 +60,16 @@ StagedDir::StagedDir(const std::string& final_dir, bool force) : force_(force) {
   if (f.filename().empty()) f = f.parent_path();
   final_ = f.string();
   std::error_code ec;
+  // Never replace the working directory or one of its parents (".", "..", "/", ...).
+  const fs::path target = fs::weakly_canonical(fs::absolute(f, ec), ec);
+  const fs::path cwd = fs::current_path(ec);
+  if (final_.empty() || f.filename() == "." || f.filename() == ".." || target == target.root_path() ||
+      (!target.empty() && std::mismatch(target.begin(), target.end(), cwd.begin(), cwd.end()).first ==
+                              target.end())) {
+    error_ = (final_.empty() ? std::string("''") : final_) +
+             ": refusing to write results over the working directory or one of its parents";
+    return;
+  }
   if (fs::exists(f, ec) && !fs::is_directory(f, ec)) {
     error_ = final_ + ": exists and is not a directory";
     return;
@@ -91,13 +101,22 @@ std::string StagedDir::Path(const std::string& name) const { return (fs::path(st
 std::string StagedDir::Commit() {
   if (!error_.empty()) return error_;
   std::error_code ec;
+  // An old directory is moved aside first and deleted only once the new one is in place.
+  std::string old;
   if (fs::exists(final_, ec)) {
     if (!force_ && !fs::is_empty(final_, ec)) return final_ + ": appeared while writing; not replaced";
-    fs::remove_all(final_, ec);
+    old = staging_ + ".old";
+    fs::remove_all(old, ec);
+    fs::rename(final_, old, ec);
     if (ec) return final_ + ": cannot replace (" + ec.message() + ")";
   }
   fs::rename(staging_, final_, ec);
-  if (ec) return final_ + ": cannot move results into place (" + ec.message() + ")";
+  if (ec) {
+    std::error_code ignored;
+    if (!old.empty()) fs::rename(old, final_, ignored);
+    return final_ + ": cannot move results into place (" + ec.message() + ")";
+  }
+  if (!old.empty()) fs::remove_all(old, ec);
   committed_ = true;
   return "";
 }

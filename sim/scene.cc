@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -44,6 +45,11 @@ class MapReader {
   MapReader(const std::string& file, const YAML::Node& node, const std::string& path)
       : file_(file), node_(node), path_(path) {
     if (!node.IsMap()) Fail(node, path.empty() ? "the file" : path, "a map", Shown(node));
+    std::set<std::string> seen;
+    for (const auto& kv : node_)
+      if (!seen.insert(kv.first.Scalar()).second)
+        throw SceneError(Where(file_, kv.first.Mark()) + ": " + Key(kv.first.Scalar()) +
+                         ": duplicate key (each key may appear once)");
   }
 
   bool Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
@@ -132,12 +138,18 @@ class MapReader {
     return Eigen::Vector3d(v[0], v[1], v[2]);
   }
   // Every key of the map as a number (for sections whose keys another module validates).
+  // Booleans (true/false) count as 1/0.
   ParamMap Params() {
     ParamMap p;
     for (const auto& kv : node_) {
       const std::string key = kv.first.Scalar();
       used_.insert(key);
-      p[key] = Number(Key(key), kv.second);
+      bool b = false;
+      if (kv.second.IsScalar() && YAML::convert<bool>::decode(kv.second, b) &&
+          kv.second.Scalar().find_first_of("0123456789") == std::string::npos)
+        p[key] = b ? 1.0 : 0.0;
+      else
+        p[key] = Number(Key(key), kv.second);
     }
     return p;
   }
@@ -272,20 +284,25 @@ void ReadCsvTrajectory(const MapReader& r, const YAML::Node& node, const std::st
     std::vector<double> v;
     std::stringstream ss(line);
     std::string cell;
-    bool ok = true;
+    size_t column = 1;  // 1-based character column of the current cell
+    std::string bad;    // what is wrong, with its column
     while (std::getline(ss, cell, ',')) {
       try {
         size_t used = 0;
-        v.push_back(std::stod(cell, &used));
-        if (cell.find_first_not_of(" \t", used) != std::string::npos) ok = false;
-      } catch (const std::exception&) {
-        ok = false;
+        const double x = std::stod(cell, &used);
+        if (cell.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(x)) throw 0;
+        v.push_back(x);
+      } catch (...) {
+        if (bad.empty()) bad = ":" + std::to_string(column) + ": trajectory.csv: expected a finite number, got '" + cell + "'";
       }
+      column += cell.size() + 1;
     }
-    if (!ok || v.size() != 6) {
-      if (lineno == 1 && s->trajectory.empty() && line.find("x") != std::string::npos) continue;  // header
+    if (!bad.empty() || v.size() != 6) {
+      if (lineno == 1 && s->trajectory.empty() && line.find('x') != std::string::npos) continue;  // header
       throw SceneError(p.string() + ":" + std::to_string(lineno) +
-                       ": trajectory.csv: expected 6 numbers x,y,z,psi,theta,phi, got '" + line + "'");
+                       (bad.empty() ? ": trajectory.csv: expected 6 numbers x,y,z,psi,theta,phi, got " +
+                                          std::to_string(v.size()) + " in '" + line + "'"
+                                    : bad));
     }
     s->trajectory.push_back(Pose{v[0], v[1], v[2], v[3], v[4], v[5]});
   }
@@ -420,7 +437,11 @@ std::string LoadScene(const std::string& path, Scene* scene) {
   Scene s;
   s.path = path;
   try {
-    if (!fs::is_regular_file(path)) return path + ": cannot open scene file (no such file)";
+    std::error_code ec;
+    const auto st = fs::status(path, ec);
+    if (fs::is_directory(st)) return path + ": cannot open scene file (it is a directory)";
+    if (ec || !fs::is_regular_file(st))
+      return path + ": cannot open scene file (" + (ec ? ec.message() : std::string("no such file")) + ")";
     YAML::Node root;
     try {
       root = YAML::LoadFile(path);
@@ -457,7 +478,8 @@ std::string LoadScene(const std::string& path, Scene* scene) {
 std::string DefaultScenePath() {
 #ifdef MVRP_SOURCE_DIR
   const fs::path src = fs::path(MVRP_SOURCE_DIR) / "scenes" / "paper.yaml";
-  if (fs::exists(src)) return src.string();
+  std::error_code ec;
+  if (fs::exists(src, ec)) return src.string();
 #endif
   return "scenes/paper.yaml";
 }
@@ -471,14 +493,7 @@ std::string Num(double v) {
 std::string Vec(const Eigen::Vector3d& v) {
   return "[" + Num(v[0]) + ", " + Num(v[1]) + ", " + Num(v[2]) + "]";
 }
-std::string Quote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
-}
+std::string Quote(const std::string& s) { return JsonString(s); }
 std::string Params(const ParamMap& p) {
   std::string o = "{";
   for (auto it = p.begin(); it != p.end(); ++it)
@@ -504,6 +519,23 @@ ParamMap DetectorParamsFor(const Scene& scene, const std::string& detector) {
   if (own != scene.detectors.end())
     for (const auto& [k, v] : own->second) p[k] = v;
   return p;
+}
+
+std::string JsonString(const std::string& s) {
+  std::string o = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o += static_cast<char>(c);
+    }
+  }
+  return o + "\"";
 }
 
 std::string SceneToJson(const Scene& s) {

@@ -64,6 +64,9 @@ std::string DefaultScenePath();
 // registered detector's resolved parameters.
 std::string SceneToJson(const Scene& scene);
 
+// A JSON string literal (quotes, backslashes and control characters escaped).
+std::string JsonString(const std::string& s);
+
 // The estimator's options: defaults overridden by the `estimator:` section (validated on load).
 struct MvrpOptions;
 MvrpOptions EstimatorOptions(const Scene& scene);

@@ -160,6 +160,7 @@ std::string ParseFrameRange(const std::string& text, int n, std::vector<int>* fr
     for (int f = a; f <= b; f += step) frames->push_back(f);
     return "";
   }
+  if (text.empty() || text.back() == ',') return bad("empty");
   std::stringstream ss(text);
   std::string p;
   while (std::getline(ss, p, ',')) {

@@ -39,6 +39,13 @@ class Tools(unittest.TestCase):
         self.assertGreater(float(rows[("fast", "mvrp")]["e_y_sd"]), 0.0)
         self.assertTrue(os.path.isdir(os.path.join(out, "seed_2")))
         self.assertFalse(os.path.exists(out + ".partial"))
+        # An existing result is replaced only with --force.
+        again = [PY, os.path.join(ROOT, "scripts", "monte_carlo.py"), "--seeds", "2", "--frames",
+                 "0:1", "--detectors", "oracle", "--out", out, "--mvrp", MVRP]
+        r = subprocess.run(again, capture_output=True, text=True)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--force", r.stderr)
+        self.assertEqual(subprocess.run(again + ["--force"], capture_output=True).returncode, 0)
 
     def test_monte_carlo_refuses_one_seed(self):
         r = subprocess.run([PY, os.path.join(ROOT, "scripts", "monte_carlo.py"), "--seeds", "1",

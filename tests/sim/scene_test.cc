@@ -224,7 +224,37 @@ TEST_F(SceneFiles, MissingCsvAndBadCsvRow) {
   EXPECT_NE(e.find("s.yaml:10:8: trajectory.csv: expected a readable CSV file"), std::string::npos) << e;
   Write("bad.csv", "0,80,60,0,0,0\n0,79,59,0,zero,0\n");
   const std::string b = Error(Minimal("", "trajectory:\n  csv: bad.csv\n"));
-  EXPECT_NE(b.find("bad.csv:2: trajectory.csv: expected 6 numbers"), std::string::npos) << b;
+  EXPECT_NE(b.find("bad.csv:2:11: trajectory.csv: expected a finite number, got 'zero'"), std::string::npos) << b;
+  Write("nan.csv", "0,80,60,0,0,0\n0,79,inf,0,0,0\n");
+  const std::string n = Error(Minimal("", "trajectory:\n  csv: nan.csv\n"));
+  EXPECT_NE(n.find("nan.csv:2:6: trajectory.csv: expected a finite number, got 'inf'"), std::string::npos) << n;
+  Write("short.csv", "0,80,60,0,0\n");
+  const std::string sh = Error(Minimal("", "trajectory:\n  csv: short.csv\n"));
+  EXPECT_NE(sh.find("short.csv:1: trajectory.csv: expected 6 numbers x,y,z,psi,theta,phi, got 5"), std::string::npos) << sh;
+}
+
+TEST_F(SceneFiles, DuplicateKeysAreErrors) {
+  const std::string e = Error("camera: {width: 512, height: 384, width: 100, hfov_deg: 55}\n");
+  EXPECT_NE(e.find("s.yaml:1:35: camera.width: duplicate key"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, DetectorBooleansAndUnknownDetectorParameters) {
+  Scene s;
+  ASSERT_EQ(LoadScene(Write("b.yaml", Minimal("detectors:\n  susan:\n    false_corner_tests: true\n")), &s), "");
+  EXPECT_EQ(s.detectors.at("susan").at("false_corner_tests"), 1.0);
+  const std::string e = Error(Minimal("detectors:\n  harris:\n    kk: 0.05\n"));
+  EXPECT_NE(e.find("s.yaml:14:5: detectors.harris.kk:"), std::string::npos) << e;
+  const std::string d = Error(Minimal("detectors:\n  harriss: {}\n"));
+  EXPECT_NE(d.find("s.yaml:13:3: detectors.harriss: unknown detector"), std::string::npos) << d;
+  const std::string o = Error(Minimal("estimator:\n  t1_pix: 4\n"));
+  EXPECT_NE(o.find("s.yaml:13:3: estimator.t1_pix: unknown key"), std::string::npos) << o;
+  const std::string r = Error(Minimal("estimator:\n  t1_px: -4\n"));
+  EXPECT_NE(r.find("s.yaml:13:3: estimator.t1_px: expected"), std::string::npos) << r;
+}
+
+TEST_F(SceneFiles, ADirectoryIsNotASceneFile) {
+  Scene s;
+  EXPECT_NE(LoadScene(dir_.string(), &s).find("cannot open scene file (it is a directory)"), std::string::npos);
 }
 
 TEST_F(SceneFiles, MissingFile) {

@@ -170,6 +170,15 @@ TEST(SweepCli, WritesEveryOutputAndRefusesAnExistingDirectory) {
   EXPECT_FALSE(fs::exists(dir / "errors.png")) << "--force replaced the directory";
   EXPECT_EQ(RunCli("sweep --quiet --detectors nope --out " + (dir / "x").string(), &err), 2);
   EXPECT_NE(err.find("unknown detector 'nope'"), std::string::npos) << err;
+  // Never over the working directory or a parent of it, even with --force; one-line CLI errors.
+  EXPECT_EQ(RunCli("sweep --quiet --frames 0 --force --out .", &err), 2);
+  EXPECT_NE(err.find("refusing to write results over the working directory"), std::string::npos) << err;
+  EXPECT_EQ(RunCli("sweep --quiet --frames 0 --force --out ..", &err), 2);
+  EXPECT_EQ(RunCli("sweep --quiet --seed -3 --out " + (dir / "y").string(), &err), 2);
+  EXPECT_EQ(err, "mvrp: --seed: expected a non-negative whole number, got '-3' (see mvrp --help)");
+  EXPECT_EQ(RunCli("sweep --quiet --frames '' --out " + (dir / "y").string(), &err), 2);
+  EXPECT_NE(err.find("--frames : empty"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir / "y"));
   // Nothing but the result directory is left beside it (no staging leftovers).
   for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
     EXPECT_EQ(e.path().filename().string().find("." + dir.filename().string() + ".partial"), std::string::npos);
