@@ -24,12 +24,14 @@ struct OptionSpec {
   bool integral;
   double lower;
   bool lower_inclusive;
+  double upper = 1e300;  // inclusive
 };
 constexpr OptionSpec kOptionSpecs[] = {
     {"t1_px", false, 0.0, true},          {"t2_percent", false, 0.0, true},
     {"max_iterations", true, 1.0, true},  {"tolerance", false, 0.0, false},
     {"lm_max_iterations", true, 1.0, true}, {"diverged_rms_px", false, 0.0, false},
     {"diverged_step_m", false, 0.0, false}, {"diverged_step_deg", false, 0.0, false},
+    {"gross_error_worst_only", true, 0.0, true, 1.0},
 };
 
 const OptionSpec* FindSpec(const std::string& key) {
@@ -44,10 +46,13 @@ std::string CheckValue(const OptionSpec& s, double value) {
   std::ostringstream e;
   const bool finite = std::isfinite(value);
   const bool integral_ok = !s.integral || (finite && value == std::floor(value) && value <= 1e9);
-  const bool range_ok = finite && (s.lower_inclusive ? value >= s.lower : value > s.lower);
+  const bool range_ok =
+      finite && (s.lower_inclusive ? value >= s.lower : value > s.lower) && value <= s.upper;
   if (integral_ok && range_ok) return "";
   e << "expected " << (s.integral ? "an integer " : "a finite number ")
-    << (s.lower_inclusive ? ">= " : "> ") << s.lower << " for " << s.key << ", got " << value;
+    << (s.lower_inclusive ? ">= " : "> ") << s.lower;
+  if (s.upper < 1e300) e << " and <= " << s.upper;
+  e << " for " << s.key << ", got " << value;
   return e.str();
 }
 
@@ -61,6 +66,7 @@ double* Field(MvrpOptions* o, const std::string& key, int** int_field) {
   if (key == "diverged_step_deg") return &o->diverged_step_deg;
   if (key == "max_iterations") *int_field = &o->max_iterations;
   if (key == "lm_max_iterations") *int_field = &o->lm_max_iterations;
+  if (key == "gross_error_worst_only") *int_field = &o->gross_error_worst_only;
   return nullptr;
 }
 
@@ -77,14 +83,17 @@ Pose WrapAngles(Pose p) {
 }
 
 // The divergence rules of mvrp.h (the pose is the solver's, rms at that pose).
-bool Diverged(const Pose& result, const Pose& initial, double rms, const MvrpOptions& o) {
+// The step bounds grow with the frames the initial value has been carried over.
+bool Diverged(const Pose& result, const Pose& initial, double rms, const MvrpOptions& o,
+              int frames_since_trusted) {
   if (!std::isfinite(rms) || rms > o.diverged_rms_px) return true;
+  const double scale = std::max(1, frames_since_trusted);
   const Eigen::Vector3d dp(result.x - initial.x, result.y - initial.y, result.z - initial.z);
-  if (!(dp.norm() <= o.diverged_step_m)) return true;
+  if (!(dp.norm() <= o.diverged_step_m * scale)) return true;
   const double dangles[3] = {result.psi - initial.psi, result.theta - initial.theta,
                              result.phi - initial.phi};
   for (double d : dangles) {
-    if (!(std::abs(WrapDegrees(d)) <= o.diverged_step_deg)) return true;
+    if (!(std::abs(WrapDegrees(d)) <= o.diverged_step_deg * scale)) return true;
   }
   return false;
 }
@@ -126,7 +135,8 @@ std::map<std::string, double> MvrpOptionValues(const MvrpOptions& o) {
           {"lm_max_iterations", o.lm_max_iterations},
           {"diverged_rms_px", o.diverged_rms_px},
           {"diverged_step_m", o.diverged_step_m},
-          {"diverged_step_deg", o.diverged_step_deg}};
+          {"diverged_step_deg", o.diverged_step_deg},
+          {"gross_error_worst_only", o.gross_error_worst_only}};
 }
 
 const char* ToString(FrameStatus s) {
@@ -143,7 +153,7 @@ MvrpEstimator::MvrpEstimator(const Intrinsics& K, double pitch_deg,
     : K_(K), pitch_deg_(pitch_deg), beacons_(std::move(beacons_tanker)), options_(o) {}
 
 FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extracted,
-                                      const Pose& initial) const {
+                                      const Pose& initial, int frames_since_trusted) const {
   FrameEstimate out;
   out.pose = initial;
   out.status = FrameStatus::kLost;
@@ -169,7 +179,8 @@ FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extrac
     // Step 4: matching and gross error elimination.
     std::vector<Match> pairs = MatchMutualNearest(projected, in_front, extracted);
     std::vector<Match> rejected;
-    EliminateGrossErrors(options_.t1_px, options_.t2_percent, &pairs, &rejected);
+    EliminateGrossErrors(options_.t1_px, options_.t2_percent, options_.gross_error_worst_only != 0,
+                         &pairs, &rejected);
     out.t_match_ms += MsSince(t_match);
     out.pairs = std::move(pairs);
     out.rejected = std::move(rejected);
@@ -200,7 +211,7 @@ FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extrac
 
   out.pose = WrapAngles(current);
   out.reproj_rms_px = ReprojectionRms(K_, pitch_deg_, beacons_, extracted, out.pairs, out.pose);
-  out.status = solved && !Diverged(out.pose, initial, out.reproj_rms_px, options_)
+  out.status = solved && !Diverged(out.pose, initial, out.reproj_rms_px, options_, frames_since_trusted)
                    ? FrameStatus::kOk
                    : FrameStatus::kDiverged;
   return out;
@@ -210,7 +221,7 @@ FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
                                const std::vector<Eigen::Vector3d>& beacons,
                                const std::vector<Eigen::Vector2d>& extracted,
                                const std::vector<Match>& pairs, const Pose& initial,
-                               const MvrpOptions& o) {
+                               const MvrpOptions& o, int frames_since_trusted) {
   FrameEstimate out;
   out.pose = initial;
   out.pairs = pairs;
@@ -225,8 +236,9 @@ FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
   out.t_lm_ms = MsSince(t0);
   out.pose = WrapAngles(solved);
   out.reproj_rms_px = ReprojectionRms(K, pitch_deg, beacons, extracted, pairs, out.pose);
-  out.status = ok && !Diverged(out.pose, initial, out.reproj_rms_px, o) ? FrameStatus::kOk
-                                                                        : FrameStatus::kDiverged;
+  out.status = ok && !Diverged(out.pose, initial, out.reproj_rms_px, o, frames_since_trusted)
+                   ? FrameStatus::kOk
+                   : FrameStatus::kDiverged;
   return out;
 }
 

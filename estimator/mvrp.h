@@ -53,6 +53,9 @@ struct MvrpOptions {
   double diverged_rms_px = 3.0;     // final reprojection RMS above this -> diverged
   double diverged_step_m = 10.0;    // position change from the initial value above this -> diverged
   double diverged_step_deg = 6.0;   // any angle change above this -> diverged (see below)
+  // §4.2 step 3 removes every flagged pair, then re-tests (0, the paper). 1: remove only the
+  // worst flagged pair per pass (see estimator/gross_error.h).
+  int gross_error_worst_only = 0;
 
   // "" when valid, else the first problem ("expected ... for <key>, got ...").
   std::string Check() const;
@@ -84,8 +87,11 @@ class MvrpEstimator {
                 const MvrpOptions& o);
 
   // extracted: points from a detector (pixels). initial: §4.3 initial value (GPS/INS prior or
-  // previous estimate). Thread-safe (const, no shared state).
-  FrameEstimate Estimate(const std::vector<Eigen::Vector2d>& extracted, const Pose& initial) const;
+  // previous estimate). frames_since_trusted: how many frames ago `initial` was estimated (1 for
+  // the previous frame; more after lost or diverged frames carried it forward); the step bounds
+  // are multiplied by it, since the true pose moved that many frames' worth. Thread-safe.
+  FrameEstimate Estimate(const std::vector<Eigen::Vector2d>& extracted, const Pose& initial,
+                         int frames_since_trusted = 1) const;
 
   const Intrinsics& intrinsics() const { return K_; }
   double pitch_deg() const { return pitch_deg_; }
@@ -106,6 +112,6 @@ FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
                                const std::vector<Eigen::Vector3d>& beacons,
                                const std::vector<Eigen::Vector2d>& extracted,
                                const std::vector<Match>& pairs, const Pose& initial,
-                               const MvrpOptions& o);
+                               const MvrpOptions& o, int frames_since_trusted = 1);
 
 }  // namespace mvrp

@@ -40,6 +40,7 @@ struct DetectorChain::Impl {
   std::unique_ptr<MvrpEstimator> estimator;
   std::unique_ptr<Detector> detector;  // null for the oracles
   Pose next_initial;
+  int frames_since_trusted = 1;  // frames since next_initial was estimated
   std::vector<FeaturePoint> points;
 };
 
@@ -96,10 +97,15 @@ const DetectorChain::Frame& DetectorChain::Step(const cv::Mat& v, const std::vec
     f.n_miss += !found;
   }
   f.initial = m.next_initial;
-  f.mvrp = m.estimator->Estimate(f.extracted, f.initial);
+  f.mvrp = m.estimator->Estimate(f.extracted, f.initial, m.frames_since_trusted);
   f.pnp = SolvePnpEstimate(m.scene->intrinsics, m.scene->pitch_deg, m.scene->beacons, f.extracted,
-                           f.mvrp.pairs, f.initial, m.options);
-  m.next_initial = f.mvrp.status == FrameStatus::kOk ? f.mvrp.pose : f.initial;
+                           f.mvrp.pairs, f.initial, m.options, m.frames_since_trusted);
+  if (f.mvrp.status == FrameStatus::kOk) {
+    m.next_initial = f.mvrp.pose;
+    m.frames_since_trusted = 1;
+  } else {
+    ++m.frames_since_trusted;  // the initial value is carried forward; the truth moves on
+  }
   return f;
 }
 

@@ -333,13 +333,31 @@ TEST(MvrpOptions, ValuesListEveryKeyAndRoundTrip) {
   o.t1_px = 4;
   o.lm_max_iterations = 12;
   o.diverged_step_deg = 15;
+  o.gross_error_worst_only = 1;
   const auto values = MvrpOptionValues(o);
-  EXPECT_EQ(values.size(), 8u);
+  EXPECT_EQ(values.size(), 9u);
   MvrpOptions copy;
   for (const auto& [key, value] : values) EXPECT_EQ(SetMvrpOption(&copy, key, value), "") << key;
   EXPECT_EQ(MvrpOptionValues(copy), values);
   EXPECT_EQ(values.at("lm_max_iterations"), 12);
   EXPECT_EQ(values.at("tolerance"), 1e-6);
+  EXPECT_EQ(values.at("gross_error_worst_only"), 1);
+  EXPECT_NE(SetMvrpOption(&copy, "gross_error_worst_only", 2), "");
+}
+
+// After frames whose estimate was not trusted, the initial value is that many frames old: the
+// step bounds scale with it, so a correct solution is not flagged for the truth having moved on.
+TEST(MvrpEstimator, StepBoundsScaleWithFramesSinceTheInitialValueWasTrusted) {
+  MvrpOptions o;
+  o.diverged_step_m = 1.0;
+  const MvrpEstimator est = PaperEstimator(o);
+  const Pose truth = PreContact();
+  const auto uv = testing::ProjectBeacons(truth, PaperBeacons());
+  const Pose stale = Offset(truth, 0, 1.5, 1.5, 0, 0, 0);  // 2.1 m behind: three frames' motion
+  EXPECT_EQ(est.Estimate(uv, stale, 1).status, FrameStatus::kDiverged);
+  const FrameEstimate f = est.Estimate(uv, stale, 3);
+  EXPECT_EQ(f.status, FrameStatus::kOk);
+  EXPECT_LT(MaxError(f.pose, truth), 1e-6);
 }
 
 }  // namespace
