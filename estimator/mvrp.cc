@@ -83,7 +83,9 @@ Pose WrapAngles(Pose p) {
 }
 
 // The divergence rules of mvrp.h (the pose is the solver's, rms at that pose).
-// The step bounds grow with the frames the initial value has been carried over.
+// The position bound grows with the frames the initial value has been carried over (the receiver
+// keeps closing in); the attitude bound does not (the relative attitude barely changes in an
+// approach, and a larger one let wrong-correspondence minima through in the sweep).
 bool Diverged(const Pose& result, const Pose& initial, double rms, const MvrpOptions& o,
               int frames_since_trusted) {
   if (!std::isfinite(rms) || rms > o.diverged_rms_px) return true;
@@ -93,7 +95,7 @@ bool Diverged(const Pose& result, const Pose& initial, double rms, const MvrpOpt
   const double dangles[3] = {result.psi - initial.psi, result.theta - initial.theta,
                              result.phi - initial.phi};
   for (double d : dangles) {
-    if (!(std::abs(WrapDegrees(d)) <= o.diverged_step_deg * scale)) return true;
+    if (!(std::abs(WrapDegrees(d)) <= o.diverged_step_deg)) return true;
   }
   return false;
 }

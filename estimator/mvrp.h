@@ -88,8 +88,9 @@ class MvrpEstimator {
 
   // extracted: points from a detector (pixels). initial: §4.3 initial value (GPS/INS prior or
   // previous estimate). frames_since_trusted: how many frames ago `initial` was estimated (1 for
-  // the previous frame; more after lost or diverged frames carried it forward); the step bounds
-  // are multiplied by it, since the true pose moved that many frames' worth. Thread-safe.
+  // the previous frame; more after lost or diverged frames carried it forward); the position step
+  // bound is multiplied by it, since the receiver moved that many frames' worth (the attitude
+  // bound is not: see mvrp.cc). Thread-safe.
   FrameEstimate Estimate(const std::vector<Eigen::Vector2d>& extracted, const Pose& initial,
                          int frames_since_trusted = 1) const;
 
