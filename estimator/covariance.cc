@@ -7,8 +7,8 @@
 namespace mvrp {
 
 bool PoseCovariance(const Intrinsics& K, double pitch_deg,
-                    const std::vector<Eigen::Vector3d>& beacons, const Pose& pose,
-                    double sigma_px, Eigen::Matrix<double, 6, 6>* cov) {
+                    const std::vector<Eigen::Vector3d>& beacons, const Pose& pose, double sigma_px,
+                    Eigen::Matrix<double, 6, 6>* cov) {
   if (beacons.size() < 3) return false;
   Eigen::Matrix<double, Eigen::Dynamic, 6> J;
   if (!ProjectionJacobian(K, pitch_deg, beacons, pose, &J)) return false;

@@ -18,7 +18,7 @@ namespace mvrp {
 // beacons: only those used (matched). Returns false when a beacon is behind the camera, when
 // there are fewer than 3, or when J^T J is singular (smallest eigenvalue <= 1e-12 x largest).
 bool PoseCovariance(const Intrinsics& K, double pitch_deg,
-                    const std::vector<Eigen::Vector3d>& beacons, const Pose& pose,
-                    double sigma_px, Eigen::Matrix<double, 6, 6>* cov);
+                    const std::vector<Eigen::Vector3d>& beacons, const Pose& pose, double sigma_px,
+                    Eigen::Matrix<double, 6, 6>* cov);
 
 }  // namespace mvrp

@@ -18,9 +18,8 @@ void EliminateGrossErrors(double t1_px, double t2_percent, bool worst_only,
       const double d = (*pairs)[i].distance_px;
       if (!(d > t1_px)) continue;
       const double mean_others = (sum - d) / (n - 1);
-      const double excess_percent = mean_others > 0
-                                        ? (d - mean_others) / mean_others * 100.0
-                                        : std::numeric_limits<double>::infinity();
+      const double excess_percent = mean_others > 0 ? (d - mean_others) / mean_others * 100.0
+                                                    : std::numeric_limits<double>::infinity();
       if (excess_percent > t2_percent) {
         flagged[i] = true;
         if (worst < 0 || d > (*pairs)[worst].distance_px) worst = i;
@@ -30,8 +29,10 @@ void EliminateGrossErrors(double t1_px, double t2_percent, bool worst_only,
     if (worst_only) std::fill(flagged.begin(), flagged.end(), false), flagged[worst] = true;
     std::vector<Match> kept;
     for (size_t i = 0; i < pairs->size(); ++i) {
-      if (!flagged[i]) kept.push_back((*pairs)[i]);
-      else if (rejected) rejected->push_back((*pairs)[i]);
+      if (!flagged[i])
+        kept.push_back((*pairs)[i]);
+      else if (rejected)
+        rejected->push_back((*pairs)[i]);
     }
     pairs->swap(kept);
   }

@@ -8,11 +8,11 @@
 // Two readings. The paper's step 3 ("remove the wrong matched point pairs ... and return to
 // step 2"): every flagged pair of a pass is removed at once, then the test is repeated (the
 // default, worst_only = false). The alternative (worst_only = true): ONE pair per pass, the flagged
-// pair with the largest d_i, then every d_bar is recomputed. A gross error inflates the d_bar of the
-// others, and a second gross error inflates the d_bar of the first, so a pass's verdicts depend on
-// pairs that are about to go; removing the worst and re-testing makes every verdict against a set
-// that no longer contains a larger known error. Both agree on the usual case of one or two clear
-// outliers among good pairs.
+// pair with the largest d_i, then every d_bar is recomputed. A gross error inflates the d_bar of
+// the others, and a second gross error inflates the d_bar of the first, so a pass's verdicts depend
+// on pairs that are about to go; removing the worst and re-testing makes every verdict against a
+// set that no longer contains a larger known error. Both agree on the usual case of one or two
+// clear outliers among good pairs.
 //
 // Edge cases: a single pair has no others and is never a gross error. When d_bar = 0 (all other
 // pairs exact) the relative excess is taken as infinite, so d_i > T1 alone decides.

@@ -37,9 +37,12 @@ Intrinsics Intrinsics::FromHorizontalFov(int width, int height, double hfov_deg)
 
 std::string Intrinsics::Check() const {
   std::ostringstream e;
-  if (width <= 0 || height <= 0) e << "image size must be positive, got " << width << "x" << height;
-  else if (!(fx > 0) || !(fy > 0)) e << "focal lengths must be positive, got fx=" << fx << " fy=" << fy;
-  else if (!std::isfinite(cx) || !std::isfinite(cy)) e << "principal point must be finite";
+  if (width <= 0 || height <= 0)
+    e << "image size must be positive, got " << width << "x" << height;
+  else if (!(fx > 0) || !(fy > 0))
+    e << "focal lengths must be positive, got fx=" << fx << " fy=" << fy;
+  else if (!std::isfinite(cx) || !std::isfinite(cy))
+    e << "principal point must be finite";
   return e.str();
 }
 

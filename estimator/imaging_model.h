@@ -10,15 +10,16 @@
 // where the tanker rotations are right-handed (counter-clockwise seen from the axis' positive end)
 // rotations of the tanker body, so  p_U = t + Rz(psi) Rx(theta) Ry(phi) p_T.  The paper's sign of
 // M_r(alpha, X_U) is ambiguous; the one that makes the camera look up is  Rx(alpha)^T  (a rotation
-// of the frame, not of the point), and M_e maps pitched-frame (X, Y, Z) to camera (X, -Z, Y), so that
+// of the frame, not of the point), and M_e maps pitched-frame (X, Y, Z) to camera (X, -Z, Y), so
+// that
 //     x_C = X_U,   y_C = sin(a) Y_U - cos(a) Z_U,   z_C = cos(a) Y_U + sin(a) Z_U.
 // A point at elevation alpha straight ahead lands on the optical axis.
 //
 // Pixels: OpenCV's convention. Integer coordinates are pixel centres, origin top-left, v down:
 //     u = fx x_C / z_C + cx,   v = fy y_C / z_C + cy.
 // A pixel (i, j) covers [i - 0.5, i + 0.5) x [j - 0.5, j + 0.5); "in the image" means inside that
-// area of some pixel. The renderer's GL projection (render/) is built from these K so that it draws a
-// point exactly where this model projects it.
+// area of some pixel. The renderer's GL projection (render/) is built from these K so that it draws
+// a point exactly where this model projects it.
 #pragma once
 
 #include <Eigen/Core>
@@ -70,9 +71,15 @@ void TankerRotation(const T psi, const T theta, const T phi, T R[9]) {
   const T a10 = sp, a11 = cp * ct, a12 = -cp * st;
   const T a20 = T(0), a21 = st, a22 = ct;
   // ... * Ry(phi), Ry = [[cf, 0, sf], [0, 1, 0], [-sf, 0, cf]]
-  R[0] = a00 * cf - a02 * sf;  R[1] = a01;  R[2] = a00 * sf + a02 * cf;
-  R[3] = a10 * cf - a12 * sf;  R[4] = a11;  R[5] = a10 * sf + a12 * cf;
-  R[6] = a20 * cf - a22 * sf;  R[7] = a21;  R[8] = a20 * sf + a22 * cf;
+  R[0] = a00 * cf - a02 * sf;
+  R[1] = a01;
+  R[2] = a00 * sf + a02 * cf;
+  R[3] = a10 * cf - a12 * sf;
+  R[4] = a11;
+  R[5] = a10 * sf + a12 * cf;
+  R[6] = a20 * cf - a22 * sf;
+  R[7] = a21;
+  R[8] = a20 * sf + a22 * cf;
 }
 
 // p_C = M p_T for pose parameters params = (x, y, z, psi, theta, phi) in metres and radians and the

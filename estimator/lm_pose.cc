@@ -17,8 +17,7 @@ namespace {
 struct ReprojectionError {
   ReprojectionError(const Intrinsics& K, double pitch_rad, const Eigen::Vector3d& p_tanker,
                     const Eigen::Vector2d& observed)
-      : fx(K.fx), fy(K.fy), cx(K.cx), cy(K.cy), pitch_rad(pitch_rad), p_t(p_tanker),
-        uv(observed) {}
+      : fx(K.fx), fy(K.fy), cx(K.cx), cy(K.cy), pitch_rad(pitch_rad), p_t(p_tanker), uv(observed) {}
 
   template <typename T>
   bool operator()(const T* const params, T* residuals) const {

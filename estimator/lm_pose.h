@@ -33,7 +33,7 @@ struct LmPoseSummary {
   int iterations = 0;       // LM iterations (successful and unsuccessful)
   double initial_cost = 0;  // 1/2 sum of squared residuals, px^2
   double final_cost = 0;
-  std::string message;      // Ceres' termination message
+  std::string message;  // Ceres' termination message
 };
 
 // Solves for the pose from `initial` using the given pairs (beacon index into beacons_tanker, point

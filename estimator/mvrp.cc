@@ -27,10 +27,14 @@ struct OptionSpec {
   double upper = 1e300;  // inclusive
 };
 constexpr OptionSpec kOptionSpecs[] = {
-    {"t1_px", false, 0.0, true},          {"t2_percent", false, 0.0, true},
-    {"max_iterations", true, 1.0, true},  {"tolerance", false, 0.0, false},
-    {"lm_max_iterations", true, 1.0, true}, {"diverged_rms_px", false, 0.0, false},
-    {"diverged_step_m", false, 0.0, false}, {"diverged_step_deg", false, 0.0, false},
+    {"t1_px", false, 0.0, true},
+    {"t2_percent", false, 0.0, true},
+    {"max_iterations", true, 1.0, true},
+    {"tolerance", false, 0.0, false},
+    {"lm_max_iterations", true, 1.0, true},
+    {"diverged_rms_px", false, 0.0, false},
+    {"diverged_step_m", false, 0.0, false},
+    {"diverged_step_deg", false, 0.0, false},
     {"gross_error_worst_only", true, 0.0, true, 1.0},
 };
 
@@ -143,9 +147,12 @@ std::map<std::string, double> MvrpOptionValues(const MvrpOptions& o) {
 
 const char* ToString(FrameStatus s) {
   switch (s) {
-    case FrameStatus::kOk: return "ok";
-    case FrameStatus::kLost: return "lost";
-    case FrameStatus::kDiverged: return "diverged";
+    case FrameStatus::kOk:
+      return "ok";
+    case FrameStatus::kLost:
+      return "lost";
+    case FrameStatus::kDiverged:
+      return "diverged";
   }
   return "?";
 }
@@ -201,8 +208,7 @@ FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extrac
     if (!ok) {  // the solver gave nothing usable: report where we are, diverged
       out.pose = WrapAngles(current);
       out.status = FrameStatus::kDiverged;
-      out.reproj_rms_px =
-          ReprojectionRms(K_, pitch_deg_, beacons_, extracted, out.pairs, out.pose);
+      out.reproj_rms_px = ReprojectionRms(K_, pitch_deg_, beacons_, extracted, out.pairs, out.pose);
       return out;
     }
     solved = true;
@@ -213,9 +219,10 @@ FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extrac
 
   out.pose = WrapAngles(current);
   out.reproj_rms_px = ReprojectionRms(K_, pitch_deg_, beacons_, extracted, out.pairs, out.pose);
-  out.status = solved && !Diverged(out.pose, initial, out.reproj_rms_px, options_, frames_since_trusted)
-                   ? FrameStatus::kOk
-                   : FrameStatus::kDiverged;
+  out.status =
+      solved && !Diverged(out.pose, initial, out.reproj_rms_px, options_, frames_since_trusted)
+          ? FrameStatus::kOk
+          : FrameStatus::kDiverged;
   return out;
 }
 

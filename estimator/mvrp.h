@@ -45,14 +45,14 @@
 namespace mvrp {
 
 struct MvrpOptions {
-  double t1_px = 5.0;               // §4.2 T1
-  double t2_percent = 50.0;         // §4.2 T2
-  int max_iterations = 20;          // cap on the outer loop of §4 steps 1-5
-  double tolerance = 1e-6;          // stop when the pose change (metres; radians) is below this
-  int lm_max_iterations = 50;       // Ceres LM iterations per solve
-  double diverged_rms_px = 3.0;     // final reprojection RMS above this -> diverged
-  double diverged_step_m = 10.0;    // position change from the initial value above this -> diverged
-  double diverged_step_deg = 6.0;   // any angle change above this -> diverged (see below)
+  double t1_px = 5.0;              // §4.2 T1
+  double t2_percent = 50.0;        // §4.2 T2
+  int max_iterations = 20;         // cap on the outer loop of §4 steps 1-5
+  double tolerance = 1e-6;         // stop when the pose change (metres; radians) is below this
+  int lm_max_iterations = 50;      // Ceres LM iterations per solve
+  double diverged_rms_px = 3.0;    // final reprojection RMS above this -> diverged
+  double diverged_step_m = 10.0;   // position change from the initial value above this -> diverged
+  double diverged_step_deg = 6.0;  // any angle change above this -> diverged (see below)
   // §4.2 step 3 removes every flagged pair, then re-tests (0, the paper). 1: remove only the
   // worst flagged pair per pass (see estimator/gross_error.h).
   int gross_error_worst_only = 0;

@@ -39,8 +39,10 @@ struct OsMesaContext::Impl {
 std::unique_ptr<OsMesaContext> OsMesaContext::Create(std::string* error) {
   auto impl = std::make_unique<Impl>();
   std::vector<std::string> names;
-  if (const char* env = std::getenv("MVRP_OSMESA_LIBRARY")) names.push_back(env);
-  else names = {"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"};
+  if (const char* env = std::getenv("MVRP_OSMESA_LIBRARY"))
+    names.push_back(env);
+  else
+    names = {"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"};
   std::string why;
   for (const auto& n : names) {
     impl->lib = dlopen(n.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -52,7 +54,8 @@ std::unique_ptr<OsMesaContext> OsMesaContext::Create(std::string* error) {
     *error = "OSMesa is not available (" + why + "); install libosmesa6 (scripts/install-deps.sh)";
     return nullptr;
   }
-  auto create = reinterpret_cast<Impl::CreateAttribsFn>(dlsym(impl->lib, "OSMesaCreateContextAttribs"));
+  auto create =
+      reinterpret_cast<Impl::CreateAttribsFn>(dlsym(impl->lib, "OSMesaCreateContextAttribs"));
   impl->make_current = reinterpret_cast<Impl::MakeCurrentFn>(dlsym(impl->lib, "OSMesaMakeCurrent"));
   impl->destroy = reinterpret_cast<Impl::DestroyFn>(dlsym(impl->lib, "OSMesaDestroyContext"));
   impl->get_proc = reinterpret_cast<Impl::GetProcFn>(dlsym(impl->lib, "OSMesaGetProcAddress"));
@@ -60,9 +63,17 @@ std::unique_ptr<OsMesaContext> OsMesaContext::Create(std::string* error) {
     *error = "the OSMesa library lacks OSMesaCreateContextAttribs (Mesa 12 or newer is needed)";
     return nullptr;
   }
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_PROFILE,
-                         OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                         OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   impl->ctx = create(attribs, nullptr);
   if (!impl->ctx) {
     *error = "OSMesa could not create a GL 3.3 core context";

@@ -25,7 +25,8 @@ class GlContext {
   virtual bool MakeCurrent() = 0;
   // The GL functions, loaded through this context.
   const GlApi& gl() const { return gl_; }
-  // What the driver says it is ("llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6").
+  // What the driver says it is ("llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile)
+  // Mesa 22.3.6").
   std::string Description() const;
 
  protected:

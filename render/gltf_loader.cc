@@ -10,7 +10,8 @@
 namespace mvrp {
 namespace {
 
-// Reads accessor `index` as floats (VEC3) or indices (SCALAR); false when the layout is unsupported.
+// Reads accessor `index` as floats (VEC3) or indices (SCALAR); false when the layout is
+// unsupported.
 bool ReadFloat3(const tinygltf::Model& m, int index, std::vector<Eigen::Vector3f>* out) {
   if (index < 0 || index >= static_cast<int>(m.accessors.size())) return false;
   const auto& a = m.accessors[index];
@@ -50,9 +51,14 @@ bool ReadIndices(const tinygltf::Model& m, int index, std::vector<std::uint32_t>
   for (size_t i = 0; i < a.count; ++i) {
     const unsigned char* p = b.data() + start + stride * i;
     std::uint32_t x = 0;
-    if (size == 1) x = *p;
-    else if (size == 2) { std::uint16_t s; std::memcpy(&s, p, 2); x = s; }
-    else std::memcpy(&x, p, 4);
+    if (size == 1)
+      x = *p;
+    else if (size == 2) {
+      std::uint16_t s;
+      std::memcpy(&s, p, 2);
+      x = s;
+    } else
+      std::memcpy(&x, p, 4);
     (*out)[i] = x;
   }
   return true;
@@ -66,7 +72,8 @@ Eigen::Matrix4d NodeMatrix(const tinygltf::Node& n) {
     return m;
   }
   Eigen::Affine3d t = Eigen::Affine3d::Identity();
-  if (n.translation.size() == 3) t.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.translation.size() == 3)
+    t.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
   if (n.rotation.size() == 4)
     t.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
   if (n.scale.size() == 3) t.scale(Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]));
@@ -148,7 +155,8 @@ struct Loader {
     if (!has_normals) {
       nrm.assign(pos.size(), Eigen::Vector3f::Zero());
       for (size_t t = 0; t + 2 < idx.size(); t += 3) {
-        const Eigen::Vector3f n = (pos[idx[t + 1]] - pos[idx[t]]).cross(pos[idx[t + 2]] - pos[idx[t]]);
+        const Eigen::Vector3f n =
+            (pos[idx[t + 1]] - pos[idx[t]]).cross(pos[idx[t + 2]] - pos[idx[t]]);
         for (int k = 0; k < 3; ++k) nrm[idx[t + k]] += n;
       }
     }
@@ -177,7 +185,10 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
   const auto st = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::is_regular_file(st))
     return path + ": cannot open glTF file (" +
-           (ec ? ec.message() : std::filesystem::is_directory(st) ? "it is a directory" : "no such file") + ")";
+           (ec                                  ? ec.message()
+            : std::filesystem::is_directory(st) ? "it is a directory"
+                                                : "no such file") +
+           ")";
   tinygltf::TinyGLTF gltf;
   tinygltf::Model model;
   std::string err, warn;
@@ -194,11 +205,14 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
   MeshData out;
   Loader loader{model, path, default_color, &out, "", 0};
   if (!model.scenes.empty()) {
-    const int s = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size())
-                      ? model.defaultScene : 0;
+    const int s =
+        model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size())
+            ? model.defaultScene
+            : 0;
     for (int n : model.scenes[s].nodes) loader.Node(n, Eigen::Matrix4d::Identity());
   } else {
-    for (size_t n = 0; n < model.nodes.size(); ++n) loader.Node(static_cast<int>(n), Eigen::Matrix4d::Identity());
+    for (size_t n = 0; n < model.nodes.size(); ++n)
+      loader.Node(static_cast<int>(n), Eigen::Matrix4d::Identity());
   }
   if (!loader.error.empty()) return loader.error;
   if (out.indices.empty()) return path + ": the glTF file has no triangle mesh";

@@ -9,9 +9,9 @@
 namespace mvrp {
 
 struct MeshData {
-  std::vector<float> positions;  // x, y, z per vertex
-  std::vector<float> normals;    // unit normals, x, y, z per vertex
-  std::vector<float> colors;     // linear r, g, b per vertex
+  std::vector<float> positions;        // x, y, z per vertex
+  std::vector<float> normals;          // unit normals, x, y, z per vertex
+  std::vector<float> colors;           // linear r, g, b per vertex
   std::vector<std::uint32_t> indices;  // triangles
 
   std::size_t vertex_count() const { return positions.size() / 3; }

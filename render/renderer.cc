@@ -209,7 +209,8 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
   const std::vector<float>* attrs[3] = {&mesh.positions, &mesh.normals, &mesh.colors};
   for (int i = 0; i < 3; ++i) {
     gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo[i]);
-    gl.BufferData(GL_ARRAY_BUFFER, attrs[i]->size() * sizeof(float), attrs[i]->data(), GL_STATIC_DRAW);
+    gl.BufferData(GL_ARRAY_BUFFER, attrs[i]->size() * sizeof(float), attrs[i]->data(),
+                  GL_STATIC_DRAW);
     gl.VertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
     gl.EnableVertexAttribArray(i);
   }
@@ -228,12 +229,17 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
     gl.GenFramebuffers(1, fbo);
     gl.BindFramebuffer(GL_FRAMEBUFFER, *fbo);
     gl.BindRenderbuffer(GL_RENDERBUFFER, color);
-    if (samples > 1) gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA32F, width, height);
-    else gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width, height);
+    if (samples > 1)
+      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA32F, width, height);
+    else
+      gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width, height);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
     gl.BindRenderbuffer(GL_RENDERBUFFER, depth);
-    if (samples > 1) gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, width, height);
-    else gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+    if (samples > 1)
+      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, width,
+                                        height);
+    else
+      gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
     return gl.CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
   };
@@ -280,7 +286,8 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
   // Sky.
   gl.Disable(GL_DEPTH_TEST);
   gl.UseProgram(g.sky);
-  gl.Uniform4f(g.U(g.sky, "u_intr"), float(view.fx), float(view.fy), float(view.cx), float(view.cy));
+  gl.Uniform4f(g.U(g.sky, "u_intr"), float(view.fx), float(view.fy), float(view.cx),
+               float(view.cy));
   gl.Uniform1f(g.U(g.sky, "u_height"), float(H));
   SetVec(gl, g.U(g.sky, "u_up"), view.up_camera.normalized());
   SetVec(gl, g.U(g.sky, "u_zenith"), options_.sky_zenith);
@@ -329,7 +336,8 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
                                view.camera_from_tanker.block<3, 1>(0, 3);
     out->beacon_depth[i] = pc.z();
     if (pc.z() <= kNear) continue;
-    const Eigen::Vector2d uv(view.fx * pc.x() / pc.z() + view.cx, view.fy * pc.y() / pc.z() + view.cy);
+    const Eigen::Vector2d uv(view.fx * pc.x() / pc.z() + view.cx,
+                             view.fy * pc.y() / pc.z() + view.cy);
     out->beacon_uv[i] = uv;
     if (uv.x() < -0.5 || uv.x() >= W - 0.5 || uv.y() < -0.5 || uv.y() >= H - 0.5) continue;
     const int u = std::clamp(static_cast<int>(std::lround(uv.x())), 0, W - 1);
@@ -352,7 +360,8 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
     const Eigen::Vector3d color = options_.beacon.color * options_.beacon.intensity;
     for (size_t i = 0; i < nb; ++i) {
       if (!out->beacon_visible[i]) continue;
-      const double radius = options_.beacon.radius_m * 0.5 * (view.fx + view.fy) / out->beacon_depth[i];
+      const double radius =
+          options_.beacon.radius_m * 0.5 * (view.fx + view.fy) / out->beacon_depth[i];
       const double reach = radius + 4.0 * sigma + 2.0;
       const double wx = out->beacon_uv[i].x() + 0.5, wy = H - (out->beacon_uv[i].y() + 0.5);
       gl.Uniform4f(g.U(g.beacon, "u_rect"), float(2.0 * (wx - reach) / W - 1.0),

@@ -36,16 +36,18 @@ constexpr double kOcclusionToleranceM = 0.25;
 // What the camera is and where it looks, as plain numbers (the renderer decides no pose).
 struct RenderView {
   int width = 0, height = 0;
-  double fx = 0, fy = 0, cx = 0, cy = 0;          // OpenCV pixel convention
-  Eigen::Matrix4d camera_from_tanker = Eigen::Matrix4d::Identity();  // camera: x right, y down, z forward
-  Eigen::Vector3d up_camera = -Eigen::Vector3d::UnitY();   // world up, camera frame (sky)
-  Eigen::Vector3d sun_camera = -Eigen::Vector3d::UnitY();  // unit vector toward the sun, camera frame
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // OpenCV pixel convention
+  Eigen::Matrix4d camera_from_tanker =
+      Eigen::Matrix4d::Identity();                        // camera: x right, y down, z forward
+  Eigen::Vector3d up_camera = -Eigen::Vector3d::UnitY();  // world up, camera frame (sky)
+  Eigen::Vector3d sun_camera =
+      -Eigen::Vector3d::UnitY();  // unit vector toward the sun, camera frame
   std::uint64_t noise_seed = 0;
 };
 
 struct RenderedFrame {
-  cv::Mat rgb;    // CV_8UC3, R G B, top row first
-  cv::Mat depth;  // CV_32FC1, camera z in metres, 0 where only sky is seen
+  cv::Mat rgb;                             // CV_8UC3, R G B, top row first
+  cv::Mat depth;                           // CV_32FC1, camera z in metres, 0 where only sky is seen
   std::vector<Eigen::Vector2d> beacon_uv;  // exact projection of each beacon centre
   std::vector<double> beacon_depth;        // camera z of each beacon centre
   std::vector<bool> beacon_visible;        // drawn (see the header comment)

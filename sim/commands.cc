@@ -13,9 +13,9 @@
 #include "sim/sweep.h"
 #include "sim/truth.h"
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdlib>
-#include <unistd.h>
 
 namespace mvrp {
 namespace {
@@ -73,7 +73,8 @@ int RunRenderCommand(const RenderCommandOptions& o) {
     return kExitBadInput;
   }
   if (!o.all && o.frame >= n) {
-    std::cerr << "mvrp render: --frame " << o.frame << ": the scene has frames 0.." << n - 1 << "\n";
+    std::cerr << "mvrp render: --frame " << o.frame << ": the scene has frames 0.." << n - 1
+              << "\n";
     return kExitBadInput;
   }
   if (o.out.empty()) {
@@ -159,7 +160,9 @@ std::string ShellQuote(const std::string& s) {
 
 std::string FileSafe(const std::string& name) {
   std::string o;
-  for (char c : name) o += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '+') ? c : '_';
+  for (char c : name)
+    o +=
+        (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '+') ? c : '_';
   return o;
 }
 
@@ -190,11 +193,12 @@ int RunSweepCommand(const SweepCommandOptions& o) {
   const bool tty = isatty(STDERR_FILENO);
   if (!o.quiet) {
     config.progress = [&](int done, int total) {
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double eta = done > 0 ? el / done * (total - done) : 0;
       if (tty || done == total || done % 10 == 0) {
-        std::fprintf(stderr, "%ssweep: frame %d of %d, elapsed %.1f s, ETA %.1f s%s", tty ? "\r" : "",
-                     done, total, el, eta, tty && done < total ? "" : "\n");
+        std::fprintf(stderr, "%ssweep: frame %d of %d, elapsed %.1f s, ETA %.1f s%s",
+                     tty ? "\r" : "", done, total, el, eta, tty && done < total ? "" : "\n");
         std::fflush(stderr);
       }
     };
@@ -206,10 +210,10 @@ int RunSweepCommand(const SweepCommandOptions& o) {
     return kExitFailure;
   }
   std::string scene_json = SceneToJson(scene);
-  scene_json.insert(2, "\"mvrp_version\": " + JsonString(MVRP_VERSION) + ",\n  \"git_commit\": " +
-                           JsonString(MVRP_GIT_COMMIT) + ",\n  \"command_line\": " +
-                           JsonString(o.command_line) + ",\n  \"renderer\": " +
-                           JsonString(result.context) + ",\n  ");
+  scene_json.insert(2, "\"mvrp_version\": " + JsonString(MVRP_VERSION) +
+                           ",\n  \"git_commit\": " + JsonString(MVRP_GIT_COMMIT) +
+                           ",\n  \"command_line\": " + JsonString(o.command_line) +
+                           ",\n  \"renderer\": " + JsonString(result.context) + ",\n  ");
   std::vector<std::pair<std::string, std::string>> files = {
       {"frames.csv", FramesCsv(result.rows)},
       {"truth.csv", result.truth_csv},
@@ -219,7 +223,8 @@ int RunSweepCommand(const SweepCommandOptions& o) {
       {"trajectory_truth.tum", TumTrajectory(result.rows, "", "")}};
   for (const auto& d : config.detectors) {
     files.push_back({"trajectory_" + FileSafe(d) + ".tum", TumTrajectory(result.rows, d, "mvrp")});
-    files.push_back({"trajectory_" + FileSafe(d) + "_solvepnp.tum", TumTrajectory(result.rows, d, "solvepnp")});
+    files.push_back(
+        {"trajectory_" + FileSafe(d) + "_solvepnp.tum", TumTrajectory(result.rows, d, "solvepnp")});
   }
   for (const auto& [name, data] : files) {
     err = WriteFileAtomic(staged.Path(name), data);
@@ -230,10 +235,12 @@ int RunSweepCommand(const SweepCommandOptions& o) {
   }
   if (o.plots) {
     const std::string cmd = "MPLBACKEND=Agg /usr/bin/python3 " +
-                            ShellQuote(std::string(MVRP_SOURCE_DIR) + "/scripts/plot_errors.py") + " " +
-                            ShellQuote(staged.Path("")) + (o.quiet ? " 2>/dev/null" : "") + " >/dev/null";
+                            ShellQuote(std::string(MVRP_SOURCE_DIR) + "/scripts/plot_errors.py") +
+                            " " + ShellQuote(staged.Path("")) + (o.quiet ? " 2>/dev/null" : "") +
+                            " >/dev/null";
     if (std::system(cmd.c_str()) != 0)
-      std::cerr << "mvrp sweep: warning: plotting failed (scripts/plot_errors.py); the CSV results are complete\n";
+      std::cerr << "mvrp sweep: warning: plotting failed (scripts/plot_errors.py); the CSV results "
+                   "are complete\n";
   }
   err = staged.Commit();
   if (!err.empty()) {

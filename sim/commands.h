@@ -26,12 +26,12 @@ int RunRenderCommand(const RenderCommandOptions& o);
 
 struct SweepCommandOptions {
   std::string scene;
-  std::string out;                             // DIR
-  std::string detectors = "harris,susan,fast"; // or "all"
+  std::string out;                              // DIR
+  std::string detectors = "harris,susan,fast";  // or "all"
   bool has_seed = false;
-  unsigned long long seed = 0;                 // --seed N replaces the scene's master and prior seeds
-  std::string frames;                          // --frames RANGE
-  bool has_frames = false;                     // --frames was given (then "" is an error)
+  unsigned long long seed = 0;  // --seed N replaces the scene's master and prior seeds
+  std::string frames;           // --frames RANGE
+  bool has_frames = false;      // --frames was given (then "" is an error)
   bool quiet = false, force = false, plots = true;
   std::string command_line;
 };

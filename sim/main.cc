@@ -55,7 +55,8 @@ int Run(int argc, char** argv) {
   truth_cmd->add_option("scene", scene, "scene file (default: scenes/paper.yaml)");
 
   mvrp::RenderCommandOptions render;
-  auto* render_cmd = app.add_subcommand("render", "render frames to PNG (with truth.csv for --all)");
+  auto* render_cmd =
+      app.add_subcommand("render", "render frames to PNG (with truth.csv for --all)");
   render_cmd->add_option("scene", render.scene, "scene file (default: scenes/paper.yaml)");
   render_cmd->add_option("--frame", render.frame, "render frame K (from 0)")->check(kWholeNumber);
   render_cmd->add_flag("--all", render.all, "render every frame into DIR");

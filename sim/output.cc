@@ -15,7 +15,8 @@ namespace fs = std::filesystem;
 
 namespace {
 std::string TempName(const fs::path& target) {
-  return (target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid())))
+  return (target.parent_path() /
+          ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid())))
       .string();
 }
 }  // namespace
@@ -24,7 +25,8 @@ std::string WriteFileAtomic(const std::string& path, const std::string& data) {
   const fs::path target = fs::path(path).lexically_normal();
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return path + ": cannot write (directory " + dir.string() + " does not exist)";
+  if (!fs::is_directory(dir, ec))
+    return path + ": cannot write (directory " + dir.string() + " does not exist)";
   const std::string tmp = TempName(target);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -48,7 +50,8 @@ std::string WriteImageAtomic(const std::string& path, const cv::Mat& image) {
   std::vector<uchar> buf;
   const std::string ext = fs::path(path).extension().string();
   try {
-    if (!cv::imencode(ext.empty() ? ".png" : ext, image, buf)) return path + ": cannot encode image";
+    if (!cv::imencode(ext.empty() ? ".png" : ext, image, buf))
+      return path + ": cannot encode image";
   } catch (const cv::Exception&) {
     return path + ": cannot encode an image as '" + ext + "' (use .png)";
   }
@@ -63,9 +66,10 @@ StagedDir::StagedDir(const std::string& final_dir, bool force) : force_(force) {
   // Never replace the working directory or one of its parents (".", "..", "/", ...).
   const fs::path target = fs::weakly_canonical(fs::absolute(f, ec), ec);
   const fs::path cwd = fs::current_path(ec);
-  if (final_.empty() || f.filename() == "." || f.filename() == ".." || target == target.root_path() ||
-      (!target.empty() && std::mismatch(target.begin(), target.end(), cwd.begin(), cwd.end()).first ==
-                              target.end())) {
+  if (final_.empty() || f.filename() == "." || f.filename() == ".." ||
+      target == target.root_path() ||
+      (!target.empty() &&
+       std::mismatch(target.begin(), target.end(), cwd.begin(), cwd.end()).first == target.end())) {
     error_ = (final_.empty() ? std::string("''") : final_) +
              ": refusing to write results over the working directory or one of its parents";
     return;
@@ -80,7 +84,8 @@ StagedDir::StagedDir(const std::string& final_dir, bool force) : force_(force) {
   }
   const fs::path parent = f.parent_path().empty() ? fs::path(".") : f.parent_path();
   fs::create_directories(parent, ec);
-  staging_ = (parent / ("." + f.filename().string() + ".partial-" + std::to_string(::getpid()))).string();
+  staging_ =
+      (parent / ("." + f.filename().string() + ".partial-" + std::to_string(::getpid()))).string();
   fs::remove_all(staging_, ec);
   if (!fs::create_directory(staging_, ec) || ec) {
     error_ = final_ + ": cannot create output directory (" +
@@ -96,7 +101,9 @@ StagedDir::~StagedDir() {
   }
 }
 
-std::string StagedDir::Path(const std::string& name) const { return (fs::path(staging_) / name).string(); }
+std::string StagedDir::Path(const std::string& name) const {
+  return (fs::path(staging_) / name).string();
+}
 
 std::string StagedDir::Commit() {
   if (!error_.empty()) return error_;
@@ -104,7 +111,8 @@ std::string StagedDir::Commit() {
   // An old directory is moved aside first and deleted only once the new one is in place.
   std::string old;
   if (fs::exists(final_, ec)) {
-    if (!force_ && !fs::is_empty(final_, ec)) return final_ + ": appeared while writing; not replaced";
+    if (!force_ && !fs::is_empty(final_, ec))
+      return final_ + ": appeared while writing; not replaced";
     old = staging_ + ".old";
     fs::remove_all(old, ec);
     fs::rename(final_, old, ec);

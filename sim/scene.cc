@@ -64,8 +64,7 @@ class MapReader {
   [[noreturn]] void Fail(const YAML::Node& at, const std::string& key, const std::string& expected,
                          const std::string& got) const {
     const YAML::Mark m = at.Mark().line >= 0 ? at.Mark() : node_.Mark();
-    throw SceneError(Where(file_, m) + ": " + key +
-                     ": expected " + expected + ", got " + got);
+    throw SceneError(Where(file_, m) + ": " + key + ": expected " + expected + ", got " + got);
   }
 
   double Number(const std::string& key, const YAML::Node& n) const {
@@ -123,10 +122,11 @@ class MapReader {
   }
   std::vector<double> Numbers(const std::string& key, const YAML::Node& n, size_t count) const {
     if (!n.IsSequence() || n.size() != count)
-      Fail(n, key, "a list of " + std::to_string(count) + " numbers", Shown(n) +
-               (n.IsSequence() ? " of " + std::to_string(n.size()) : std::string()));
+      Fail(n, key, "a list of " + std::to_string(count) + " numbers",
+           Shown(n) + (n.IsSequence() ? " of " + std::to_string(n.size()) : std::string()));
     std::vector<double> v;
-    for (size_t i = 0; i < count; ++i) v.push_back(Number(key + "[" + std::to_string(i) + "]", n[i]));
+    for (size_t i = 0; i < count; ++i)
+      v.push_back(Number(key + "[" + std::to_string(i) + "]", n[i]));
     return v;
   }
   Eigen::Vector3d Color(const std::string& key, const Eigen::Vector3d& def) {
@@ -187,12 +187,15 @@ Pose PoseFrom(const MapReader& r, const std::string& key, const YAML::Node& n) {
 }
 
 void ReadCamera(MapReader& root, Scene* s) {
-  if (!root.Has("camera")) root.Fail(YAML::Node(), "camera", "a camera section (required)", "nothing");
+  if (!root.Has("camera"))
+    root.Fail(YAML::Node(), "camera", "a camera section (required)", "nothing");
   MapReader c(root.file(), root.Node("camera"), "camera");
   const int w = c.Int("width", 0, 1, 1 << 16, "a positive integer");
   const int h = c.Int("height", 0, 1, 1 << 16, "a positive integer");
-  if (!c.Has("width")) c.Fail(YAML::Node(), "camera.width", "a positive integer (required)", "nothing");
-  if (!c.Has("height")) c.Fail(YAML::Node(), "camera.height", "a positive integer (required)", "nothing");
+  if (!c.Has("width"))
+    c.Fail(YAML::Node(), "camera.width", "a positive integer (required)", "nothing");
+  if (!c.Has("height"))
+    c.Fail(YAML::Node(), "camera.height", "a positive integer (required)", "nothing");
   s->pitch_deg = c.Double("pitch_deg", 38.0, -90, 90, "a pitch in [-90, 90] degrees");
   const bool has_fov = c.Has("hfov_deg"), has_f = c.Has("fx") || c.Has("fy");
   if (has_fov == has_f)
@@ -216,7 +219,8 @@ void ReadCamera(MapReader& root, Scene* s) {
 }
 
 void ReadBeacons(MapReader& root, Scene* s) {
-  if (!root.Has("beacons")) root.Fail(YAML::Node(), "beacons", "a list of [x, y, z] (required)", "nothing");
+  if (!root.Has("beacons"))
+    root.Fail(YAML::Node(), "beacons", "a list of [x, y, z] (required)", "nothing");
   YAML::Node b = root.Node("beacons");
   if (!b.IsSequence() || b.size() < 3)
     root.Fail(b, "beacons", "a list of at least 3 beacons [x, y, z]",
@@ -233,7 +237,9 @@ void ReadSegment(const MapReader& r, const std::string& key, const YAML::Node& s
   MapReader m(r.file(), seg, key);
   if (!m.Has("from") || !m.Has("to") || !m.Has("step"))
     m.Fail(seg, key, "a segment with from, to and step (each [x, y, z, psi, theta, phi])",
-           "a map without " + std::string(!m.Has("from") ? "from" : !m.Has("to") ? "to" : "step"));
+           "a map without " + std::string(!m.Has("from") ? "from"
+                                          : !m.Has("to") ? "to"
+                                                         : "step"));
   const Pose from = PoseFrom(m, key + ".from", m.Node("from"));
   const Pose to = PoseFrom(m, key + ".to", m.Node("to"));
   YAML::Node step_node = m.Node("step");
@@ -244,7 +250,10 @@ void ReadSegment(const MapReader& r, const std::string& key, const YAML::Node& s
   for (int i = 0; i < 6; ++i) {
     const double d = b[i] - a[i];
     if (st[i] == 0) {
-      if (std::abs(d) > 1e-9) m.Fail(step_node, key + ".step", "a step that reaches `to` (component " + std::to_string(i) + " is 0 but from != to)", Shown(step_node[i]));
+      if (std::abs(d) > 1e-9)
+        m.Fail(step_node, key + ".step",
+               "a step that reaches `to` (component " + std::to_string(i) + " is 0 but from != to)",
+               Shown(step_node[i]));
       continue;
     }
     const double k = d / st[i];
@@ -262,7 +271,8 @@ void ReadSegment(const MapReader& r, const std::string& key, const YAML::Node& s
   for (long k = 0; k <= n; ++k) {
     const Eigen::Matrix<double, 6, 1> v = a + st * static_cast<double>(k);
     const Pose p = Pose::FromVector(k == n ? b : v);
-    if (k == 0 && !s->trajectory.empty() && (s->trajectory.back().Vector() - p.Vector()).norm() < 1e-9)
+    if (k == 0 && !s->trajectory.empty() &&
+        (s->trajectory.back().Vector() - p.Vector()).norm() < 1e-9)
       continue;  // a segment starting where the last one ended
     s->trajectory.push_back(p);
   }
@@ -274,7 +284,8 @@ void ReadCsvTrajectory(const MapReader& r, const YAML::Node& node, const std::st
   fs::path p = node.Scalar();
   if (p.is_relative()) p = fs::path(scene_dir) / p;
   std::ifstream in(p);
-  if (!in) r.Fail(node, "trajectory.csv", "a readable CSV file", "'" + p.string() + "' (cannot open)");
+  if (!in)
+    r.Fail(node, "trajectory.csv", "a readable CSV file", "'" + p.string() + "' (cannot open)");
   std::string line;
   int lineno = 0;
   while (std::getline(in, line)) {
@@ -293,26 +304,32 @@ void ReadCsvTrajectory(const MapReader& r, const YAML::Node& node, const std::st
         if (cell.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(x)) throw 0;
         v.push_back(x);
       } catch (...) {
-        if (bad.empty()) bad = ":" + std::to_string(column) + ": trajectory.csv: expected a finite number, got '" + cell + "'";
+        if (bad.empty())
+          bad = ":" + std::to_string(column) + ": trajectory.csv: expected a finite number, got '" +
+                cell + "'";
       }
       column += cell.size() + 1;
     }
     if (!bad.empty() || v.size() != 6) {
-      if (lineno == 1 && s->trajectory.empty() && line.find('x') != std::string::npos) continue;  // header
+      if (lineno == 1 && s->trajectory.empty() && line.find('x') != std::string::npos)
+        continue;  // header
       throw SceneError(p.string() + ":" + std::to_string(lineno) +
-                       (bad.empty() ? ": trajectory.csv: expected 6 numbers x,y,z,psi,theta,phi, got " +
-                                          std::to_string(v.size()) + " in '" + line + "'"
-                                    : bad));
+                       (bad.empty()
+                            ? ": trajectory.csv: expected 6 numbers x,y,z,psi,theta,phi, got " +
+                                  std::to_string(v.size()) + " in '" + line + "'"
+                            : bad));
     }
     s->trajectory.push_back(Pose{v[0], v[1], v[2], v[3], v[4], v[5]});
   }
   if (s->trajectory.empty())
-    r.Fail(node, "trajectory.csv", "a CSV file with at least one pose", "'" + p.string() + "' (empty)");
+    r.Fail(node, "trajectory.csv", "a CSV file with at least one pose",
+           "'" + p.string() + "' (empty)");
 }
 
 void ReadTrajectory(MapReader& root, const std::string& scene_dir, Scene* s) {
   if (!root.Has("trajectory"))
-    root.Fail(YAML::Node(), "trajectory", "a trajectory (segments, poses or csv; required)", "nothing");
+    root.Fail(YAML::Node(), "trajectory", "a trajectory (segments, poses or csv; required)",
+              "nothing");
   MapReader t(root.file(), root.Node("trajectory"), "trajectory");
   const int kinds = t.Has("segments") + t.Has("poses") + t.Has("csv");
   if (kinds != 1)
@@ -327,7 +344,8 @@ void ReadTrajectory(MapReader& root, const std::string& scene_dir, Scene* s) {
   } else if (t.Has("poses")) {
     YAML::Node poses = t.Node("poses");
     if (!poses.IsSequence() || poses.size() == 0)
-      t.Fail(poses, "trajectory.poses", "a non-empty list of [x, y, z, psi, theta, phi]", Shown(poses));
+      t.Fail(poses, "trajectory.poses", "a non-empty list of [x, y, z, psi, theta, phi]",
+             Shown(poses));
     for (size_t i = 0; i < poses.size(); ++i)
       s->trajectory.push_back(PoseFrom(t, "trajectory.poses[" + std::to_string(i) + "]", poses[i]));
   } else {
@@ -358,9 +376,12 @@ void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
     MapReader r(root.file(), root.Node("render"), "render");
     o.mesh = r.String("mesh", o.mesh);
     o.msaa_samples = r.Int("msaa_samples", o.msaa_samples, 0, 4, "0, 1, 2 or 4");
-    if (o.msaa_samples == 3) r.Fail(r.Node("msaa_samples"), "render.msaa_samples", "0, 1, 2 or 4", "'3'");
-    o.sun_azimuth_deg = r.Double("sun_azimuth_deg", o.sun_azimuth_deg, -360, 360, "degrees in [-360, 360]");
-    o.sun_elevation_deg = r.Double("sun_elevation_deg", o.sun_elevation_deg, -90, 90, "degrees in [-90, 90]");
+    if (o.msaa_samples == 3)
+      r.Fail(r.Node("msaa_samples"), "render.msaa_samples", "0, 1, 2 or 4", "'3'");
+    o.sun_azimuth_deg =
+        r.Double("sun_azimuth_deg", o.sun_azimuth_deg, -360, 360, "degrees in [-360, 360]");
+    o.sun_elevation_deg =
+        r.Double("sun_elevation_deg", o.sun_elevation_deg, -90, 90, "degrees in [-90, 90]");
     o.sun_color = r.Color("sun_color", o.sun_color);
     o.ambient_color = r.Color("ambient_color", o.ambient_color);
     o.sky_zenith = r.Color("sky_zenith", o.sky_zenith);
@@ -369,17 +390,21 @@ void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
     o.draw_beacons = r.Bool("draw_beacons", o.draw_beacons);
     if (r.Has("beacon")) {
       MapReader b(root.file(), r.Node("beacon"), "render.beacon");
-      o.beacon.radius_m = b.Double("radius_m", o.beacon.radius_m, 1e-6, 100, "a positive radius in metres");
-      o.beacon.intensity = b.Double("intensity", o.beacon.intensity, 0, 1000, "a non-negative intensity");
+      o.beacon.radius_m =
+          b.Double("radius_m", o.beacon.radius_m, 1e-6, 100, "a positive radius in metres");
+      o.beacon.intensity =
+          b.Double("intensity", o.beacon.intensity, 0, 1000, "a non-negative intensity");
       o.beacon.color = b.Color("color", o.beacon.color);
-      o.beacon.psf_sigma_px = b.Double("psf_sigma_px", o.beacon.psf_sigma_px, 0, 50, "a sigma in [0, 50] pixels");
+      o.beacon.psf_sigma_px =
+          b.Double("psf_sigma_px", o.beacon.psf_sigma_px, 0, 50, "a sigma in [0, 50] pixels");
       b.RejectUnknown();
     }
     if (r.Has("sensor")) {
       MapReader n(root.file(), r.Node("sensor"), "render.sensor");
       o.sensor.exposure = n.Double("exposure", o.sensor.exposure, 0, 1000, "a non-negative gain");
       o.sensor.gamma = n.Double("gamma", o.sensor.gamma, 0.05, 20, "a gamma in [0.05, 20]");
-      o.sensor.noise_sigma = n.Double("noise_sigma", o.sensor.noise_sigma, 0, 255, "a sigma in [0, 255] DN");
+      o.sensor.noise_sigma =
+          n.Double("noise_sigma", o.sensor.noise_sigma, 0, 255, "a sigma in [0, 255] DN");
       s->sensor_seed = n.Seed("seed", s->seed);
       n.RejectUnknown();
     }
@@ -441,7 +466,8 @@ std::string LoadScene(const std::string& path, Scene* scene) {
     const auto st = fs::status(path, ec);
     if (fs::is_directory(st)) return path + ": cannot open scene file (it is a directory)";
     if (ec || !fs::is_regular_file(st))
-      return path + ": cannot open scene file (" + (ec ? ec.message() : std::string("no such file")) + ")";
+      return path + ": cannot open scene file (" +
+             (ec ? ec.message() : std::string("no such file")) + ")";
     YAML::Node root;
     try {
       root = YAML::LoadFile(path);
@@ -504,7 +530,8 @@ std::string Params(const ParamMap& p) {
 
 MvrpOptions EstimatorOptions(const Scene& scene) {
   MvrpOptions o;
-  for (const auto& [key, value] : scene.estimator) SetMvrpOption(&o, key, value);  // validated on load
+  for (const auto& [key, value] : scene.estimator)
+    SetMvrpOption(&o, key, value);  // validated on load
   return o;
 }
 
@@ -559,7 +586,8 @@ std::string SceneToJson(const Scene& s) {
   j << "  ],\n  \"prior\": {\"sigma\": [";
   for (int c = 0; c < 6; ++c) j << (c ? ", " : "") << Num(s.prior.sigma[c]);
   j << "], \"seed\": " << s.prior.seed << "},\n";
-  j << "  \"estimator\": " << Params(MvrpOptionValues(EstimatorOptions(s))) << ",\n  \"detectors\": {";
+  j << "  \"estimator\": " << Params(MvrpOptionValues(EstimatorOptions(s)))
+    << ",\n  \"detectors\": {";
   bool first = true;
   for (const auto& name : DetectorNames()) {
     auto d = CreateDetector(name, DetectorParamsFor(s, name), nullptr, nullptr);
@@ -579,8 +607,8 @@ std::string SceneToJson(const Scene& s) {
     << ", \"beacon\": {\"radius_m\": " << Num(r.beacon.radius_m)
     << ", \"intensity\": " << Num(r.beacon.intensity) << ", \"color\": " << Vec(r.beacon.color)
     << ", \"psf_sigma_px\": " << Num(r.beacon.psf_sigma_px) << "}"
-    << ", \"sensor\": {\"exposure\": " << Num(r.sensor.exposure) << ", \"gamma\": "
-    << Num(r.sensor.gamma) << ", \"noise_sigma\": " << Num(r.sensor.noise_sigma)
+    << ", \"sensor\": {\"exposure\": " << Num(r.sensor.exposure)
+    << ", \"gamma\": " << Num(r.sensor.gamma) << ", \"noise_sigma\": " << Num(r.sensor.noise_sigma)
     << ", \"seed\": " << s.sensor_seed << "}}\n}\n";
   return j.str();
 }

@@ -26,8 +26,8 @@ std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene,
   std::unique_ptr<SceneRenderer> r(new SceneRenderer);
   r->scene_ = &scene;
   const auto& hc = scene.render.hull_color;
-  if (std::string e = LoadGltfMesh(scene.render.mesh, &r->mesh_,
-                                   {float(hc.x()), float(hc.y()), float(hc.z())});
+  if (std::string e =
+          LoadGltfMesh(scene.render.mesh, &r->mesh_, {float(hc.x()), float(hc.y()), float(hc.z())});
       !e.empty()) {
     *error = e;
     return nullptr;
@@ -53,8 +53,8 @@ RenderView SceneRenderer::View(int index, const Pose& truth) const {
   const Eigen::Matrix3d c_from_u = CameraFromUav(s.pitch_deg).block<3, 3>(0, 0);
   v.up_camera = c_from_u * Eigen::Vector3d::UnitZ();
   const double az = DegToRad(s.render.sun_azimuth_deg), el = DegToRad(s.render.sun_elevation_deg);
-  v.sun_camera = c_from_u * Eigen::Vector3d(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el),
-                                            std::sin(el));
+  v.sun_camera = c_from_u * Eigen::Vector3d(std::sin(az) * std::cos(el),
+                                            std::cos(az) * std::cos(el), std::sin(el));
   v.noise_seed = DeriveSeed(s.sensor_seed, /*stream=*/1, static_cast<std::uint64_t>(index));
   return v;
 }

@@ -54,7 +54,8 @@ std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const s
   Impl& m = *c->impl_;
   m.scene = &scene;
   m.options = EstimatorOptions(scene);
-  m.estimator = std::make_unique<MvrpEstimator>(scene.intrinsics, scene.pitch_deg, scene.beacons, m.options);
+  m.estimator =
+      std::make_unique<MvrpEstimator>(scene.intrinsics, scene.pitch_deg, scene.beacons, m.options);
   m.next_initial = prior;
   if (name != kOracle && name != kOracleInt) {
     std::string err, bad_key;
@@ -67,7 +68,8 @@ std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const s
   return c;
 }
 
-const DetectorChain::Frame& DetectorChain::Step(const cv::Mat& v, const std::vector<BeaconTruth>& truth) {
+const DetectorChain::Frame& DetectorChain::Step(const cv::Mat& v,
+                                                const std::vector<BeaconTruth>& truth) {
   Impl& m = *impl_;
   Frame& f = frame_;
   f.extracted.clear();
@@ -80,7 +82,8 @@ const DetectorChain::Frame& DetectorChain::Step(const cv::Mat& v, const std::vec
   } else {
     for (const auto& t : truth)
       if (t.visible)
-        f.extracted.push_back(name_ == kOracle ? t.uv : Eigen::Vector2d(std::round(t.uv.x()), std::round(t.uv.y())));
+        f.extracted.push_back(
+            name_ == kOracle ? t.uv : Eigen::Vector2d(std::round(t.uv.x()), std::round(t.uv.y())));
   }
   // N_miss: visible beacons with no extracted point within T1 of their truth projection.
   f.n_visible = 0;
@@ -149,7 +152,8 @@ std::string ParseFrameRange(const std::string& text, int n, std::vector<int>* fr
            std::to_string(n - 1) + ")";
   };
   auto number = [](const std::string& s, int* v) {
-    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 9) return false;
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 9)
+      return false;
     *v = std::stoi(s);
     return true;
   };
@@ -291,13 +295,14 @@ std::string FramesCsv(const std::vector<FrameRow>& rows) {
   };
   for (const auto& r : rows) {
     const auto t = clean(r.truth.Vector(), 1e4), e = clean(r.estimate.Vector(), 1e6);
-    std::snprintf(line, sizeof line,
-                  "%d,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d,%d,"
-                  "%.4f,%d,%s,%.4f,%.4f,%.4f\n",
-                  r.frame, r.detector.c_str(), r.estimator.c_str(), t[0], t[1], t[2], t[3], t[4], t[5],
-                  e[0], e[1], e[2], e[3], e[4], e[5], r.n_visible, r.n_extracted, r.n_miss,
-                  r.n_matched, r.n_rejected, r.reproj_rms_px, r.iterations, r.status.c_str(),
-                  r.t_fe_ms, r.t_match_ms, r.t_lm_ms);
+    std::snprintf(
+        line, sizeof line,
+        "%d,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d,%d,"
+        "%.4f,%d,%s,%.4f,%.4f,%.4f\n",
+        r.frame, r.detector.c_str(), r.estimator.c_str(), t[0], t[1], t[2], t[3], t[4], t[5], e[0],
+        e[1], e[2], e[3], e[4], e[5], r.n_visible, r.n_extracted, r.n_miss, r.n_matched,
+        r.n_rejected, r.reproj_rms_px, r.iterations, r.status.c_str(), r.t_fe_ms, r.t_match_ms,
+        r.t_lm_ms);
     out += line;
   }
   return out;
@@ -346,7 +351,8 @@ std::vector<SummaryRow> Summarize(const std::vector<FrameRow>& rows) {
   // Cramér–Rao: mean over frames of E|e_i| = sqrt(2/pi) * sigma_px * crb_i(1 px).
   for (const auto& r : rows) {
     SummaryRow& s = out[index[{r.detector, r.estimator}]];
-    s.crb_mean_abs += std::sqrt(2.0 / kPi) * s.pixel_sigma * r.crb_unit_sigma / std::max(1, s.frames);
+    s.crb_mean_abs +=
+        std::sqrt(2.0 / kPi) * s.pixel_sigma * r.crb_unit_sigma / std::max(1, s.frames);
   }
   return out;
 }
@@ -369,17 +375,19 @@ bool IsPaperScene(const Scene& s) { return s.name == "paper"; }
 std::string SummaryCsv(const Scene& scene, const std::vector<FrameRow>& rows) {
   std::string out =
       "detector,estimator,frames,t_fe_ms,t_match_ms,t_lm_ms,n_miss,e_x,e_y,e_z,e_psi,e_theta,e_phi,"
-      "share_ok,share_lost,share_diverged,pixel_sigma,crb_x,crb_y,crb_z,crb_psi,crb_theta,crb_phi\n";
+      "share_ok,share_lost,share_diverged,pixel_sigma,crb_x,crb_y,crb_z,crb_psi,crb_theta,crb_"
+      "phi\n";
   char line[640];
   for (const auto& s : Summarize(rows)) {
     const auto& e = s.mean_abs_error;
     const auto& c = s.crb_mean_abs;
-    std::snprintf(line, sizeof line,
-                  "%s,%s,%d,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.5f,"
-                  "%.5f,%.5f,%.5f,%.5f,%.5f\n",
-                  s.detector.c_str(), s.estimator.c_str(), s.frames, s.t_fe_ms, s.t_match_ms, s.t_lm_ms,
-                  s.n_miss, e[0], e[1], e[2], e[3], e[4], e[5], s.share_ok, s.share_lost,
-                  s.share_diverged, s.pixel_sigma, c[0], c[1], c[2], c[3], c[4], c[5]);
+    std::snprintf(
+        line, sizeof line,
+        "%s,%s,%d,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.5f,"
+        "%.5f,%.5f,%.5f,%.5f,%.5f\n",
+        s.detector.c_str(), s.estimator.c_str(), s.frames, s.t_fe_ms, s.t_match_ms, s.t_lm_ms,
+        s.n_miss, e[0], e[1], e[2], e[3], e[4], e[5], s.share_ok, s.share_lost, s.share_diverged,
+        s.pixel_sigma, c[0], c[1], c[2], c[3], c[4], c[5]);
     out += line;
   }
   if (IsPaperScene(scene))
@@ -399,16 +407,18 @@ std::string SummaryMarkdown(const Scene& scene, const std::vector<FrameRow>& row
   int frames = 0;
   if (!summary.empty()) frames = summary.front().frames;
   md << "# Sweep of " << scene.name << " (" << frames << " frames)\n\n";
-  md << "## Table 2: time of feature extraction\n\n| detector | t_FE (ms) | t_match (ms) | t_LM mvrp (ms) |\n|---|---|---|---|\n";
+  md << "## Table 2: time of feature extraction\n\n| detector | t_FE (ms) | t_match (ms) | t_LM "
+        "mvrp (ms) |\n|---|---|---|---|\n";
   for (const auto& s : summary)
     if (s.estimator == "mvrp")
-      md << "| " << s.detector << " | " << Fmt("%.2f", s.t_fe_ms) << " | " << Fmt("%.3f", s.t_match_ms)
-         << " | " << Fmt("%.3f", s.t_lm_ms) << " |\n";
+      md << "| " << s.detector << " | " << Fmt("%.2f", s.t_fe_ms) << " | "
+         << Fmt("%.3f", s.t_match_ms) << " | " << Fmt("%.3f", s.t_lm_ms) << " |\n";
   if (paper)
     for (const auto& p : kPaperRows)
       md << "| " << p.detector << " (paper) | " << Fmt("%.1f", p.t_fe_ms) << " | | |\n";
   md << "\n## Table 3: accuracy (mean over frames)\n\n"
-        "| detector | estimator | N_miss | e_x (m) | e_y (m) | e_z (m) | e_psi (°) | e_theta (°) | e_phi (°) | ok | lost | diverged |\n"
+        "| detector | estimator | N_miss | e_x (m) | e_y (m) | e_z (m) | e_psi (°) | e_theta (°) | "
+        "e_phi (°) | ok | lost | diverged |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : summary) {
     md << "| " << s.detector << " | " << s.estimator << " | " << Fmt("%.2f", s.n_miss);
@@ -424,9 +434,11 @@ std::string SummaryMarkdown(const Scene& scene, const std::vector<FrameRow>& row
     }
   md << "\n## Cramér–Rao bound at each detector's measured pixel error\n\n"
         "Mean over frames of sqrt(2/pi)·sigma_i, the expected |e| of an efficient estimator, where "
-        "sigma_i comes from (JᵀJ)⁻¹σ² at the truth with the visible beacons and σ is the detector's "
+        "sigma_i comes from (JᵀJ)⁻¹σ² at the truth with the visible beacons and σ is the "
+        "detector's "
         "per-axis pixel error (RMS of its inlier matched points against the truth projections).\n\n"
-        "| detector | σ (px) | x (m) | y (m) | z (m) | psi (°) | theta (°) | phi (°) |\n|---|---|---|---|---|---|---|---|\n";
+        "| detector | σ (px) | x (m) | y (m) | z (m) | psi (°) | theta (°) | phi (°) "
+        "|\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : summary) {
     if (s.estimator != "mvrp") continue;
     md << "| " << s.detector << " | " << Fmt("%.3f", s.pixel_sigma);
@@ -443,7 +455,8 @@ std::string TumTrajectory(const std::vector<FrameRow>& rows, const std::string& 
   int last_frame = -1;
   for (const auto& r : rows) {
     const bool truth = detector.empty();
-    if (truth ? r.frame == last_frame : (r.detector != detector || r.estimator != estimator)) continue;
+    if (truth ? r.frame == last_frame : (r.detector != detector || r.estimator != estimator))
+      continue;
     last_frame = r.frame;
     const Pose& p = truth ? r.truth : r.estimate;
     const Eigen::Quaterniond q(Eigen::Matrix3d(UavFromTanker(p).block<3, 3>(0, 0)));

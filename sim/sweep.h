@@ -76,7 +76,8 @@ class DetectorChain {
   static std::unique_ptr<DetectorChain> Create(const Scene& scene, const std::string& name,
                                                const Pose& prior, std::string* error);
   ~DetectorChain();
-  // Runs one frame: v is the frame's V channel, truth its beacons' truth (for the oracles and N_miss).
+  // Runs one frame: v is the frame's V channel, truth its beacons' truth (for the oracles and
+  // N_miss).
   const Frame& Step(const cv::Mat& v, const std::vector<BeaconTruth>& truth);
   const std::string& name() const { return name_; }
   const Frame& last() const { return frame_; }

@@ -24,7 +24,7 @@ std::vector<BeaconTruth> FrameTruth(const Scene& scene, const Pose& truth,
 }
 
 std::string TruthCsvHeader(const std::string& visible_column) {
-  return "frame,beacon,u,v,depth,"  + visible_column + "\n";
+  return "frame,beacon,u,v,depth," + visible_column + "\n";
 }
 
 std::string TruthCsvRows(int frame, const std::vector<BeaconTruth>& truth, bool use_visible) {

@@ -15,8 +15,8 @@ struct Scene;
 struct BeaconTruth {
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();
   double depth = 0;
-  bool in_view = false;   // in front of the camera and inside the image
-  bool visible = false;   // in view and not occluded (== in_view when nothing was rendered)
+  bool in_view = false;  // in front of the camera and inside the image
+  bool visible = false;  // in view and not occluded (== in_view when nothing was rendered)
 };
 
 // Truth for one frame; `rendered_visible` (one flag per beacon, from the renderer) may be null.

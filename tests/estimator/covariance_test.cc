@@ -45,8 +45,8 @@ void CheckMonteCarlo(const Pose& truth) {
     sum_sq += e.cwiseAbs2();
     if (seed == 0) {  // the covariance at the solution is close to the one at the truth
       Eigen::Matrix<double, 6, 6> at_solution;
-      ASSERT_TRUE(PoseCovariance(PaperCamera(), kPaperPitchDeg, beacons, f.pose, sigma,
-                                 &at_solution));
+      ASSERT_TRUE(
+          PoseCovariance(PaperCamera(), kPaperPitchDeg, beacons, f.pose, sigma, &at_solution));
       for (int k = 0; k < 6; ++k) EXPECT_NEAR(at_solution(k, k) / crb(k, k), 1.0, 0.05);
     }
   }
@@ -66,8 +66,10 @@ TEST(PoseCovariance, MonteCarloAgreesAtContact) { CheckMonteCarlo(testing::Conta
 TEST(PoseCovariance, ScalesWithSigmaSquaredAndShrinksCloser) {
   const auto beacons = PaperBeacons();
   Eigen::Matrix<double, 6, 6> a, b, c;
-  ASSERT_TRUE(PoseCovariance(PaperCamera(), kPaperPitchDeg, beacons, testing::PreContact(), 1.0, &a));
-  ASSERT_TRUE(PoseCovariance(PaperCamera(), kPaperPitchDeg, beacons, testing::PreContact(), 0.5, &b));
+  ASSERT_TRUE(
+      PoseCovariance(PaperCamera(), kPaperPitchDeg, beacons, testing::PreContact(), 1.0, &a));
+  ASSERT_TRUE(
+      PoseCovariance(PaperCamera(), kPaperPitchDeg, beacons, testing::PreContact(), 0.5, &b));
   ASSERT_TRUE(PoseCovariance(PaperCamera(), kPaperPitchDeg, beacons, testing::Contact(), 1.0, &c));
   EXPECT_LT((a - 4 * b).norm(), 1e-9 * a.norm());
   EXPECT_LT(c(1, 1), a(1, 1));  // range is better determined at contact than at pre-contact
@@ -77,11 +79,12 @@ TEST(PoseCovariance, ScalesWithSigmaSquaredAndShrinksCloser) {
 TEST(PoseCovariance, SingularForCollinearBeaconsAndTooFew) {
   Eigen::Matrix<double, 6, 6> cov;
   const std::vector<Eigen::Vector3d> collinear = {{-5, 0, 0}, {0, 0, 0}, {5, 0, 0}, {10, 0, 0}};
-  EXPECT_FALSE(PoseCovariance(PaperCamera(), kPaperPitchDeg, collinear, testing::PreContact(),
-                              0.5, &cov));
+  EXPECT_FALSE(
+      PoseCovariance(PaperCamera(), kPaperPitchDeg, collinear, testing::PreContact(), 0.5, &cov));
   auto two = PaperBeacons();
   two.resize(2);
-  EXPECT_FALSE(PoseCovariance(PaperCamera(), kPaperPitchDeg, two, testing::PreContact(), 0.5, &cov));
+  EXPECT_FALSE(
+      PoseCovariance(PaperCamera(), kPaperPitchDeg, two, testing::PreContact(), 0.5, &cov));
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ namespace mvrp {
 namespace {
 
 const std::vector<Eigen::Vector3d> kTable1 = {
-    {0, 15.79, -1.83}, {2.69, 6.75, 0.11},   {-2.69, 6.75, 0.11}, {16.12, -6.98, -0.94},
+    {0, 15.79, -1.83},   {2.69, 6.75, 0.11},   {-2.69, 6.75, 0.11},   {16.12, -6.98, -0.94},
     {6.2, -4.33, -2.48}, {-6.2, -4.33, -2.48}, {-16.12, -6.98, -0.94}};
 
 Intrinsics PaperK() { return Intrinsics::FromHorizontalFov(512, 384, 55.0); }
@@ -22,11 +22,10 @@ Eigen::Vector2d ReferenceProjection(const Intrinsics& K, const Pose& X, double p
   const Eigen::Vector3d z_axis(0, std::cos(a), std::sin(a));  // optical axis, pitched up
   const Eigen::Vector3d x_axis(1, 0, 0);                      // image right = UAV right
   const Eigen::Vector3d y_axis = z_axis.cross(x_axis);        // image down
-  const Eigen::Matrix3d R =
-      (Eigen::AngleAxisd(X.psi * M_PI / 180, Eigen::Vector3d::UnitZ()) *
-       Eigen::AngleAxisd(X.theta * M_PI / 180, Eigen::Vector3d::UnitX()) *
-       Eigen::AngleAxisd(X.phi * M_PI / 180, Eigen::Vector3d::UnitY()))
-          .toRotationMatrix();
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(X.psi * M_PI / 180, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(X.theta * M_PI / 180, Eigen::Vector3d::UnitX()) *
+                             Eigen::AngleAxisd(X.phi * M_PI / 180, Eigen::Vector3d::UnitY()))
+                                .toRotationMatrix();
   const Eigen::Vector3d p_u = R * p_t + Eigen::Vector3d(X.x, X.y, X.z);
   const double depth = p_u.dot(z_axis);
   return {K.fx * p_u.dot(x_axis) / depth + K.cx, K.fy * p_u.dot(y_axis) / depth + K.cy};
@@ -49,8 +48,10 @@ TEST(ImagingModel, IntrinsicsFromFov) {
 }
 
 TEST(ImagingModel, MatchesIndependentDerivation) {
-  const std::vector<Pose> poses = {{0, 80, 60, 0, 0, 0},      {0, 45, 25, 0, 0, 0},
-                                   {1.5, 60, 40, 7, -4, 11},  {-3, 55, 30, -12, 6, -9},
+  const std::vector<Pose> poses = {{0, 80, 60, 0, 0, 0},
+                                   {0, 45, 25, 0, 0, 0},
+                                   {1.5, 60, 40, 7, -4, 11},
+                                   {-3, 55, 30, -12, 6, -9},
                                    {0.3, 70, 52, 2.5, 1.5, -3}};
   for (const Pose& X : poses) {
     const Eigen::Matrix4d M = CameraFromTanker(X, 38.0);
@@ -125,11 +126,13 @@ TEST(ImagingModel, PixelAreaConvention) {
   K.fx = K.fy = 10;
   K.cx = K.cy = 0;
   // Camera looking straight along +Y_U (pitch 0): u = 10 x / y.
-  auto at = [&](double x) { return Project(K, CameraFromTanker(Pose{x, 10, 0, 0, 0, 0}, 0.0), {0, 0, 0}); };
-  EXPECT_TRUE(at(-0.5).in_image);   // left edge of pixel 0
+  auto at = [&](double x) {
+    return Project(K, CameraFromTanker(Pose{x, 10, 0, 0, 0, 0}, 0.0), {0, 0, 0});
+  };
+  EXPECT_TRUE(at(-0.5).in_image);  // left edge of pixel 0
   EXPECT_FALSE(at(-0.51).in_image);
   EXPECT_TRUE(at(9.49).in_image);
-  EXPECT_FALSE(at(9.5).in_image);   // right edge of pixel 9 is outside
+  EXPECT_FALSE(at(9.5).in_image);  // right edge of pixel 9 is outside
 }
 
 }  // namespace

@@ -46,13 +46,13 @@ TEST(SolveLmPose, ThreePairsSufficeTwoDoNot) {
   // Beacons 0, 3, 6 (nose and wing tips): P3P has up to 4 exact solutions; from near the truth LM
   // finds the true one.
   const std::vector<Match> three = {{0, 0, 0}, {3, 3, 0}, {6, 6, 0}};
-  ASSERT_TRUE(SolveLmPose(PaperCamera(), kPaperPitchDeg, beacons, uv, three, start,
-                          LmPoseOptions{}, &est));
+  ASSERT_TRUE(
+      SolveLmPose(PaperCamera(), kPaperPitchDeg, beacons, uv, three, start, LmPoseOptions{}, &est));
   EXPECT_LT(MaxError(est, truth), 1e-6);
   const std::vector<Match> two = {{0, 0, 0}, {3, 3, 0}};
   Pose untouched = start;
-  EXPECT_FALSE(SolveLmPose(PaperCamera(), kPaperPitchDeg, beacons, uv, two, start,
-                           LmPoseOptions{}, &untouched));
+  EXPECT_FALSE(SolveLmPose(PaperCamera(), kPaperPitchDeg, beacons, uv, two, start, LmPoseOptions{},
+                           &untouched));
   EXPECT_EQ(untouched.Vector(), start.Vector());
 }
 

@@ -129,8 +129,8 @@ TEST(MvrpEstimator, StartFiveMetresFiveDegreesOffConverges) {
 // pre-contact, 1 m and 1 deg at contact.
 TEST(MvrpEstimator, ConvergesFromEveryDirectionWithinTheCaptureRange) {
   const auto est = PaperEstimator();
-  for (const auto& [truth, metres, degrees] :
-       std::vector<std::tuple<Pose, double, double>>{{PreContact(), 3.0, 3.0}, {Contact(), 1.0, 1.0}}) {
+  for (const auto& [truth, metres, degrees] : std::vector<std::tuple<Pose, double, double>>{
+           {PreContact(), 3.0, 3.0}, {Contact(), 1.0, 1.0}}) {
     const auto uv = testing::ProjectBeacons(truth, PaperBeacons());
     for (int i = 0; i < 27; ++i) {
       Eigen::Vector3d dir(i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1);
@@ -166,11 +166,11 @@ TEST(MvrpEstimator, CaptureRangeIsLimitedAcrossTheLineOfSight) {
   }
 }
 
-// Far starts (30 m, up to 20 deg): converging to the truth is a > 10 m step (diverged by the default
-// bound); a wrong minimum with redundant pairs (N_M >= 4) is caught by the RMS or step bounds.
-// KNOWN LIMITATION: with exactly 3 pairs the fit is exactly determined (P3P), its RMS is 0 whatever
-// the correspondences, and a wrong-correspondence solution within the step bounds reads "ok"; such
-// results are counted here, not asserted away (about 0.5% of far starts).
+// Far starts (30 m, up to 20 deg): converging to the truth is a > 10 m step (diverged by the
+// default bound); a wrong minimum with redundant pairs (N_M >= 4) is caught by the RMS or step
+// bounds. KNOWN LIMITATION: with exactly 3 pairs the fit is exactly determined (P3P), its RMS is 0
+// whatever the correspondences, and a wrong-correspondence solution within the step bounds reads
+// "ok"; such results are counted here, not asserted away (about 0.5% of far starts).
 TEST(MvrpEstimator, FarStartIsNeverOkWithAWrongPoseWhenOverdetermined) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(-1, 1);
@@ -181,8 +181,8 @@ TEST(MvrpEstimator, FarStartIsNeverOkWithAWrongPoseWhenOverdetermined) {
     for (int trial = 0; trial < 200; ++trial) {
       Eigen::Vector3d dir(unit(rng), unit(rng), unit(rng));
       dir = 30.0 * dir.normalized();
-      const Pose start = Offset(truth, dir.x(), dir.y(), dir.z(), 20 * unit(rng), 20 * unit(rng),
-                                20 * unit(rng));
+      const Pose start =
+          Offset(truth, dir.x(), dir.y(), dir.z(), 20 * unit(rng), 20 * unit(rng), 20 * unit(rng));
       const FrameEstimate f = est.Estimate(uv, start);
       if (f.status == FrameStatus::kLost) {
         EXPECT_EQ(f.pose.Vector(), start.Vector());
@@ -218,8 +218,8 @@ TEST(MvrpEstimator, RmsBoundAppliesWithOpenStepBounds) {
     for (int trial = 0; trial < 200; ++trial) {
       Eigen::Vector3d dir(unit(rng), unit(rng), unit(rng));
       dir = 30.0 * dir.normalized();
-      const Pose start = Offset(truth, dir.x(), dir.y(), dir.z(), 20 * unit(rng), 20 * unit(rng),
-                                20 * unit(rng));
+      const Pose start =
+          Offset(truth, dir.x(), dir.y(), dir.z(), 20 * unit(rng), 20 * unit(rng), 20 * unit(rng));
       const FrameEstimate f = est.Estimate(uv, start);
       if (f.status == FrameStatus::kOk) {
         EXPECT_LE(f.reproj_rms_px, o.diverged_rms_px);
@@ -250,8 +250,8 @@ TEST(MvrpEstimator, DivergedReportsTheSolversPose) {
   std::mt19937 rng(3);
   o = MvrpOptions{};
   o.diverged_rms_px = 0.05;
-  const FrameEstimate h =
-      PaperEstimator(o).Estimate(testing::AddNoise(uv, 0.5, &rng), Offset(truth, 0.1, 0, 0, 0, 0, 0));
+  const FrameEstimate h = PaperEstimator(o).Estimate(testing::AddNoise(uv, 0.5, &rng),
+                                                     Offset(truth, 0.1, 0, 0, 0, 0, 0));
   EXPECT_EQ(h.status, FrameStatus::kDiverged);
   EXPECT_GT(h.reproj_rms_px, 0.05);
   EXPECT_STREQ(ToString(FrameStatus::kOk), "ok");
@@ -317,10 +317,16 @@ TEST(MvrpOptions, SetByKeyAcceptsValidRejectsUnknownAndBad) {
   const std::string unknown = SetMvrpOption(&o, "t3_px", 1);
   EXPECT_EQ(unknown.rfind("expected", 0), 0u) << unknown;
   EXPECT_NE(unknown.find("got 't3_px'"), std::string::npos) << unknown;
-  for (const auto& [key, value] : std::vector<std::pair<std::string, double>>{
-           {"max_iterations", 2.5}, {"max_iterations", 0}, {"lm_max_iterations", -1},
-           {"tolerance", 0}, {"t1_px", -0.1}, {"t2_percent", std::nan("")},
-           {"diverged_rms_px", INFINITY}, {"diverged_step_m", 0}, {"diverged_step_deg", -5}}) {
+  for (const auto& [key, value] :
+       std::vector<std::pair<std::string, double>>{{"max_iterations", 2.5},
+                                                   {"max_iterations", 0},
+                                                   {"lm_max_iterations", -1},
+                                                   {"tolerance", 0},
+                                                   {"t1_px", -0.1},
+                                                   {"t2_percent", std::nan("")},
+                                                   {"diverged_rms_px", INFINITY},
+                                                   {"diverged_step_m", 0},
+                                                   {"diverged_step_deg", -5}}) {
     const std::string e = SetMvrpOption(&o, key, value);
     EXPECT_EQ(e.rfind("expected", 0), 0u) << key << "=" << value << ": " << e;
     EXPECT_NE(e.find(", got "), std::string::npos) << e;

@@ -10,7 +10,7 @@
 namespace mvrp::testing {
 
 inline std::vector<Eigen::Vector3d> PaperBeacons() {
-  return {{0, 15.79, -1.83},   {2.69, 6.75, 0.11},  {-2.69, 6.75, 0.11}, {16.12, -6.98, -0.94},
+  return {{0, 15.79, -1.83},   {2.69, 6.75, 0.11},   {-2.69, 6.75, 0.11},   {16.12, -6.98, -0.94},
           {6.2, -4.33, -2.48}, {-6.2, -4.33, -2.48}, {-16.12, -6.98, -0.94}};
 }
 inline Intrinsics PaperCamera() { return Intrinsics::FromHorizontalFov(512, 384, 55); }

@@ -22,9 +22,8 @@ TEST(SolvePnpEstimate, AgreesWithCeresOnExactPoints) {
     const Pose start = Offset(truth, 1, -1, 1, 1, -1, 1);
     const FrameEstimate ceres = est.Estimate(uv, start);
     ASSERT_EQ(ceres.status, FrameStatus::kOk);
-    const FrameEstimate cv =
-        SolvePnpEstimate(PaperCamera(), kPaperPitchDeg, beacons, uv, ceres.pairs, start,
-                         MvrpOptions{});
+    const FrameEstimate cv = SolvePnpEstimate(PaperCamera(), kPaperPitchDeg, beacons, uv,
+                                              ceres.pairs, start, MvrpOptions{});
     ASSERT_EQ(cv.status, FrameStatus::kOk);
     EXPECT_EQ(cv.pairs.size(), ceres.pairs.size());
     EXPECT_LT(MaxError(cv.pose, ceres.pose), 1e-6);

@@ -48,7 +48,8 @@ TEST(SweepRegression, PaperEvery5thFrameWithinCommittedTolerances) {
   ASSERT_EQ(tolerances.size(), 4u);
   SweepConfig config;
   config.detectors = {"harris", "susan", "fast", "oracle"};
-  ASSERT_EQ(ParseFrameRange("0:70:5", static_cast<int>(scene.trajectory.size()), &config.frames), "");
+  ASSERT_EQ(ParseFrameRange("0:70:5", static_cast<int>(scene.trajectory.size()), &config.frames),
+            "");
   SweepResult result;
   ASSERT_EQ(RunSweep(scene, config, &result), "");
   const char* names[6] = {"x", "y", "z", "psi", "theta", "phi"};
@@ -58,7 +59,8 @@ TEST(SweepRegression, PaperEvery5thFrameWithinCommittedTolerances) {
     const auto it = tolerances.find(s.detector);
     ASSERT_NE(it, tolerances.end()) << s.detector;
     std::ostringstream measured;
-    measured << s.detector << " measured: n_miss " << s.n_miss << ", |e| " << s.mean_abs_error.transpose();
+    measured << s.detector << " measured: n_miss " << s.n_miss << ", |e| "
+             << s.mean_abs_error.transpose();
     EXPECT_LE(s.n_miss, it->second.n_miss) << measured.str();
     for (int i = 0; i < 6; ++i)
       EXPECT_LE(s.mean_abs_error[i], it->second.e[i]) << names[i] << ": " << measured.str();

@@ -27,10 +27,11 @@ Scene PaperScene() {
 
 // Intensity centroid of the beacon light alone: the frame with beacons minus the same frame
 // without, summed over the three channels, in a window around `guess`.
-Eigen::Vector2d LightCentroid(const cv::Mat& with, const cv::Mat& without, const Eigen::Vector2d& guess,
-                              int half = 7, double* mass = nullptr) {
+Eigen::Vector2d LightCentroid(const cv::Mat& with, const cv::Mat& without,
+                              const Eigen::Vector2d& guess, int half = 7, double* mass = nullptr) {
   double sw = 0, su = 0, sv = 0;
-  const int u0 = static_cast<int>(std::lround(guess.x())), v0 = static_cast<int>(std::lround(guess.y()));
+  const int u0 = static_cast<int>(std::lround(guess.x())),
+            v0 = static_cast<int>(std::lround(guess.y()));
   for (int v = std::max(0, v0 - half); v <= std::min(with.rows - 1, v0 + half); ++v)
     for (int u = std::max(0, u0 - half); u <= std::min(with.cols - 1, u0 + half); ++u) {
       double w = 0;
@@ -59,8 +60,9 @@ TEST_P(RendererGl, BeaconCentroidsMatchTruthProjection) {
   ASSERT_TRUE(lit) << err;
   auto unlit = SceneRenderer::Create(dark, &err);
   ASSERT_TRUE(unlit) << err;
-  const std::vector<Pose> poses = {{0, 80, 60, 0, 0, 0},   {0, 45, 25, 0, 0, 0},  {1.2, 62, 42, 6, 0, 0},
-                                   {-0.8, 58, 38, 0, 4, 0}, {0.5, 66, 47, 0, 0, 8}, {2, 55, 36, -5, 3, -6}};
+  const std::vector<Pose> poses = {{0, 80, 60, 0, 0, 0},   {0, 45, 25, 0, 0, 0},
+                                   {1.2, 62, 42, 6, 0, 0}, {-0.8, 58, 38, 0, 4, 0},
+                                   {0.5, 66, 47, 0, 0, 8}, {2, 55, 36, -5, 3, -6}};
   int checked = 0;
   for (size_t p = 0; p < poses.size(); ++p) {
     RenderedFrame a, b;
@@ -68,7 +70,8 @@ TEST_P(RendererGl, BeaconCentroidsMatchTruthProjection) {
     unlit->Render(static_cast<int>(p), poses[p], &b);
     const auto truth = FrameTruth(scene, poses[p], &a.beacon_visible);
     for (size_t i = 0; i < truth.size(); ++i) {
-      EXPECT_NEAR((a.beacon_uv[i] - truth[i].uv).norm(), 0.0, 1e-9) << "renderer and imaging model agree";
+      EXPECT_NEAR((a.beacon_uv[i] - truth[i].uv).norm(), 0.0, 1e-9)
+          << "renderer and imaging model agree";
       if (!truth[i].visible) continue;
       double mass = 0;
       const Eigen::Vector2d c = LightCentroid(a.rgb, b.rgb, truth[i].uv, 7, &mass);
@@ -176,7 +179,8 @@ TEST(RendererGl, OrientationAtThePaperPoses) {
     // The V channel peaks at the lights (they are the brightest things in the frame).
     const cv::Mat v = VChannel(a.rgb);
     EXPECT_GE(v.at<uchar>(static_cast<int>(std::lround(truth[0].uv.y())),
-                          static_cast<int>(std::lround(truth[0].uv.x()))), 250);
+                          static_cast<int>(std::lround(truth[0].uv.x()))),
+              250);
   }
 }
 
@@ -207,7 +211,8 @@ TEST(RendererGl, LinearDepthOfHullAndSky) {
 
 // The CLI: missing OSMesa and unwritable outputs give one line, a non-zero exit, no files.
 int RunCli(const std::string& cmd, std::string* err_line) {
-  const fs::path err = fs::temp_directory_path() / ("mvrp_render_err_" + std::to_string(::getpid()));
+  const fs::path err =
+      fs::temp_directory_path() / ("mvrp_render_err_" + std::to_string(::getpid()));
   const int rc = std::system((cmd + " >/dev/null 2>" + err.string()).c_str());
   std::ifstream in(err);
   std::getline(in, *err_line);
@@ -220,16 +225,20 @@ int RunCli(const std::string& cmd, std::string* err_line) {
 TEST(RenderCli, ErrorsAreOneLineAndLeaveNothing) {
   const char* exe = std::getenv("MVRP_EXE");
   if (!exe) GTEST_SKIP() << "MVRP_EXE not set (run through ctest)";
-  const fs::path dir = fs::temp_directory_path() / ("mvrp_render_cli_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("mvrp_render_cli_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::string line;
   EXPECT_NE(RunCli("MVRP_OSMESA_LIBRARY=/nonexistent/libOSMesa.so " + std::string(exe) +
-                    " render --frame 0 --out " + (dir / "a.png").string(), &line), 0);
+                       " render --frame 0 --out " + (dir / "a.png").string(),
+                   &line),
+            0);
   EXPECT_NE(line.find("OSMesa is not available"), std::string::npos) << line;
   EXPECT_NE(RunCli(std::string(exe) + " render --frame 0 --out /nonexistent/dir/a.png", &line), 0);
   EXPECT_NE(line.find("cannot write"), std::string::npos) << line;
-  EXPECT_NE(RunCli(std::string(exe) + " render --frame 71 --out " + (dir / "a.png").string(), &line), 0);
+  EXPECT_NE(
+      RunCli(std::string(exe) + " render --frame 71 --out " + (dir / "a.png").string(), &line), 0);
   EXPECT_NE(line.find("frames 0..70"), std::string::npos) << line;
   // A scene whose mesh is broken.
   std::ofstream(dir / "junk.glb") << "junk";
@@ -237,7 +246,9 @@ TEST(RenderCli, ErrorsAreOneLineAndLeaveNothing) {
   std::string text((std::istreambuf_iterator<char>(paper)), std::istreambuf_iterator<char>());
   std::ofstream(dir / "s.yaml") << text << "render:\n  mesh: junk.glb\n";
   EXPECT_NE(RunCli(std::string(exe) + " render " + (dir / "s.yaml").string() + " --all --out " +
-                    (dir / "frames").string(), &line), 0);
+                       (dir / "frames").string(),
+                   &line),
+            0);
   EXPECT_NE(line.find("junk.glb: not a valid glTF 2.0 file"), std::string::npos) << line;
   std::vector<std::string> left;
   for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
@@ -249,7 +260,8 @@ TEST(RenderCli, ErrorsAreOneLineAndLeaveNothing) {
 TEST(RenderCli, AllFramesWithTruthAndDepth) {
   const char* exe = std::getenv("MVRP_EXE");
   if (!exe) GTEST_SKIP() << "MVRP_EXE not set (run through ctest)";
-  const fs::path dir = fs::temp_directory_path() / ("mvrp_render_all_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("mvrp_render_all_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   // A three-frame scene keeps this quick.
@@ -257,12 +269,16 @@ TEST(RenderCli, AllFramesWithTruthAndDepth) {
   std::string text((std::istreambuf_iterator<char>(paper)), std::istreambuf_iterator<char>());
   text = text.substr(0, text.find("trajectory:")) +
          "trajectory:\n  poses:\n    - [0, 80, 60, 0, 0, 0]\n    - [0, 60, 40, 0, 0, 0]\n"
-         "    - [0, 45, 25, 0, 0, 0]\n" + text.substr(text.find("# GPS/INS"));
+         "    - [0, 45, 25, 0, 0, 0]\n" +
+         text.substr(text.find("# GPS/INS"));
   std::ofstream(dir / "s.yaml") << text << "render:\n  mesh: " << MVRP_SOURCE_DIR
                                 << "/assets/tanker.glb\n";
   std::string line;
-  ASSERT_EQ(RunCli(std::string(exe) + " render " + (dir / "s.yaml").string() + " --all --depth --out " +
-                    (dir / "out").string(), &line), 0) << line;
+  ASSERT_EQ(RunCli(std::string(exe) + " render " + (dir / "s.yaml").string() +
+                       " --all --depth --out " + (dir / "out").string(),
+                   &line),
+            0)
+      << line;
   for (const char* f : {"frame_0000.png", "frame_0002.png", "frame_0002_depth.png", "truth.csv"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   std::ifstream truth(dir / "out" / "truth.csv");
@@ -273,7 +289,9 @@ TEST(RenderCli, AllFramesWithTruthAndDepth) {
   EXPECT_EQ(rows, 3 * 7);
   // An existing non-empty DIR is refused without --force.
   EXPECT_NE(RunCli(std::string(exe) + " render " + (dir / "s.yaml").string() + " --all --out " +
-                    (dir / "out").string(), &line), 0);
+                       (dir / "out").string(),
+                   &line),
+            0);
   EXPECT_NE(line.find("--force"), std::string::npos) << line;
   fs::remove_all(dir);
 }

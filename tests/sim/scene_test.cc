@@ -32,9 +32,9 @@ class SceneFiles : public ::testing::Test {
     return p.string();
   }
   // A valid minimal scene with `extra` appended (and `replace` substituted for the trajectory).
-  std::string Minimal(const std::string& extra = "",
-                      const std::string& trajectory =
-                          "trajectory:\n  poses:\n    - [0, 80, 60, 0, 0, 0]\n") {
+  std::string Minimal(
+      const std::string& extra = "",
+      const std::string& trajectory = "trajectory:\n  poses:\n    - [0, 80, 60, 0, 0, 0]\n") {
     return "camera:\n  width: 512\n  height: 384\n  hfov_deg: 55\n"
            "beacons:\n  - [0, 15.79, -1.83]\n  - [2.69, 6.75, 0.11]\n  - [-2.69, 6.75, 0.11]\n" +
            trajectory + extra;
@@ -90,7 +90,8 @@ TEST(ShippedScenes, EveryFileLoadsAndKeepsItsBeaconsInView) {
     ASSERT_EQ(LoadScene(e.path().string(), &s), "") << e.path();
     EXPECT_GE(s.trajectory.size(), 2u) << e.path();
     for (size_t f = 0; f < s.trajectory.size(); ++f)
-      for (const auto& t : FrameTruth(s, s.trajectory[f])) EXPECT_TRUE(t.in_view) << e.path() << " frame " << f;
+      for (const auto& t : FrameTruth(s, s.trajectory[f]))
+        EXPECT_TRUE(t.in_view) << e.path() << " frame " << f;
     ++n;
   }
   EXPECT_GE(n, 4);
@@ -108,10 +109,11 @@ TEST(PaperScene, JsonHasTheRequiredKeys) {
 
 TEST_F(SceneFiles, ExplicitFocalLengthsAndPrincipalPoint) {
   Scene s;
-  const std::string p = Write("f.yaml",
-                              "camera: {width: 640, height: 480, fx: 600, fy: 610, cx: 320.5, "
-                              "cy: 240.25, pitch_deg: 30}\n"
-                              "beacons: [[0,0,0],[1,0,0],[0,1,0]]\ntrajectory: {poses: [[0,50,30,0,0,0]]}\n");
+  const std::string p =
+      Write("f.yaml",
+            "camera: {width: 640, height: 480, fx: 600, fy: 610, cx: 320.5, "
+            "cy: 240.25, pitch_deg: 30}\n"
+            "beacons: [[0,0,0],[1,0,0],[0,1,0]]\ntrajectory: {poses: [[0,50,30,0,0,0]]}\n");
   ASSERT_EQ(LoadScene(p, &s), "");
   EXPECT_EQ(s.intrinsics.fx, 600);
   EXPECT_EQ(s.intrinsics.fy, 610);
@@ -126,10 +128,14 @@ TEST_F(SceneFiles, SeedsDefaultToTheMasterSeedUnlessGiven) {
   EXPECT_EQ(a.seed, 42u);
   EXPECT_EQ(a.sensor_seed, 42u);
   EXPECT_EQ(a.prior.seed, 42u);
-  ASSERT_EQ(LoadScene(Write("b.yaml", Minimal("seed: 42\nprior: {seed: 3}\nrender: {sensor: {seed: 9}}\n")), &b), "");
+  ASSERT_EQ(LoadScene(Write("b.yaml",
+                            Minimal("seed: 42\nprior: {seed: 3}\nrender: {sensor: {seed: 9}}\n")),
+                      &b),
+            "");
   EXPECT_EQ(b.sensor_seed, 9u);
   EXPECT_EQ(b.prior.seed, 3u);
-  EXPECT_NE(Error(Minimal("render: {sensor: {seed: -1}}\n")).find("render.sensor.seed: expected a non-negative integer seed"),
+  EXPECT_NE(Error(Minimal("render: {sensor: {seed: -1}}\n"))
+                .find("render.sensor.seed: expected a non-negative integer seed"),
             std::string::npos);
 }
 
@@ -143,11 +149,17 @@ TEST_F(SceneFiles, CsvTrajectoryRelativeToTheSceneFile) {
 
 TEST_F(SceneFiles, SegmentsJoinWithoutRepeatingTheJoint) {
   Scene s;
-  ASSERT_EQ(LoadScene(Write("g.yaml", Minimal("", "trajectory:\n  segments:\n"
-                                                  "    - {from: [0,80,60,0,0,0], to: [0,79,59,0,0,0], step: [0,-0.5,-0.5,0,0,0]}\n"
-                                                  "    - {from: [0,79,59,0,0,0], to: [0,79,59,0,0,4], step: [0,0,0,0,0,2]}\n")),
-                      &s),
-            "");
+  ASSERT_EQ(
+      LoadScene(
+          Write(
+              "g.yaml",
+              Minimal(
+                  "",
+                  "trajectory:\n  segments:\n"
+                  "    - {from: [0,80,60,0,0,0], to: [0,79,59,0,0,0], step: [0,-0.5,-0.5,0,0,0]}\n"
+                  "    - {from: [0,79,59,0,0,0], to: [0,79,59,0,0,4], step: [0,0,0,0,0,2]}\n")),
+          &s),
+      "");
   ASSERT_EQ(s.trajectory.size(), 5u);
   EXPECT_EQ(s.trajectory[4].phi, 4);
 }
@@ -160,7 +172,8 @@ TEST_F(SceneFiles, MalformedYaml) {
 }
 
 TEST_F(SceneFiles, UnknownKeyAnywhere) {
-  EXPECT_NE(Error(Minimal("colour: red\n")).find("s.yaml:12:1: colour: unknown key"), std::string::npos)
+  EXPECT_NE(Error(Minimal("colour: red\n")).find("s.yaml:12:1: colour: unknown key"),
+            std::string::npos)
       << Error(Minimal("colour: red\n"));
   const std::string e = Error(Minimal("render:\n  sensor:\n    noise_sigmaa: 2\n"));
   EXPECT_NE(e.find("s.yaml:14:5: render.sensor.noise_sigmaa: unknown key"), std::string::npos) << e;
@@ -170,9 +183,12 @@ TEST_F(SceneFiles, WrongType) {
   const std::string e = Error(
       "camera:\n  width: wide\n  height: 384\n  hfov_deg: 55\nbeacons: [[0,0,0],[1,0,0],[0,1,0]]\n"
       "trajectory: {poses: [[0,50,30,0,0,0]]}\n");
-  EXPECT_NE(e.find("s.yaml:2:10: camera.width: expected a number, got 'wide'"), std::string::npos) << e;
-  const std::string b = Error(Minimal("", "trajectory:\n  poses:\n    - [0, 80, sixty, 0, 0, 0]\n"));
-  EXPECT_NE(b.find("trajectory.poses[0][2]: expected a number, got 'sixty'"), std::string::npos) << b;
+  EXPECT_NE(e.find("s.yaml:2:10: camera.width: expected a number, got 'wide'"), std::string::npos)
+      << e;
+  const std::string b =
+      Error(Minimal("", "trajectory:\n  poses:\n    - [0, 80, sixty, 0, 0, 0]\n"));
+  EXPECT_NE(b.find("trajectory.poses[0][2]: expected a number, got 'sixty'"), std::string::npos)
+      << b;
 }
 
 TEST_F(SceneFiles, MissingRequiredFields) {
@@ -182,22 +198,28 @@ TEST_F(SceneFiles, MissingRequiredFields) {
   const std::string e = Error(
       "camera: {width: 512, hfov_deg: 55}\nbeacons: [[0,0,0],[1,0,0],[0,1,0]]\n"
       "trajectory: {poses: [[0,50,30,0,0,0]]}\n");
-  EXPECT_NE(e.find("camera.height: expected a positive integer (required)"), std::string::npos) << e;
+  EXPECT_NE(e.find("camera.height: expected a positive integer (required)"), std::string::npos)
+      << e;
   EXPECT_NE(Error(Minimal("", "")).find("trajectory: expected a trajectory"), std::string::npos);
 }
 
 TEST_F(SceneFiles, OutOfRangeValues) {
   auto cam = [&](const std::string& c) {
-    return Error("camera: {" + c + "}\nbeacons: [[0,0,0],[1,0,0],[0,1,0]]\n"
+    return Error("camera: {" + c +
+                 "}\nbeacons: [[0,0,0],[1,0,0],[0,1,0]]\n"
                  "trajectory: {poses: [[0,50,30,0,0,0]]}\n");
   };
-  EXPECT_NE(cam("width: 0, height: 384, hfov_deg: 55").find("camera.width: expected a positive integer, got '0'"),
+  EXPECT_NE(cam("width: 0, height: 384, hfov_deg: 55")
+                .find("camera.width: expected a positive integer, got '0'"),
             std::string::npos);
-  EXPECT_NE(cam("width: 512, height: -4, hfov_deg: 55").find("camera.height: expected a positive integer"),
+  EXPECT_NE(cam("width: 512, height: -4, hfov_deg: 55")
+                .find("camera.height: expected a positive integer"),
             std::string::npos);
-  EXPECT_NE(cam("width: 512, height: 384, hfov_deg: 180").find("camera.hfov_deg: expected a field of view in (0, 180)"),
+  EXPECT_NE(cam("width: 512, height: 384, hfov_deg: 180")
+                .find("camera.hfov_deg: expected a field of view in (0, 180)"),
             std::string::npos);
-  EXPECT_NE(cam("width: 512, height: 384, fx: -3, fy: 4").find("camera.fx: expected a positive focal length"),
+  EXPECT_NE(cam("width: 512, height: 384, fx: -3, fy: 4")
+                .find("camera.fx: expected a positive focal length"),
             std::string::npos);
   EXPECT_NE(cam("width: 512, height: 384, hfov_deg: 55, fx: 3").find("exactly one of the two"),
             std::string::npos);
@@ -205,32 +227,42 @@ TEST_F(SceneFiles, OutOfRangeValues) {
                   "trajectory: {poses: [[0,50,30,0,0,0]]}\n")
                 .find("s.yaml:2:10: beacons: expected a list of at least 3 beacons"),
             std::string::npos);
-  EXPECT_NE(Error(Minimal("prior: {sigma: [1, 1, -1, 1, 1, 1]}\n")).find("prior.sigma: expected non-negative"),
+  EXPECT_NE(Error(Minimal("prior: {sigma: [1, 1, -1, 1, 1, 1]}\n"))
+                .find("prior.sigma: expected non-negative"),
             std::string::npos);
 }
 
 TEST_F(SceneFiles, StepThatNeverReachesItsEnd) {
   const std::string e = Error(Minimal(
-      "", "trajectory:\n  segments:\n    - from: [0, 80, 60, 0, 0, 0]\n      to: [0, 45, 25, 0, 0, 0]\n"
-          "      step: [0, -0.3, -0.5, 0, 0, 0]\n"));
+      "",
+      "trajectory:\n  segments:\n    - from: [0, 80, 60, 0, 0, 0]\n      to: [0, 45, 25, 0, 0, 0]\n"
+      "      step: [0, -0.3, -0.5, 0, 0, 0]\n"));
   EXPECT_NE(e.find("s.yaml:13:13: trajectory.segments[0].step: expected"), std::string::npos) << e;
-  const std::string away = Error(Minimal(
-      "", "trajectory:\n  segments:\n    - {from: [0,80,60,0,0,0], to: [0,45,25,0,0,0], step: [0,0.5,0.5,0,0,0]}\n"));
+  const std::string away = Error(Minimal("",
+                                         "trajectory:\n  segments:\n    - {from: [0,80,60,0,0,0], "
+                                         "to: [0,45,25,0,0,0], step: [0,0.5,0.5,0,0,0]}\n"));
   EXPECT_NE(away.find("whole number of steps"), std::string::npos) << away;
 }
 
 TEST_F(SceneFiles, MissingCsvAndBadCsvRow) {
   const std::string e = Error(Minimal("", "trajectory:\n  csv: nowhere.csv\n"));
-  EXPECT_NE(e.find("s.yaml:10:8: trajectory.csv: expected a readable CSV file"), std::string::npos) << e;
+  EXPECT_NE(e.find("s.yaml:10:8: trajectory.csv: expected a readable CSV file"), std::string::npos)
+      << e;
   Write("bad.csv", "0,80,60,0,0,0\n0,79,59,0,zero,0\n");
   const std::string b = Error(Minimal("", "trajectory:\n  csv: bad.csv\n"));
-  EXPECT_NE(b.find("bad.csv:2:11: trajectory.csv: expected a finite number, got 'zero'"), std::string::npos) << b;
+  EXPECT_NE(b.find("bad.csv:2:11: trajectory.csv: expected a finite number, got 'zero'"),
+            std::string::npos)
+      << b;
   Write("nan.csv", "0,80,60,0,0,0\n0,79,inf,0,0,0\n");
   const std::string n = Error(Minimal("", "trajectory:\n  csv: nan.csv\n"));
-  EXPECT_NE(n.find("nan.csv:2:6: trajectory.csv: expected a finite number, got 'inf'"), std::string::npos) << n;
+  EXPECT_NE(n.find("nan.csv:2:6: trajectory.csv: expected a finite number, got 'inf'"),
+            std::string::npos)
+      << n;
   Write("short.csv", "0,80,60,0,0\n");
   const std::string sh = Error(Minimal("", "trajectory:\n  csv: short.csv\n"));
-  EXPECT_NE(sh.find("short.csv:1: trajectory.csv: expected 6 numbers x,y,z,psi,theta,phi, got 5"), std::string::npos) << sh;
+  EXPECT_NE(sh.find("short.csv:1: trajectory.csv: expected 6 numbers x,y,z,psi,theta,phi, got 5"),
+            std::string::npos)
+      << sh;
 }
 
 TEST_F(SceneFiles, DuplicateKeysAreErrors) {
@@ -240,7 +272,10 @@ TEST_F(SceneFiles, DuplicateKeysAreErrors) {
 
 TEST_F(SceneFiles, DetectorBooleansAndUnknownDetectorParameters) {
   Scene s;
-  ASSERT_EQ(LoadScene(Write("b.yaml", Minimal("detectors:\n  susan:\n    false_corner_tests: true\n")), &s), "");
+  ASSERT_EQ(
+      LoadScene(Write("b.yaml", Minimal("detectors:\n  susan:\n    false_corner_tests: true\n")),
+                &s),
+      "");
   EXPECT_EQ(s.detectors.at("susan").at("false_corner_tests"), 1.0);
   const std::string e = Error(Minimal("detectors:\n  harris:\n    kk: 0.05\n"));
   EXPECT_NE(e.find("s.yaml:14:5: detectors.harris.kk:"), std::string::npos) << e;
@@ -254,7 +289,8 @@ TEST_F(SceneFiles, DetectorBooleansAndUnknownDetectorParameters) {
 
 TEST_F(SceneFiles, ADirectoryIsNotASceneFile) {
   Scene s;
-  EXPECT_NE(LoadScene(dir_.string(), &s).find("cannot open scene file (it is a directory)"), std::string::npos);
+  EXPECT_NE(LoadScene(dir_.string(), &s).find("cannot open scene file (it is a directory)"),
+            std::string::npos);
 }
 
 TEST_F(SceneFiles, MissingFile) {
@@ -269,7 +305,8 @@ TEST_F(SceneFiles, CommandLineExitsWithStatus2AndOneLine) {
   const std::string bad = Write("bad.yaml", Minimal("colour: red\n"));
   const std::string err = (dir_ / "err.txt").string();
   for (const char* cmd : {"scene", "truth"}) {
-    const int rc = std::system((std::string(exe) + " " + cmd + " " + bad + " >/dev/null 2>" + err).c_str());
+    const int rc =
+        std::system((std::string(exe) + " " + cmd + " " + bad + " >/dev/null 2>" + err).c_str());
     ASSERT_TRUE(WIFEXITED(rc));
     EXPECT_EQ(WEXITSTATUS(rc), 2);
     std::ifstream in(err);

@@ -52,7 +52,8 @@ TEST(SweepArgs, DetectorLists) {
   EXPECT_EQ(d, (std::vector<std::string>{"harris", "susan", "fast"}));
   EXPECT_EQ(ParseDetectorList("all", &d), "");
   EXPECT_EQ(d, AllDetectorNames());
-  for (const char* n : {"harris+subpix", "fast9-cv", "harris-cv", "shi-tomasi-cv", "oracle", "oracle-int"})
+  for (const char* n :
+       {"harris+subpix", "fast9-cv", "harris-cv", "shi-tomasi-cv", "oracle", "oracle-int"})
     EXPECT_NE(std::find(d.begin(), d.end(), n), d.end()) << n;
   const std::string e = ParseDetectorList("harris,sussan", &d);
   EXPECT_NE(e.find("unknown detector 'sussan'"), std::string::npos) << e;
@@ -72,15 +73,17 @@ TEST(Sweep, OracleRecoversTheTruthAndRowsAreComplete) {
       EXPECT_EQ(row.status, "ok");
       EXPECT_EQ(row.n_miss, 0);
       EXPECT_EQ(row.n_matched, 7);
-      EXPECT_LT((row.estimate.Vector() - row.truth.Vector()).norm(), 1e-5) << row.frame << row.estimator;
+      EXPECT_LT((row.estimate.Vector() - row.truth.Vector()).norm(), 1e-5)
+          << row.frame << row.estimator;
     }
   }
   // The frame 0 prior is off the truth (GPS/INS noise), so the oracle's 0 error is the estimator's.
   const std::string csv = FramesCsv(r.rows);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "frame,detector,estimator,x,y,z,psi,theta,phi,x_est,y_est,z_est,psi_est,theta_est,phi_est,"
-            "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,t_fe_ms,"
-            "t_match_ms,t_lm_ms");
+  EXPECT_EQ(
+      csv.substr(0, csv.find('\n')),
+      "frame,detector,estimator,x,y,z,psi,theta,phi,x_est,y_est,z_est,psi_est,theta_est,phi_est,"
+      "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,t_fe_ms,"
+      "t_match_ms,t_lm_ms");
 }
 
 TEST(Sweep, SameSceneAndSeedSameResults) {
@@ -112,13 +115,17 @@ TEST(Sweep, SummaryHasThePapersRowsAndOneRowPerDetectorAndEstimator) {
   EXPECT_EQ(s[0].frames, 2);
   EXPECT_NEAR(s[0].mean_abs_error.norm(), 0.0, 1e-5);
   const std::string csv = SummaryCsv(scene, r.rows);
-  EXPECT_NE(csv.find("\nharris,paper,71,93.4000,,,0.9000,0.01000,0.25000"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nharris,paper,71,93.4000,,,0.9000,0.01000,0.25000"), std::string::npos)
+      << csv;
   const std::string md = SummaryMarkdown(scene, r.rows);
   EXPECT_NE(md.find("Table 2"), std::string::npos);
   EXPECT_NE(md.find("| fast | paper | 1.72 |"), std::string::npos);
   const std::string tum = TumTrajectory(r.rows, "", "");
-  EXPECT_NE(tum.find("\n0 0.000000 80.000000 60.000000 0.000000000 0.000000000 0.000000000 1.000000000\n"),
-            std::string::npos) << tum;
+  EXPECT_NE(
+      tum.find(
+          "\n0 0.000000 80.000000 60.000000 0.000000000 0.000000000 0.000000000 1.000000000\n"),
+      std::string::npos)
+      << tum;
   EXPECT_EQ(std::count(tum.begin(), tum.end(), '\n'), 3);
 }
 
@@ -134,15 +141,18 @@ TEST(Sweep, AJumpBeyondTheCaptureRangeIsLostNotOk) {
   for (const auto& row : r.rows) {
     if (row.frame != 70) continue;
     const double err = (row.estimate.Vector() - row.truth.Vector()).head<3>().norm();
-    if (row.status == "ok") EXPECT_LT(err, 0.01) << row.estimator;
-    else EXPECT_GT(err, 10.0) << "carried forward";
+    if (row.status == "ok")
+      EXPECT_LT(err, 0.01) << row.estimator;
+    else
+      EXPECT_GT(err, 10.0) << "carried forward";
   }
 }
 
 int RunCli(const std::string& args, std::string* err) {
   const char* exe = std::getenv("MVRP_EXE");
   const fs::path e = fs::temp_directory_path() / ("mvrp_sweep_err_" + std::to_string(::getpid()));
-  const int rc = std::system((std::string(exe) + " " + args + " >/dev/null 2>" + e.string()).c_str());
+  const int rc =
+      std::system((std::string(exe) + " " + args + " >/dev/null 2>" + e.string()).c_str());
   std::ifstream in(e);
   std::getline(in, *err);
   fs::remove(e);
@@ -154,7 +164,9 @@ TEST(SweepCli, WritesEveryOutputAndRefusesAnExistingDirectory) {
   const fs::path dir = fs::temp_directory_path() / ("mvrp_sweep_cli_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   std::string err;
-  ASSERT_EQ(RunCli("sweep --quiet --frames 0,70 --detectors fast,oracle --out " + dir.string(), &err), 0) << err;
+  ASSERT_EQ(
+      RunCli("sweep --quiet --frames 0,70 --detectors fast,oracle --out " + dir.string(), &err), 0)
+      << err;
   for (const char* f : {"frames.csv", "truth.csv", "scene.json", "summary.csv", "summary.md",
                         "errors.png", "errors_x.png", "errors_phi.png", "trajectory_truth.tum",
                         "trajectory_fast.tum", "trajectory_oracle.tum"})
@@ -166,13 +178,18 @@ TEST(SweepCli, WritesEveryOutputAndRefusesAnExistingDirectory) {
   EXPECT_NE(json.find("\"mvrp_version\""), std::string::npos);
   EXPECT_EQ(RunCli("sweep --quiet --frames 0 --out " + dir.string(), &err), 2);
   EXPECT_NE(err.find("--force"), std::string::npos) << err;
-  EXPECT_EQ(RunCli("sweep --quiet --frames 0 --detectors fast --force --no-plots --out " + dir.string(), &err), 0) << err;
+  EXPECT_EQ(
+      RunCli("sweep --quiet --frames 0 --detectors fast --force --no-plots --out " + dir.string(),
+             &err),
+      0)
+      << err;
   EXPECT_FALSE(fs::exists(dir / "errors.png")) << "--force replaced the directory";
   EXPECT_EQ(RunCli("sweep --quiet --detectors nope --out " + (dir / "x").string(), &err), 2);
   EXPECT_NE(err.find("unknown detector 'nope'"), std::string::npos) << err;
   // Never over the working directory or a parent of it, even with --force; one-line CLI errors.
   EXPECT_EQ(RunCli("sweep --quiet --frames 0 --force --out .", &err), 2);
-  EXPECT_NE(err.find("refusing to write results over the working directory"), std::string::npos) << err;
+  EXPECT_NE(err.find("refusing to write results over the working directory"), std::string::npos)
+      << err;
   EXPECT_EQ(RunCli("sweep --quiet --frames 0 --force --out ..", &err), 2);
   EXPECT_EQ(RunCli("sweep --quiet --seed -3 --out " + (dir / "y").string(), &err), 2);
   EXPECT_EQ(err, "mvrp: --seed: expected a non-negative whole number, got '-3' (see mvrp --help)");
@@ -181,7 +198,8 @@ TEST(SweepCli, WritesEveryOutputAndRefusesAnExistingDirectory) {
   EXPECT_FALSE(fs::exists(dir / "y"));
   // Nothing but the result directory is left beside it (no staging leftovers).
   for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
-    EXPECT_EQ(e.path().filename().string().find("." + dir.filename().string() + ".partial"), std::string::npos);
+    EXPECT_EQ(e.path().filename().string().find("." + dir.filename().string() + ".partial"),
+              std::string::npos);
   fs::remove_all(dir);
 }
 
