@@ -36,3 +36,15 @@ endif()
 # The Python tools (Monte Carlo driver, plots), with Debian's python3 that has matplotlib.
 add_test(NAME PythonTools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/scripts_test.py
                                   $<TARGET_FILE:mvrp>)
+
+# The code follows .clang-format (the Debian clang-format that install-deps.sh installs).
+find_program(MVRP_CLANG_FORMAT NAMES clang-format)
+if(MVRP_CLANG_FORMAT)
+  file(GLOB_RECURSE MVRP_FORMATTED CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/estimator/*.h ${PROJECT_SOURCE_DIR}/estimator/*.cc
+       ${PROJECT_SOURCE_DIR}/vision/*.h ${PROJECT_SOURCE_DIR}/vision/*.cc
+       ${PROJECT_SOURCE_DIR}/render/*.h ${PROJECT_SOURCE_DIR}/render/*.cc
+       ${PROJECT_SOURCE_DIR}/sim/*.h ${PROJECT_SOURCE_DIR}/sim/*.cc
+       ${PROJECT_SOURCE_DIR}/tests/*.h ${PROJECT_SOURCE_DIR}/tests/*.cc)
+  add_test(NAME ClangFormat COMMAND ${MVRP_CLANG_FORMAT} --dry-run --Werror ${MVRP_FORMATTED})
+endif()
