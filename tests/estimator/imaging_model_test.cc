@@ -6,14 +6,14 @@
 
 #include <Eigen/Geometry>
 
+#include "paper_scene.h"
+
 namespace mvrp {
 namespace {
 
-const std::vector<Eigen::Vector3d> kTable1 = {
-    {0, 15.79, -1.83},   {2.69, 6.75, 0.11},   {-2.69, 6.75, 0.11},   {16.12, -6.98, -0.94},
-    {6.2, -4.33, -2.48}, {-6.2, -4.33, -2.48}, {-16.12, -6.98, -0.94}};
+const std::vector<Eigen::Vector3d> kTable1 = testing::PaperBeacons();
 
-Intrinsics PaperK() { return Intrinsics::FromHorizontalFov(512, 384, 55.0); }
+Intrinsics PaperK() { return testing::PaperCamera(); }
 
 // Independent: camera axes expressed in the UAV frame, rotations from Eigen's AngleAxis.
 Eigen::Vector2d ReferenceProjection(const Intrinsics& K, const Pose& X, double pitch_deg,
