@@ -1,6 +1,9 @@
-# Beyond the paper: the paper's geometry seen by a worse sensor. Gaussian read noise of 4 DN,
-# display gamma 2.2 with the exposure raised so the sky stays below saturation, dimmer and
+# Beyond the paper: the paper's geometry seen by a noisier sensor. Gaussian read noise of 4 DN,
+# display gamma 2.2 with the exposure lowered so the sky stays below saturation, dimmer and
 # smaller beacon lights, and a low sun. Same 71 frames as scenes/paper.yaml.
+# Measured: every paper detector is MORE accurate here than on scenes/paper.yaml (e.g. SUSAN's
+# mean |e_y| 0.12 m against 0.55 m): the paper scene's bright beacons saturate into flat discs
+# whose rims the corner detectors fire on, and saturation costs more than 4 DN of noise.
 name: noisy_sensor
 seed: 1
 

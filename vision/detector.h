@@ -7,7 +7,7 @@
 // of them `<name>+subpix`, the same detector followed by the sub-pixel refinement of
 // vision/subpixel.h.
 //
-// Pixel convention: OpenCV's, integer coordinates at pixel centres, origin top-left, v down.
+// Pixel convention: OpenCV's, as stated in estimator/imaging_model.h (integer = pixel centre).
 #pragma once
 
 #include <map>
