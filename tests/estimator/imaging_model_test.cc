@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 
-#include "paper_scene.h"
+#include "tests/estimator/paper_scene.h"
 
 namespace mvrp {
 namespace {

@@ -44,6 +44,19 @@ Eigen::Vector2d LightCentroid(const cv::Mat& with, const cv::Mat& without,
   return sw > 0 ? Eigen::Vector2d(su / sw, sv / sw) : Eigen::Vector2d(-1, -1);
 }
 
+// Two renderers of the same scene, one without the beacon lights: their difference is the lights.
+struct LitAndUnlit {
+  std::unique_ptr<SceneRenderer> lit, unlit;
+  std::string error;
+  explicit LitAndUnlit(const Scene& scene) {
+    Scene dark = scene;
+    dark.render.draw_beacons = false;
+    lit = SceneRenderer::Create(scene, &error);
+    if (lit) unlit = SceneRenderer::Create(dark, &error);
+  }
+  bool ok() const { return lit && unlit; }
+};
+
 class RendererGl : public ::testing::TestWithParam<int> {};
 
 // For several poses, with and without MSAA: each visible beacon's light centroid lies within
@@ -53,13 +66,10 @@ TEST_P(RendererGl, BeaconCentroidsMatchTruthProjection) {
   scene.render.msaa_samples = GetParam();
   scene.render.beacon.intensity = 0.5;  // no clipping at 255, so the centroid is the geometry's
   scene.render.sensor.noise_sigma = 0;
-  Scene dark = scene;
-  dark.render.draw_beacons = false;
-  std::string err;
-  auto lit = SceneRenderer::Create(scene, &err);
-  ASSERT_TRUE(lit) << err;
-  auto unlit = SceneRenderer::Create(dark, &err);
-  ASSERT_TRUE(unlit) << err;
+  LitAndUnlit r(scene);
+  ASSERT_TRUE(r.ok()) << r.error;
+  auto& lit = r.lit;
+  auto& unlit = r.unlit;
   const std::vector<Pose> poses = {{0, 80, 60, 0, 0, 0},   {0, 45, 25, 0, 0, 0},
                                    {1.2, 62, 42, 6, 0, 0}, {-0.8, 58, 38, 0, 4, 0},
                                    {0.5, 66, 47, 0, 0, 8}, {2, 55, 36, -5, 3, -6}};
@@ -101,14 +111,11 @@ TEST(RendererGlOcclusion, AllBeaconsVisibleAlongThePaperTrajectory) {
 }
 
 TEST(RendererGlOcclusion, BeaconsBehindTheHullAreNotVisibleNorDrawn) {
-  Scene scene = PaperScene();
-  Scene dark = scene;
-  dark.render.draw_beacons = false;
-  std::string err;
-  auto lit = SceneRenderer::Create(scene, &err);
-  ASSERT_TRUE(lit) << err;
-  auto unlit = SceneRenderer::Create(dark, &err);
-  ASSERT_TRUE(unlit) << err;
+  const Scene scene = PaperScene();
+  LitAndUnlit r(scene);
+  ASSERT_TRUE(r.ok()) << r.error;
+  auto& lit = r.lit;
+  auto& unlit = r.unlit;
   // Rolled 180°: the belly beacons face away from the camera, hidden by fuselage and wings.
   const Pose inverted{0, 70, 50, 0, 0, 180};
   RenderedFrame a, b;
@@ -157,12 +164,10 @@ TEST(RendererGl, SameSeedSameBytesOtherSeedDiffers) {
 
 TEST(RendererGl, OrientationAtThePaperPoses) {
   const Scene scene = PaperScene();
-  Scene dark = scene;
-  dark.render.draw_beacons = false;
-  std::string err;
-  auto lit = SceneRenderer::Create(scene, &err);
-  auto unlit = SceneRenderer::Create(dark, &err);
-  ASSERT_TRUE(lit && unlit) << err;
+  LitAndUnlit r(scene);
+  ASSERT_TRUE(r.ok()) << r.error;
+  auto& lit = r.lit;
+  auto& unlit = r.unlit;
   for (int k : {0, 70}) {
     RenderedFrame a, b;
     lit->Render(k, scene.trajectory[k], &a);
