@@ -45,11 +45,12 @@ Eigen::Vector2d LightCentroid(const cv::Mat& with, const cv::Mat& without,
 }
 
 // Two renderers of the same scene, one without the beacon lights: their difference is the lights.
+// (A SceneRenderer keeps a pointer to its scene: both scenes live here.)
 struct LitAndUnlit {
+  Scene scene, dark;
   std::unique_ptr<SceneRenderer> lit, unlit;
   std::string error;
-  explicit LitAndUnlit(const Scene& scene) {
-    Scene dark = scene;
+  explicit LitAndUnlit(const Scene& s) : scene(s), dark(s) {
     dark.render.draw_beacons = false;
     lit = SceneRenderer::Create(scene, &error);
     if (lit) unlit = SceneRenderer::Create(dark, &error);
