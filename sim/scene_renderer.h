@@ -13,7 +13,8 @@ namespace mvrp {
 
 class SceneRenderer {
  public:
-  // nullptr and *error (one line) when OSMesa, the mesh or the renderer cannot be set up.
+  // nullptr and *error (one line) when OSMesa, the mesh or the renderer cannot be set up. The
+  // scene is referenced, not copied: it must outlive the renderer.
   static std::unique_ptr<SceneRenderer> Create(const Scene& scene, std::string* error);
   // The same with a given (current) context, e.g. a window's (render/glfw_context.h).
   static std::unique_ptr<SceneRenderer> Create(const Scene& scene,

@@ -72,7 +72,8 @@ class DetectorChain {
     int n_visible = 0, n_miss = 0;
     double t_fe_ms = 0;
   };
-  // nullptr and *error when the detector name or its parameters are invalid.
+  // nullptr and *error when the detector name or its parameters are invalid. The scene is
+  // referenced, not copied: it must outlive the chain.
   static std::unique_ptr<DetectorChain> Create(const Scene& scene, const std::string& name,
                                                const Pose& prior, std::string* error);
   ~DetectorChain();
