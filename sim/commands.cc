@@ -40,9 +40,21 @@ cv::Mat DepthMillimetres(const cv::Mat& depth) {
   return mm;
 }
 
-std::string DepthPath(const std::string& png) {
+// FILE.png -> FILE_depth.png (16-bit millimetres) or FILE_depth.tiff (32-bit float metres).
+std::string DepthPath(const std::string& png, const char* ext) {
   const std::filesystem::path p(png);
-  return (p.parent_path() / (p.stem().string() + "_depth.png")).string();
+  return (p.parent_path() / (p.stem().string() + "_depth" + ext)).string();
+}
+
+// Both depth files of one frame; on failure neither is left.
+std::string WriteDepth(const std::string& png, const cv::Mat& depth) {
+  std::string err = WriteImageAtomic(DepthPath(png, ".png"), DepthMillimetres(depth));
+  if (err.empty()) err = WriteImageAtomic(DepthPath(png, ".tiff"), depth);
+  if (!err.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(DepthPath(png, ".png"), ec);
+  }
+  return err;
 }
 
 }  // namespace
@@ -115,11 +127,12 @@ int RunRenderCommand(const RenderCommandOptions& o) {
   if (!o.all) {
     renderer->Render(o.frame, scene.trajectory[o.frame], &frame);
     // Depth first: if it fails, no image claims to be the complete output.
-    if (o.depth) err = WriteImageAtomic(DepthPath(o.out), DepthMillimetres(frame.depth));
+    if (o.depth) err = WriteDepth(o.out, frame.depth);
     if (err.empty()) err = WriteImageAtomic(o.out, ToBgr(frame.rgb));
     if (!err.empty()) {
       std::error_code ec;
-      if (o.depth) std::filesystem::remove(DepthPath(o.out), ec);
+      if (o.depth) std::filesystem::remove(DepthPath(o.out, ".png"), ec);
+      if (o.depth) std::filesystem::remove(DepthPath(o.out, ".tiff"), ec);
       std::cerr << "mvrp render: " << err << "\n";
       return kExitFailure;
     }
@@ -131,10 +144,7 @@ int RunRenderCommand(const RenderCommandOptions& o) {
     renderer->Render(f, scene.trajectory[f], &frame);
     std::snprintf(name, sizeof name, "frame_%04d.png", f);
     err = WriteImageAtomic(staged->Path(name), ToBgr(frame.rgb));
-    if (err.empty() && o.depth) {
-      std::snprintf(name, sizeof name, "frame_%04d_depth.png", f);
-      err = WriteImageAtomic(staged->Path(name), DepthMillimetres(frame.depth));
-    }
+    if (err.empty() && o.depth) err = WriteDepth(staged->Path(name), frame.depth);
     if (!err.empty()) {
       std::cerr << "mvrp render: " << err << "\n";
       return kExitFailure;

@@ -61,7 +61,9 @@ int Run(int argc, char** argv) {
   render_cmd->add_option("--frame", render.frame, "render frame K (from 0)")->check(kWholeNumber);
   render_cmd->add_flag("--all", render.all, "render every frame into DIR");
   render_cmd->add_option("--out", render.out, "FILE.png (--frame) or DIR (--all)")->required();
-  render_cmd->add_flag("--depth", render.depth, "also write depth as 16-bit PNG in millimetres");
+  render_cmd->add_flag(
+      "--depth", render.depth,
+      "also write depth: 16-bit PNG in millimetres and 32-bit float TIFF in metres");
   render_cmd->add_flag("--force", render.force, "replace an existing DIR");
 
   mvrp::SweepCommandOptions sweep;

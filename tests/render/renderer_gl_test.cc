@@ -2,6 +2,8 @@
 // orientation, depth.
 #include "render/renderer.h"
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -285,8 +287,27 @@ TEST(RenderCli, AllFramesWithTruthAndDepth) {
                    &line),
             0)
       << line;
-  for (const char* f : {"frame_0000.png", "frame_0002.png", "frame_0002_depth.png", "truth.csv"})
+  for (const char* f : {"frame_0000.png", "frame_0002.png", "frame_0002_depth.png",
+                        "frame_0002_depth.tiff", "truth.csv"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  // The 16-bit PNG saturates beyond 65.535 m; the float TIFF keeps metres exactly.
+  const cv::Mat mm =
+      cv::imread((dir / "out" / "frame_0002_depth.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat m =
+      cv::imread((dir / "out" / "frame_0002_depth.tiff").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(mm.type(), CV_16UC1);
+  ASSERT_EQ(m.type(), CV_32FC1);
+  int hull = 0;
+  for (int v = 0; v < m.rows; ++v)
+    for (int u = 0; u < m.cols; ++u) {
+      const float d = m.at<float>(v, u);
+      if (d <= 0) continue;
+      ++hull;
+      EXPECT_GT(d, 15.f);  // the boom is the nearest part, ~20 m
+      EXPECT_LT(d, 80.f);
+      EXPECT_NEAR(mm.at<uint16_t>(v, u), std::min(65535.0, std::round(d * 1000.0)), 1.0);
+    }
+  EXPECT_GT(hull, 1000) << "the tanker covers part of frame 2 (0, 45, 25)";
   std::ifstream truth(dir / "out" / "truth.csv");
   std::getline(truth, line);
   EXPECT_EQ(line, "frame,beacon,u,v,depth,visible");
