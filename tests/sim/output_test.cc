@@ -1,0 +1,113 @@
+// Atomic files and staged output directories: nothing that looks complete is left on failure, and
+// --force never destroys the old result before the new one is in place.
+#include "sim/output.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+namespace mvrp {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Output : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("mvrp_output_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::vector<std::string> Entries(const fs::path& d) const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(d)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  static std::string Read(const fs::path& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  fs::path dir_;
+};
+
+TEST_F(Output, AtomicFileWritesOnlyTheTarget) {
+  ASSERT_EQ(WriteFileAtomic((dir_ / "a.txt").string(), "hello"), "");
+  EXPECT_EQ(Read(dir_ / "a.txt"), "hello");
+  ASSERT_EQ(WriteFileAtomic((dir_ / "a.txt").string(), "again"), "");
+  EXPECT_EQ(Read(dir_ / "a.txt"), "again");
+  EXPECT_EQ(Entries(dir_), std::vector<std::string>{"a.txt"}) << "no temporary left";
+  const std::string e = WriteFileAtomic((dir_ / "no" / "b.txt").string(), "x");
+  EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
+}
+
+TEST_F(Output, ImagesByExtension) {
+  cv::Mat m(4, 5, CV_8UC3, cv::Scalar(1, 2, 3));
+  ASSERT_EQ(WriteImageAtomic((dir_ / "i.png").string(), m), "");
+  const cv::Mat back = cv::imread((dir_ / "i.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(back.size(), m.size());
+  EXPECT_EQ(back.at<cv::Vec3b>(2, 3), cv::Vec3b(1, 2, 3));
+  EXPECT_NE(WriteImageAtomic((dir_ / "i.nope").string(), m), "");
+  EXPECT_FALSE(fs::exists(dir_ / "i.nope"));
+}
+
+TEST_F(Output, StagedDirAppearsOnlyOnCommit) {
+  const fs::path out = dir_ / "run";
+  {
+    StagedDir s(out.string(), false);
+    ASSERT_EQ(s.error(), "");
+    ASSERT_EQ(WriteFileAtomic(s.Path("f.csv"), "1\n"), "");
+    EXPECT_FALSE(fs::exists(out)) << "nothing that looks complete before Commit";
+  }  // dropped without Commit: a failed run
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(Entries(dir_).empty()) << "the staging directory is removed";
+  StagedDir s(out.string(), false);
+  ASSERT_EQ(WriteFileAtomic(s.Path("f.csv"), "2\n"), "");
+  ASSERT_EQ(s.Commit(), "");
+  EXPECT_EQ(Read(out / "f.csv"), "2\n");
+  EXPECT_EQ(Entries(dir_), std::vector<std::string>{"run"});
+}
+
+TEST_F(Output, ExistingDirectoryNeedsForceAndIsReplacedWhole) {
+  const fs::path out = dir_ / "run";
+  fs::create_directories(out);
+  std::ofstream(out / "old.csv") << "old";
+  StagedDir refused(out.string(), false);
+  EXPECT_NE(refused.error().find("exists and is not empty (use --force"), std::string::npos);
+  StagedDir forced(out.string(), true);
+  ASSERT_EQ(forced.error(), "");
+  ASSERT_EQ(WriteFileAtomic(forced.Path("new.csv"), "new"), "");
+  EXPECT_TRUE(fs::exists(out / "old.csv")) << "the old result stays until the new one is complete";
+  ASSERT_EQ(forced.Commit(), "");
+  EXPECT_EQ(Entries(out), std::vector<std::string>{"new.csv"});
+  EXPECT_EQ(Entries(dir_), std::vector<std::string>{"run"}) << "no old copy left aside";
+}
+
+TEST_F(Output, NeverTheWorkingDirectoryOrAParent) {
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir_);
+  std::ofstream("keep.txt") << "x";
+  for (const char* target : {".", "./", "..", "/", ""}) {
+    StagedDir s(target, true);
+    EXPECT_NE(s.error().find("refusing to write results over the working directory"),
+              std::string::npos)
+        << "'" << target << "': " << s.error();
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "keep.txt"));
+  fs::current_path(cwd);
+}
+
+TEST_F(Output, AFileInTheWayIsAnError) {
+  std::ofstream(dir_ / "file") << "x";
+  StagedDir s((dir_ / "file").string(), true);
+  EXPECT_NE(s.error().find("exists and is not a directory"), std::string::npos) << s.error();
+}
+
+}  // namespace
+}  // namespace mvrp
