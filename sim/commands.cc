@@ -20,8 +20,8 @@
 namespace mvrp {
 namespace {
 
-bool Load(const std::string& path, Scene* scene) {
-  const std::string err = LoadScene(path.empty() ? DefaultScenePath() : path, scene);
+bool Load(const std::string& path, const std::vector<std::string>& overrides, Scene* scene) {
+  const std::string err = LoadScene(path.empty() ? DefaultScenePath() : path, scene, overrides);
   if (!err.empty()) std::cerr << "mvrp: " << err << "\n";
   return err.empty();
 }
@@ -59,16 +59,16 @@ std::string WriteDepth(const std::string& png, const cv::Mat& depth) {
 
 }  // namespace
 
-int RunSceneCommand(const std::string& scene_path) {
+int RunSceneCommand(const std::string& scene_path, const std::vector<std::string>& overrides) {
   Scene scene;
-  if (!Load(scene_path, &scene)) return kExitBadInput;
+  if (!Load(scene_path, overrides, &scene)) return kExitBadInput;
   std::cout << SceneToJson(scene);
   return 0;
 }
 
-int RunTruthCommand(const std::string& scene_path) {
+int RunTruthCommand(const std::string& scene_path, const std::vector<std::string>& overrides) {
   Scene scene;
-  if (!Load(scene_path, &scene)) return kExitBadInput;
+  if (!Load(scene_path, overrides, &scene)) return kExitBadInput;
   std::string out = TruthCsvHeader("in_view");
   for (size_t f = 0; f < scene.trajectory.size(); ++f)
     out += TruthCsvRows(static_cast<int>(f), FrameTruth(scene, scene.trajectory[f]), false);
@@ -78,7 +78,7 @@ int RunTruthCommand(const std::string& scene_path) {
 
 int RunRenderCommand(const RenderCommandOptions& o) {
   Scene scene;
-  if (!Load(o.scene, &scene)) return kExitBadInput;
+  if (!Load(o.scene, o.overrides, &scene)) return kExitBadInput;
   const int n = static_cast<int>(scene.trajectory.size());
   if (o.all == (o.frame >= 0)) {
     std::cerr << "mvrp render: give exactly one of --frame K or --all\n";
@@ -180,7 +180,7 @@ std::string FileSafe(const std::string& name) {
 
 int RunSweepCommand(const SweepCommandOptions& o) {
   Scene scene;
-  if (!Load(o.scene, &scene)) return kExitBadInput;
+  if (!Load(o.scene, o.overrides, &scene)) return kExitBadInput;
   if (o.has_seed) {
     // As if the scene file said `seed: N` and nothing else about seeds.
     scene.seed = scene.sensor_seed = scene.prior.seed = o.seed;

@@ -11,21 +11,24 @@ namespace mvrp {
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
 
-int RunSceneCommand(const std::string& scene_path);
-int RunTruthCommand(const std::string& scene_path);
+// overrides: the --set KEY=VALUE assignments (sim/scene.h LoadScene).
+int RunSceneCommand(const std::string& scene_path, const std::vector<std::string>& overrides);
+int RunTruthCommand(const std::string& scene_path, const std::vector<std::string>& overrides);
 
 struct RenderCommandOptions {
   std::string scene;
-  int frame = -1;      // --frame K
-  bool all = false;    // --all
-  std::string out;     // FILE.png for one frame, DIR for --all
-  bool depth = false;  // also write depth (16-bit PNG, millimetres)
-  bool force = false;  // replace an existing non-empty DIR
+  std::vector<std::string> overrides;  // --set KEY=VALUE
+  int frame = -1;                      // --frame K
+  bool all = false;                    // --all
+  std::string out;                     // FILE.png for one frame, DIR for --all
+  bool depth = false;                  // also write depth (16-bit PNG, millimetres)
+  bool force = false;                  // replace an existing non-empty DIR
 };
 int RunRenderCommand(const RenderCommandOptions& o);
 
 struct SweepCommandOptions {
   std::string scene;
+  std::vector<std::string> overrides;           // --set KEY=VALUE
   std::string out;                              // DIR
   std::string detectors = "harris,susan,fast";  // or "all"
   bool has_seed = false;

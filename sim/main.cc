@@ -47,17 +47,22 @@ int Run(int argc, char** argv) {
   CLI::App app{"mvrp: monocular vision-based relative pose (MVRP) simulation harness"};
   app.require_subcommand(1);
   std::string scene;
+  std::vector<std::string> sets;
+  const char* set_help = "override a scene value: KEY=VALUE, e.g. estimator.t1_px=3 (repeatable)";
 
   auto* scene_cmd = app.add_subcommand("scene", "print the resolved scene as JSON");
   scene_cmd->add_option("scene", scene, "scene file (default: scenes/paper.yaml)");
+  scene_cmd->add_option("--set", sets, set_help);
 
   auto* truth_cmd = app.add_subcommand("truth", "print every beacon's truth projection as CSV");
   truth_cmd->add_option("scene", scene, "scene file (default: scenes/paper.yaml)");
+  truth_cmd->add_option("--set", sets, set_help);
 
   mvrp::RenderCommandOptions render;
   auto* render_cmd =
       app.add_subcommand("render", "render frames to PNG (with truth.csv for --all)");
   render_cmd->add_option("scene", render.scene, "scene file (default: scenes/paper.yaml)");
+  render_cmd->add_option("--set", render.overrides, set_help);
   render_cmd->add_option("--frame", render.frame, "render frame K (from 0)")->check(kWholeNumber);
   render_cmd->add_flag("--all", render.all, "render every frame into DIR");
   render_cmd->add_option("--out", render.out, "FILE.png (--frame) or DIR (--all)")->required();
@@ -69,6 +74,7 @@ int Run(int argc, char** argv) {
   mvrp::SweepCommandOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "the paper's comparison along the trajectory");
   sweep_cmd->add_option("scene", sweep.scene, "scene file (default: scenes/paper.yaml)");
+  sweep_cmd->add_option("--set", sweep.overrides, set_help);
   sweep_cmd->add_option("--out", sweep.out, "output directory")->required();
   sweep_cmd->add_option("--detectors", sweep.detectors, "comma-separated detectors, or all")
       ->capture_default_str();
@@ -93,8 +99,8 @@ int Run(int argc, char** argv) {
     std::cerr << "mvrp: " << what << " (see mvrp --help)\n";
     return mvrp::kExitBadInput;
   }
-  if (*scene_cmd) return mvrp::RunSceneCommand(scene);
-  if (*truth_cmd) return mvrp::RunTruthCommand(scene);
+  if (*scene_cmd) return mvrp::RunSceneCommand(scene, sets);
+  if (*truth_cmd) return mvrp::RunTruthCommand(scene, sets);
   if (*render_cmd) return mvrp::RunRenderCommand(render);
   if (*sweep_cmd) {
     sweep.has_seed = sweep_cmd->count("--seed") > 0;

@@ -458,25 +458,13 @@ void ReadParamSections(MapReader& root, Scene* s) {
 
 }  // namespace
 
-std::string LoadScene(const std::string& path, Scene* scene) {
+namespace {
+
+// Fills *scene from a parsed scene file (path: for messages and relative paths).
+std::string ParseScene(const YAML::Node& root, const std::string& path, Scene* scene) {
   Scene s;
   s.path = path;
   try {
-    std::error_code ec;
-    const auto st = fs::status(path, ec);
-    if (fs::is_directory(st)) return path + ": cannot open scene file (it is a directory)";
-    if (ec || !fs::is_regular_file(st))
-      return path + ": cannot open scene file (" +
-             (ec ? ec.message() : std::string("no such file")) + ")";
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(path);
-    } catch (const YAML::ParserException& e) {
-      return Where(path, e.mark) + ": malformed YAML: " + e.msg;
-    } catch (const YAML::BadFile&) {
-      return path + ": cannot open scene file";
-    }
-    if (!root.IsDefined() || root.IsNull()) return path + ": empty scene file";
     MapReader r(path, root, "");
     const std::string dir = fs::path(path).parent_path().string();
     s.name = r.String("name", fs::path(path).stem().string());
@@ -499,6 +487,87 @@ std::string LoadScene(const std::string& path, Scene* scene) {
   }
   *scene = std::move(s);
   return "";
+}
+
+// Sets KEY (dotted path into the YAML maps) to VALUE (parsed as YAML) in root. "" or the error.
+std::string ApplyOverride(YAML::Node root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    return "--set " + assignment + ": expected KEY=VALUE, e.g. estimator.t1_px=3";
+  const std::string key = assignment.substr(0, eq);
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) return "--set " + assignment + ": empty component in the key '" + key + "'";
+    parts.push_back(part);
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    return "--set " + assignment + ": malformed YAML value: " + e.msg;
+  }
+  YAML::Node node = root;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node child = node[parts[i]];
+    if (!child.IsDefined() || child.IsNull()) {
+      node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      child = node[parts[i]];
+    }
+    if (!child.IsMap()) return "--set " + assignment + ": '" + parts[i] + "' is not a section";
+    node.reset(child);
+  }
+  node[parts.back()] = value;
+  return "";
+}
+
+}  // namespace
+
+std::string LoadScene(const std::string& path, Scene* scene,
+                      const std::vector<std::string>& overrides) {
+  try {
+    std::error_code ec;
+    const auto st = fs::status(path, ec);
+    if (fs::is_directory(st)) return path + ": cannot open scene file (it is a directory)";
+    if (ec || !fs::is_regular_file(st))
+      return path + ": cannot open scene file (" +
+             (ec ? ec.message() : std::string("no such file")) + ")";
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(path);
+    } catch (const YAML::ParserException& e) {
+      return Where(path, e.mark) + ": malformed YAML: " + e.msg;
+    } catch (const YAML::BadFile&) {
+      return path + ": cannot open scene file";
+    }
+    if (!root.IsDefined() || root.IsNull()) return path + ": empty scene file";
+    if (!overrides.empty()) {
+      // The file must be valid on its own; then an error is the overrides'.
+      Scene base;
+      if (std::string e = LoadScene(path, &base); !e.empty()) return e;
+      for (const auto& o : overrides)
+        if (std::string e = ApplyOverride(root, o); !e.empty()) return e;
+      Scene out;
+      std::string e = ParseScene(root, path, &out);
+      if (!e.empty()) {
+        // "FILE:L:C: key: ..." -> "--set: key: ..." (the position is in the override, not the file)
+        const std::string prefix = path + ":";
+        if (e.rfind(prefix, 0) == 0) {
+          size_t i = prefix.size();
+          while (i < e.size() && (std::isdigit(static_cast<unsigned char>(e[i])) || e[i] == ':'))
+            ++i;
+          e = e.substr(i);
+          while (!e.empty() && e[0] == ' ') e.erase(0, 1);
+        }
+        return "--set: " + e;
+      }
+      *scene = std::move(out);
+      return "";
+    }
+    return ParseScene(root, path, scene);
+  } catch (const YAML::Exception& e) {
+    return Where(path, e.mark) + ": " + e.msg;
+  }
 }
 
 std::string DefaultScenePath() {

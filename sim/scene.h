@@ -54,7 +54,12 @@ struct Scene {
 
 // Loads and validates a scene file. Returns "" on success, else a one-line error
 // "FILE:LINE:COL: KEY: expected ..., got ...".
-std::string LoadScene(const std::string& path, Scene* scene);
+// `overrides` are "KEY=VALUE" assignments applied on top of the file (the --set option): KEY is a
+// dotted path (estimator.t1_px, render.sensor.noise_sigma, camera.hfov_deg), VALUE is YAML
+// (3, [0, 80, 60, 0, 0, 0], true). The file must be valid on its own; an error caused by an
+// override is reported as "--set: KEY: ...".
+std::string LoadScene(const std::string& path, Scene* scene,
+                      const std::vector<std::string>& overrides = {});
 
 // The scene every command uses when none is given: scenes/paper.yaml of the source tree or of the
 // install, whichever exists.

@@ -293,6 +293,39 @@ TEST_F(SceneFiles, ADirectoryIsNotASceneFile) {
             std::string::npos);
 }
 
+TEST_F(SceneFiles, OverridesSetValuesOnTopOfTheFile) {
+  Scene s;
+  ASSERT_EQ(LoadScene(kPaper, &s,
+                      {"estimator.t1_px=3", "render.sensor.noise_sigma=2.5", "camera.hfov_deg=60",
+                       "trajectory={poses: [[0, 60, 40, 0, 0, 5]]}", "detectors.harris.k=0.05"}),
+            "");
+  EXPECT_EQ(s.estimator.at("t1_px"), 3);
+  EXPECT_EQ(s.estimator.at("t2_percent"), 50) << "the rest of the section stays";
+  EXPECT_EQ(s.render.sensor.noise_sigma, 2.5);
+  EXPECT_NEAR(s.intrinsics.fx, 256.0 / std::tan(30.0 * M_PI / 180), 1e-9);
+  ASSERT_EQ(s.trajectory.size(), 1u);
+  EXPECT_EQ(s.trajectory[0].phi, 5);
+  EXPECT_EQ(s.detectors.at("harris").at("k"), 0.05);
+}
+
+TEST_F(SceneFiles, BadOverridesAreNamedAsSuch) {
+  Scene s;
+  EXPECT_EQ(LoadScene(kPaper, &s, {"estimator.t1_pix=3"})
+                .rfind("--set: estimator.t1_pix: unknown key", 0),
+            0u);
+  EXPECT_EQ(LoadScene(kPaper, &s, {"estimator.t1_px=abc"}),
+            "--set: estimator.t1_px: expected a number, got 'abc'");
+  EXPECT_EQ(LoadScene(kPaper, &s, {"estimator"}),
+            "--set estimator: expected KEY=VALUE, e.g. estimator.t1_px=3");
+  EXPECT_EQ(LoadScene(kPaper, &s, {"camera.width.x=3"}),
+            "--set camera.width.x=3: 'width' is not a section");
+  EXPECT_NE(LoadScene(kPaper, &s, {"camera..width=3"}).find("empty component"), std::string::npos);
+  // The file is checked on its own first: its errors keep their file and line.
+  const std::string bad = Write("bad.yaml", Minimal("colour: red\n"));
+  EXPECT_NE(LoadScene(bad, &s, {"estimator.t1_px=3"}).find("bad.yaml:12:1: colour: unknown key"),
+            std::string::npos);
+}
+
 TEST_F(SceneFiles, MissingFile) {
   Scene s;
   EXPECT_NE(LoadScene((dir_ / "none.yaml").string(), &s).find("none.yaml: cannot open scene file"),
