@@ -53,6 +53,40 @@ class Tools(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("--seeds", r.stderr)
 
+    def test_param_sweep_runs_every_combination(self):
+        out = os.path.join(self.tmp, "ps")
+        r = subprocess.run([PY, os.path.join(ROOT, "scripts", "param_sweep.py"), "--vary",
+                            "estimator.t1_px=3,8", "--vary", "render.sensor.noise_sigma=0,6",
+                            "--frames", "0:2", "--detectors", "fast,oracle", "--out", out,
+                            "--mvrp", MVRP], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(out, "param_sweep.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), 2 * 2 * 2 * 2)  # combinations x detectors x estimators
+        combos = {(x["estimator.t1_px"], x["render.sensor.noise_sigma"]) for x in rows}
+        self.assertEqual(combos, {("3", "0"), ("3", "6"), ("8", "0"), ("8", "6")})
+        for x in rows:
+            if x["detector"] == "oracle":
+                self.assertLess(float(x["e_y"]), 1e-5)
+        # Each run really used its settings: scene.json of run 1 (t1 = 3, noise 6).
+        with open(os.path.join(out, "run_001", "scene.json")) as f:
+            text = f.read()
+        self.assertIn('"t1_px": 3', text)
+        self.assertIn('"noise_sigma": 6', text)
+        bad = subprocess.run([PY, os.path.join(ROOT, "scripts", "param_sweep.py"), "--vary",
+                              "estimator.t1_px", "--out", os.path.join(self.tmp, "x"), "--mvrp", MVRP],
+                             capture_output=True, text=True)
+        self.assertNotEqual(bad.returncode, 0)
+        self.assertIn("expected KEY=V1,V2", bad.stderr)
+        typo = subprocess.run([PY, os.path.join(ROOT, "scripts", "param_sweep.py"), "--vary",
+                               "estimator.t1_pix=3", "--frames", "0", "--out",
+                               os.path.join(self.tmp, "y"), "--mvrp", MVRP], capture_output=True, text=True)
+        self.assertNotEqual(typo.returncode, 0)
+        self.assertIn("--set: estimator.t1_pix: unknown key", typo.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "y")))
+        self.assertEqual([e for e in os.listdir(self.tmp) if e.endswith(".partial")], [],
+                         "a failed run leaves no staging directory")
+
     def test_plots_are_redrawn_from_a_sweep_directory(self):
         out = os.path.join(self.tmp, "sweep")
         r = subprocess.run([MVRP, "sweep", "--quiet", "--no-plots", "--frames", "0:3",

@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Settings sweep: the same scene under every combination of scene values, compared.
+
+    /usr/bin/python3 scripts/param_sweep.py --vary estimator.t1_px=3,5,8 [--vary KEY=V1,V2 ...]
+        [--scene scenes/paper.yaml] [--detectors harris,susan,fast] [--frames RANGE] [--seed N]
+        [--out results/param_sweep] [--force] [--mvrp build/sim/mvrp]
+
+Each --vary names a scene key (as `mvrp sweep --set` takes it: estimator.t1_px,
+detectors.fast.threshold, render.sensor.noise_sigma, ...) and its values, comma-separated; every
+combination of the values runs one `mvrp sweep --set KEY=VALUE ...` into OUT/run_NNN. The table
+OUT/param_sweep.{csv,md} has one row per combination, detector and estimator with the settings,
+mean t_FE, N_miss, |e| of the six components and the share of `ok` frames, so "which detector and
+estimator settings give the most accurate pose" is one sort away.
+"""
+import argparse
+import itertools
+import os
+import sys
+
+from sweeplib import METRICS, ROOT, DEFAULT_MVRP, check_mvrp, fail, read_summary, run_sweep, \
+    staged
+
+TOOL = "param_sweep.py"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
+    ap.add_argument("--vary", action="append", default=[], metavar="KEY=V1,V2,...")
+    ap.add_argument("--scene", default=os.path.join(ROOT, "scenes", "paper.yaml"))
+    ap.add_argument("--detectors", default="harris,susan,fast")
+    ap.add_argument("--frames", default="")
+    ap.add_argument("--seed", default="")
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "param_sweep"))
+    ap.add_argument("--mvrp", default=DEFAULT_MVRP)
+    ap.add_argument("--force", action="store_true", help="replace an existing non-empty --out")
+    args = ap.parse_args()
+    if not args.vary:
+        fail(TOOL, "--vary: expected at least one KEY=V1,V2,... (e.g. estimator.t1_px=3,5,8)")
+    keys, choices = [], []
+    for v in args.vary:
+        key, eq, values = v.partition("=")
+        if not eq or not key or not values or "" in values.split(","):
+            fail(TOOL, f"--vary {v}: expected KEY=V1,V2,... (e.g. estimator.t1_px=3,5,8)")
+        if key in keys:
+            fail(TOOL, f"--vary {v}: {key} is varied twice")
+        keys.append(key)
+        choices.append(values.split(","))
+    check_mvrp(TOOL, args.mvrp)
+    with staged(TOOL, args.out, args.force) as staging:
+        combos = list(itertools.product(*choices))
+        rows = []
+        for i, combo in enumerate(combos):
+            print(f"param_sweep: run {i + 1} of {len(combos)}: " +
+                  " ".join(f"{k}={v}" for k, v in zip(keys, combo)), file=sys.stderr, flush=True)
+            out = os.path.join(staging, f"run_{i:03d}")
+            extra = ["--detectors", args.detectors]
+            for k, v in zip(keys, combo):
+                extra += ["--set", f"{k}={v}"]
+            if args.frames:
+                extra += ["--frames", args.frames]
+            if args.seed:
+                extra += ["--seed", args.seed]
+            run_sweep(TOOL, args.mvrp, args.scene, out, extra)
+            for (det, est), m in read_summary(out).items():
+                rows.append((f"run_{i:03d}", combo, det, est, m))
+        with open(os.path.join(staging, "param_sweep.csv"), "w") as f:
+            f.write("run," + ",".join(keys) + ",detector,estimator," + ",".join(METRICS) + "\n")
+            for run, combo, det, est, m in rows:
+                f.write(f"{run}," + ",".join(combo) + f",{det},{est}," +
+                        ",".join(f"{m[k]:.5f}" for k in METRICS) + "\n")
+        with open(os.path.join(staging, "param_sweep.md"), "w") as f:
+            f.write(f"# Settings sweep of {os.path.basename(args.scene)} (estimator mvrp)\n\n")
+            f.write("| " + " | ".join(keys) + " | detector | " + " | ".join(METRICS) + " |\n")
+            f.write("|" + "---|" * (len(keys) + 1 + len(METRICS)) + "\n")
+            for run, combo, det, est, m in rows:
+                if est == "mvrp":
+                    f.write("| " + " | ".join(combo) + f" | {det} | " +
+                            " | ".join(f"{m[k]:.3f}" for k in METRICS) + " |\n")
+    print(open(os.path.join(args.out, "param_sweep.md")).read())
+
+
+if __name__ == "__main__":
+    main()
