@@ -2,6 +2,7 @@
 // with the arguments after "view") so that mvrp itself never links GLFW. Parses the command line
 // (CLI11, included here and in main.cc alone) and calls RunViewer.
 #include <CLI/CLI.hpp>
+#include <iostream>
 
 #include "sim/commands.h"
 #include "sim/viewer.h"
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
   app.name("mvrp view");
   mvrp::ViewerOptions o;
   app.add_option("scene", o.scene, "scene file (default: scenes/paper.yaml)");
+  app.add_option("--set", o.overrides, "override a scene value: KEY=VALUE (repeatable)");
   app.add_option("--detector", o.detector, "detector shown first (tab cycles)")
       ->capture_default_str();
   app.add_option("--frames", o.frames, "with --screenshot: START:END[:STEP] (inclusive) or i,j,k");
@@ -23,8 +25,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : mvrp::kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::string what = e.what();
+    for (char& c : what)
+      if (c == '\n') c = ' ';
+    std::cerr << "mvrp view: " << what << " (see mvrp view --help)\n";
+    return mvrp::kExitBadInput;
   }
   return mvrp::RunViewer(o);
 }

@@ -346,7 +346,8 @@ int Viewer::Screenshots() {
 
 int Viewer::Run() {
   const ViewerOptions& o = options_;
-  if (std::string err = LoadScene(o.scene.empty() ? DefaultScenePath() : o.scene, &scene_);
+  if (std::string err =
+          LoadScene(o.scene.empty() ? DefaultScenePath() : o.scene, &scene_, o.overrides);
       !err.empty()) {
     std::cerr << kPrefix << err << "\n";
     return 2;

@@ -19,16 +19,18 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace mvrp {
 
 struct ViewerOptions {
-  std::string scene;              // "" = the default scene
-  std::string detector = "fast";  // first detector shown
-  std::string frames;             // --frames RANGE (screenshot mode only)
-  std::string screenshot_dir;     // --screenshot DIR: non-interactive
-  bool force = false;             // replace an existing DIR
-  double fps = 15;                // playback rate (at most; frames are processed as they come)
+  std::string scene;                   // "" = the default scene
+  std::vector<std::string> overrides;  // --set KEY=VALUE (sim/scene.h LoadScene)
+  std::string detector = "fast";       // first detector shown
+  std::string frames;                  // --frames RANGE (screenshot mode only)
+  std::string screenshot_dir;          // --screenshot DIR: non-interactive
+  bool force = false;                  // replace an existing DIR
+  double fps = 15;                     // playback rate (at most; frames are processed as they come)
 };
 
 // The exit status: 0, 2 on bad input, 1 on a run-time failure (no display included); errors are
