@@ -25,13 +25,6 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(mvrp_warnings INTERFACE)
 target_compile_options(mvrp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
-# Version and commit baked into the executable (sim/version.cc).
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE MVRP_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MVRP_GIT_COMMIT)
-  set(MVRP_GIT_COMMIT "unknown")
-endif()
-
 add_subdirectory(estimator)
 add_subdirectory(vision)
 add_subdirectory(render)

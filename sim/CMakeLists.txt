@@ -5,7 +5,17 @@ list(REMOVE_ITEM MVRP_SIM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc
 add_library(mvrp_sim ${MVRP_SIM_SOURCES})
 target_include_directories(mvrp_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(mvrp_sim PRIVATE MVRP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           MVRP_VERSION="${PROJECT_VERSION}" MVRP_GIT_COMMIT="${MVRP_GIT_COMMIT}")
+                           MVRP_VERSION="${PROJECT_VERSION}")
+
+# The git commit, refreshed at every build (not only at configure time) for scene.json.
+set(MVRP_GENERATED ${PROJECT_BINARY_DIR}/generated)
+add_custom_target(mvrp_git_commit
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
+                          -DOUT=${MVRP_GENERATED}/mvrp_git_commit.h
+                          -P ${CMAKE_CURRENT_SOURCE_DIR}/git_commit.cmake
+                  BYPRODUCTS ${MVRP_GENERATED}/mvrp_git_commit.h)
+add_dependencies(mvrp_sim mvrp_git_commit)
+target_include_directories(mvrp_sim PRIVATE ${MVRP_GENERATED})
 target_link_libraries(mvrp_sim PUBLIC mvrp_estimator mvrp_vision mvrp_render
                       PRIVATE yaml-cpp mvrp_warnings)
 

@@ -1,5 +1,7 @@
 #include "sim/commands.h"
 
+#include "mvrp_git_commit.h"  // generated at build time (sim/git_commit.cmake)
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
