@@ -5,14 +5,12 @@
 //     d_i > T1   and   (d_i - d_bar) / d_bar * 100 > T2        (T1 in pixels, T2 in percent).
 // Gross errors are removed and the test repeated until none is left.
 //
-// Two readings. The paper's step 3 ("remove the wrong matched point pairs ... and return to
-// step 2"): every flagged pair of a pass is removed at once, then the test is repeated (the
-// default, worst_only = false). The alternative (worst_only = true): ONE pair per pass, the flagged
-// pair with the largest d_i, then every d_bar is recomputed. A gross error inflates the d_bar of
-// the others, and a second gross error inflates the d_bar of the first, so a pass's verdicts depend
-// on pairs that are about to go; removing the worst and re-testing makes every verdict against a
-// set that no longer contains a larger known error. Both agree on the usual case of one or two
-// clear outliers among good pairs.
+// Two readings of the paper's step 3 ("remove the wrong matched point pairs ... and return to
+// step 2"): every flagged pair of a pass removed at once (worst_only = false, the default), or only
+// the worst flagged pair per pass (worst_only = true). They keep the same survivors: when any pair
+// is flagged the largest d is, and removing it only lowers the others' means, so a flagged pair
+// stays flagged and each pass's flagged set is the largest k pairs. Only the order of `rejected`
+// differs (tests/estimator/gross_error_test.cc checks the equivalence on random sets).
 //
 // Edge cases: a single pair has no others and is never a gross error. When d_bar = 0 (all other
 // pairs exact) the relative excess is taken as infinite, so d_i > T1 alone decides.

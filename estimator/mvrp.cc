@@ -1,5 +1,7 @@
 #include "estimator/mvrp.h"
 
+#include <algorithm>
+
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -93,7 +95,9 @@ Pose WrapAngles(Pose p) {
 bool Diverged(const Pose& result, const Pose& initial, double rms, const MvrpOptions& o,
               int frames_since_trusted) {
   if (!std::isfinite(rms) || rms > o.diverged_rms_px) return true;
-  const double scale = std::max(1, frames_since_trusted);
+  // Capped: after many lost frames the bound would otherwise switch the check off.
+  constexpr int kMaxStepScale = 5;
+  const double scale = std::clamp(frames_since_trusted, 1, kMaxStepScale);
   const Eigen::Vector3d dp(result.x - initial.x, result.y - initial.y, result.z - initial.z);
   if (!(dp.norm() <= o.diverged_step_m * scale)) return true;
   const double dangles[3] = {result.psi - initial.psi, result.theta - initial.theta,

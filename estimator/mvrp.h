@@ -89,8 +89,9 @@ class MvrpEstimator {
   // extracted: points from a detector (pixels). initial: §4.3 initial value (GPS/INS prior or
   // previous estimate). frames_since_trusted: how many frames ago `initial` was estimated (1 for
   // the previous frame; more after lost or diverged frames carried it forward); the position step
-  // bound is multiplied by it, since the receiver moved that many frames' worth (the attitude
-  // bound is not: see mvrp.cc). Thread-safe.
+  // bound is multiplied by it (at most 5 times), since the receiver moved that many frames' worth
+  // (the attitude bound is not: see mvrp.cc). A "frame" is one call: with a sparse frame list
+  // (--frames 0:70:5) it spans several trajectory frames. Thread-safe.
   FrameEstimate Estimate(const std::vector<Eigen::Vector2d>& extracted, const Pose& initial,
                          int frames_since_trusted = 1) const;
 

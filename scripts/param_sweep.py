@@ -13,12 +13,13 @@ mean t_FE, N_miss, |e| of the six components and the share of `ok` frames, so "w
 estimator settings give the most accurate pose" is one sort away.
 """
 import argparse
+import csv
 import itertools
 import os
 import sys
 
-from sweeplib import METRICS, ROOT, DEFAULT_MVRP, check_mvrp, fail, read_summary, run_sweep, \
-    staged
+from sweeplib import METRICS, ROOT, DEFAULT_MVRP, check_mvrp, check_settings, fail, read_summary, \
+    run_sweep, split_values, staged
 
 TOOL = "param_sweep.py"
 
@@ -39,15 +40,17 @@ def main():
     keys, choices = [], []
     for v in args.vary:
         key, eq, values = v.partition("=")
-        if not eq or not key or not values or "" in values.split(","):
+        if not eq or not key or not values or "" in split_values(values):
             fail(TOOL, f"--vary {v}: expected KEY=V1,V2,... (e.g. estimator.t1_px=3,5,8)")
         if key in keys:
             fail(TOOL, f"--vary {v}: {key} is varied twice")
         keys.append(key)
-        choices.append(values.split(","))
+        choices.append(split_values(values))
     check_mvrp(TOOL, args.mvrp)
+    combos = list(itertools.product(*choices))
+    for combo in combos:  # every combination is checked before the first sweep runs
+        check_settings(TOOL, args.mvrp, args.scene, [f"{k}={v}" for k, v in zip(keys, combo)])
     with staged(TOOL, args.out, args.force) as staging:
-        combos = list(itertools.product(*choices))
         rows = []
         for i, combo in enumerate(combos):
             print(f"param_sweep: run {i + 1} of {len(combos)}: " +
@@ -63,11 +66,11 @@ def main():
             run_sweep(TOOL, args.mvrp, args.scene, out, extra)
             for (det, est), m in read_summary(out).items():
                 rows.append((f"run_{i:03d}", combo, det, est, m))
-        with open(os.path.join(staging, "param_sweep.csv"), "w") as f:
-            f.write("run," + ",".join(keys) + ",detector,estimator," + ",".join(METRICS) + "\n")
+        with open(os.path.join(staging, "param_sweep.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["run"] + keys + ["detector", "estimator"] + METRICS)
             for run, combo, det, est, m in rows:
-                f.write(f"{run}," + ",".join(combo) + f",{det},{est}," +
-                        ",".join(f"{m[k]:.5f}" for k in METRICS) + "\n")
+                w.writerow([run, *combo, det, est] + [f"{m[k]:.5f}" for k in METRICS])
         with open(os.path.join(staging, "param_sweep.md"), "w") as f:
             f.write(f"# Settings sweep of {os.path.basename(args.scene)} (estimator mvrp)\n\n")
             f.write("| " + " | ".join(keys) + " | detector | " + " | ".join(METRICS) + " |\n")

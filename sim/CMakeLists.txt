@@ -13,7 +13,7 @@ add_custom_target(mvrp_git_commit
                   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
                           -DOUT=${MVRP_GENERATED}/mvrp_git_commit.h
                           -P ${CMAKE_CURRENT_SOURCE_DIR}/git_commit.cmake
-                  BYPRODUCTS ${MVRP_GENERATED}/mvrp_git_commit.h)
+                  BYPRODUCTS ${MVRP_GENERATED}/mvrp_git_commit.h VERBATIM)
 add_dependencies(mvrp_sim mvrp_git_commit)
 target_include_directories(mvrp_sim PRIVATE ${MVRP_GENERATED})
 target_link_libraries(mvrp_sim PUBLIC mvrp_estimator mvrp_vision mvrp_render

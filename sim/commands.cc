@@ -48,18 +48,30 @@ std::string DepthPath(const std::string& png, const char* ext) {
   return (p.parent_path() / (p.stem().string() + "_depth" + ext)).string();
 }
 
-// Both depth files of one frame; on failure neither is left.
-std::string WriteDepth(const std::string& png, const cv::Mat& depth) {
-  std::string err = WriteImageAtomic(DepthPath(png, ".png"), DepthMillimetres(depth));
-  if (err.empty()) err = WriteImageAtomic(DepthPath(png, ".tiff"), depth);
-  if (!err.empty()) {
-    std::error_code ec;
-    std::filesystem::remove(DepthPath(png, ".png"), ec);
+// One frame's files (the image and, with depth, both depth files), written as one: on failure
+// none of them is touched.
+std::string WriteFrame(const std::string& png, const RenderedFrame& frame, bool depth) {
+  std::vector<std::pair<std::string, cv::Mat>> images = {{png, ToBgr(frame.rgb)}};
+  if (depth) {
+    images.push_back({DepthPath(png, ".png"), DepthMillimetres(frame.depth)});
+    images.push_back({DepthPath(png, ".tiff"), frame.depth});
   }
-  return err;
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const auto& [path, image] : images) {
+    files.push_back({path, ""});
+    if (std::string e = EncodeImage(path, image, &files.back().second); !e.empty()) return e;
+  }
+  return WriteFilesAtomic(files);
 }
 
 }  // namespace
+
+std::string OneLine(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
 
 int RunSceneCommand(const std::string& scene_path, const std::vector<std::string>& overrides) {
   Scene scene;
@@ -128,13 +140,8 @@ int RunRenderCommand(const RenderCommandOptions& o) {
   RenderedFrame frame;
   if (!o.all) {
     renderer->Render(o.frame, scene.trajectory[o.frame], &frame);
-    // Depth first: if it fails, no image claims to be the complete output.
-    if (o.depth) err = WriteDepth(o.out, frame.depth);
-    if (err.empty()) err = WriteImageAtomic(o.out, ToBgr(frame.rgb));
+    err = WriteFrame(o.out, frame, o.depth);
     if (!err.empty()) {
-      std::error_code ec;
-      if (o.depth) std::filesystem::remove(DepthPath(o.out, ".png"), ec);
-      if (o.depth) std::filesystem::remove(DepthPath(o.out, ".tiff"), ec);
       std::cerr << "mvrp render: " << err << "\n";
       return kExitFailure;
     }
@@ -143,10 +150,13 @@ int RunRenderCommand(const RenderCommandOptions& o) {
   std::string truth = TruthCsvHeader("visible");
   char name[64];
   for (int f = 0; f < n; ++f) {
+    if (Interrupted()) {
+      std::cerr << "mvrp render: interrupted (nothing written)\n";
+      return kExitFailure;
+    }
     renderer->Render(f, scene.trajectory[f], &frame);
     std::snprintf(name, sizeof name, "frame_%04d.png", f);
-    err = WriteImageAtomic(staged->Path(name), ToBgr(frame.rgb));
-    if (err.empty() && o.depth) err = WriteDepth(staged->Path(name), frame.depth);
+    err = WriteFrame(staged->Path(name), frame, o.depth);
     if (!err.empty()) {
       std::cerr << "mvrp render: " << err << "\n";
       return kExitFailure;

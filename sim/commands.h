@@ -9,6 +9,8 @@
 namespace mvrp {
 
 constexpr int kExitBadInput = 2;
+// The text with its line breaks replaced by spaces (errors are one line).
+std::string OneLine(std::string text);
 constexpr int kExitFailure = 1;
 
 // overrides: the --set KEY=VALUE assignments (sim/scene.h LoadScene).

@@ -6,30 +6,33 @@
 #include <iostream>
 
 #include "sim/commands.h"
+#include "sim/output.h"
 
 namespace {
 
 // Validator for whole non-negative numbers, with a one-line message in the project's format.
-const CLI::Validator kWholeNumber(
-    [](std::string& s) {
-      if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos)
-        return "expected a non-negative whole number, got '" + s + "'";
-      return std::string();
-    },
-    "N");
+CLI::Validator WholeNumber(size_t max_digits) {
+  return CLI::Validator(
+      [max_digits](std::string& s) {
+        if (s.empty() || s.size() > max_digits ||
+            s.find_first_not_of("0123456789") != std::string::npos)
+          return "expected a non-negative whole number of at most " + std::to_string(max_digits) +
+                 " digits, got '" + s + "'";
+        return std::string();
+      },
+      "N");
+}
 
 int Run(int argc, char** argv);
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  mvrp::InstallInterruptHandlers();  // an interrupted run removes its staging directory
   try {
     return Run(argc, argv);
   } catch (const std::exception& e) {  // library code returns errors; this is the last resort
-    std::string what = e.what();
-    for (char& c : what)
-      if (c == '\n') c = ' ';
-    std::cerr << "mvrp: " << what << "\n";
+    std::cerr << "mvrp: " << mvrp::OneLine(e.what()) << "\n";
     return mvrp::kExitFailure;
   }
 }
@@ -63,7 +66,7 @@ int Run(int argc, char** argv) {
       app.add_subcommand("render", "render frames to PNG (with truth.csv for --all)");
   render_cmd->add_option("scene", render.scene, "scene file (default: scenes/paper.yaml)");
   render_cmd->add_option("--set", render.overrides, set_help);
-  render_cmd->add_option("--frame", render.frame, "render frame K (from 0)")->check(kWholeNumber);
+  render_cmd->add_option("--frame", render.frame, "render frame K (from 0)")->check(WholeNumber(9));
   render_cmd->add_flag("--all", render.all, "render every frame into DIR");
   render_cmd->add_option("--out", render.out, "FILE.png (--frame) or DIR (--all)")->required();
   render_cmd->add_flag(
@@ -79,7 +82,7 @@ int Run(int argc, char** argv) {
   sweep_cmd->add_option("--detectors", sweep.detectors, "comma-separated detectors, or all")
       ->capture_default_str();
   sweep_cmd->add_option("--seed", sweep.seed, "master seed (replaces the scene's seeds)")
-      ->check(kWholeNumber);
+      ->check(WholeNumber(18));
   sweep_cmd->add_option("--frames", sweep.frames, "START:END[:STEP] (inclusive) or i,j,k");
   sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress on stderr");
   sweep_cmd->add_flag("--force", sweep.force, "replace an existing DIR");
@@ -93,10 +96,7 @@ int Run(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::string what = e.what();
-    for (char& c : what)
-      if (c == '\n') c = ' ';
-    std::cerr << "mvrp: " << what << " (see mvrp --help)\n";
+    std::cerr << "mvrp: " << mvrp::OneLine(e.what()) << " (see mvrp --help)\n";
     return mvrp::kExitBadInput;
   }
   if (*scene_cmd) return mvrp::RunSceneCommand(scene, sets);

@@ -1,22 +1,41 @@
 // Writing results without ever leaving a file that looks complete: single files are written to a
 // temporary name beside the target and renamed; whole output directories are filled under a
-// staging name (".NAME.partial-PID") and renamed into place when everything is written.
+// staging name (".NAME.partial-PID") and renamed into place when everything is written. Every
+// result directory holds a marker file (kResultMarker); --force replaces only a directory that
+// is empty or has one, so it never deletes anything mvrp did not write. SIGINT and SIGTERM set a
+// flag (Interrupted()) that the long loops check, so an interrupted run cleans up after itself.
 #pragma once
 
 #include <opencv2/core.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace mvrp {
+
+constexpr const char* kResultMarker = ".mvrp-result";
+
+// Installs the SIGINT/SIGTERM handlers (the command-line tools call it once at start-up).
+void InstallInterruptHandlers();
+// True once SIGINT or SIGTERM arrived.
+bool Interrupted();
 
 // Writes `data` to `path` atomically. "" on success, else a one-line error naming the path.
 std::string WriteFileAtomic(const std::string& path, const std::string& data);
 // Encodes an image by the path's extension (PNG) and writes it atomically.
 std::string WriteImageAtomic(const std::string& path, const cv::Mat& image);
+// Encodes an image by the path's extension; "" or the error.
+std::string EncodeImage(const std::string& path, const cv::Mat& image, std::string* bytes);
+// Writes several files as one: all go to temporary names first and are renamed only when every
+// one was written; on failure none of the targets is touched.
+std::string WriteFilesAtomic(const std::vector<std::pair<std::string, std::string>>& files);
 
 class StagedDir {
  public:
   // Prepares to write directory `final_dir`. An existing non-empty directory is refused unless
-  // `force` (then it is replaced on Commit). Check error() after construction.
+  // `force` and it is an mvrp result (then it is replaced on Commit). Check error() after
+  // construction. Staging directories of earlier runs that died (their process is gone) are
+  // removed.
   StagedDir(const std::string& final_dir, bool force);
   ~StagedDir();  // removes the staging directory unless committed
   StagedDir(const StagedDir&) = delete;

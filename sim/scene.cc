@@ -138,16 +138,14 @@ class MapReader {
     return Eigen::Vector3d(v[0], v[1], v[2]);
   }
   // Every key of the map as a number (for sections whose keys another module validates).
-  // Booleans (true/false) count as 1/0.
+  // Booleans (exactly true or false) count as 1/0; the owning module checks the range.
   ParamMap Params() {
     ParamMap p;
     for (const auto& kv : node_) {
       const std::string key = kv.first.Scalar();
       used_.insert(key);
-      bool b = false;
-      if (kv.second.IsScalar() && YAML::convert<bool>::decode(kv.second, b) &&
-          kv.second.Scalar().find_first_of("0123456789") == std::string::npos)
-        p[key] = b ? 1.0 : 0.0;
+      if (kv.second.IsScalar() && (kv.second.Scalar() == "true" || kv.second.Scalar() == "false"))
+        p[key] = kv.second.Scalar() == "true" ? 1.0 : 0.0;
       else
         p[key] = Number(Key(key), kv.second);
     }
@@ -495,6 +493,8 @@ std::string ApplyOverride(YAML::Node root, const std::string& assignment) {
   if (eq == std::string::npos || eq == 0)
     return "--set " + assignment + ": expected KEY=VALUE, e.g. estimator.t1_px=3";
   const std::string key = assignment.substr(0, eq);
+  if (key.back() == '.')
+    return "--set " + assignment + ": empty component in the key '" + key + "'";
   std::vector<std::string> parts;
   std::stringstream ss(key);
   for (std::string part; std::getline(ss, part, '.');) {
@@ -507,16 +507,20 @@ std::string ApplyOverride(YAML::Node root, const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     return "--set " + assignment + ": malformed YAML value: " + e.msg;
   }
+  // Every map along the path is replaced by a copy before it is changed, so that a YAML alias
+  // (&anchor / *alias) elsewhere in the file keeps its value.
   YAML::Node node = root;
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
     YAML::Node child = node[parts[i]];
-    if (!child.IsDefined() || child.IsNull()) {
-      node[parts[i]] = YAML::Node(YAML::NodeType::Map);
-      child = node[parts[i]];
-    }
-    if (!child.IsMap()) return "--set " + assignment + ": '" + parts[i] + "' is not a section";
-    node.reset(child);
+    if (child.IsDefined() && !child.IsNull() && !child.IsMap())
+      return "--set " + assignment + ": '" + parts[i] + "' is not a section";
+    YAML::Node copy =
+        child.IsDefined() && !child.IsNull() ? YAML::Clone(child) : YAML::Node(YAML::NodeType::Map);
+    node.remove(parts[i]);
+    node[parts[i]] = copy;
+    node.reset(copy);
   }
+  node.remove(parts.back());
   node[parts.back()] = value;
   return "";
 }

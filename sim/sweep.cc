@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "estimator/covariance.h"
+#include "sim/output.h"
 #include "sim/scene_renderer.h"
 #include "sim/truth.h"
 #include "vision/detector.h"
@@ -207,6 +208,7 @@ std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult*
   RenderedFrame frame;
   cv::Mat v;
   for (size_t fi = 0; fi < frames.size(); ++fi) {
+    if (Interrupted()) return "interrupted (nothing written)";
     const int f = frames[fi];
     const Pose& truth_pose = scene.trajectory[f];
     renderer->Render(f, truth_pose, &frame);

@@ -5,9 +5,11 @@
 #include <iostream>
 
 #include "sim/commands.h"
+#include "sim/output.h"
 #include "sim/viewer.h"
 
 int main(int argc, char** argv) {
+  mvrp::InstallInterruptHandlers();
   CLI::App app{
       "mvrp view: play the trajectory in a window with the pipeline's overlays "
       "(space play/pause, left/right step, tab next detector, s screenshot, q quit)"};
@@ -26,11 +28,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::string what = e.what();
-    for (char& c : what)
-      if (c == '\n') c = ' ';
-    std::cerr << "mvrp view: " << what << " (see mvrp view --help)\n";
+    std::cerr << "mvrp view: " << mvrp::OneLine(e.what()) << " (see mvrp view --help)\n";
     return mvrp::kExitBadInput;
   }
+  o.has_frames = app.count("--frames") > 0;
   return mvrp::RunViewer(o);
 }

@@ -317,7 +317,7 @@ int Viewer::Interactive() {
 
 int Viewer::Screenshots() {
   std::vector<int> frames;
-  if (!options_.frames.empty()) {
+  if (options_.has_frames) {
     ParseFrameRange(options_.frames, LastFrame() + 1, &frames);  // checked in Run()
   } else {
     for (int f = 0; f <= LastFrame(); ++f) frames.push_back(f);
@@ -329,6 +329,10 @@ int Viewer::Screenshots() {
   }
   char name[64];
   for (int f : frames) {
+    if (Interrupted()) {
+      std::cerr << kPrefix << "interrupted (nothing written)\n";
+      return 1;
+    }
     Show(f, "");
     glfwPollEvents();
     std::snprintf(name, sizeof name, "view_%04d.png", f);
@@ -362,9 +366,9 @@ int Viewer::Run() {
     std::string list;
     for (const auto& k : detectors_) list += (list.empty() ? "" : ", ") + k;
     err = "--detector: unknown detector '" + o.detector + "' (known: " + list + ")";
-  } else if (!o.frames.empty() && !batch) {
+  } else if (o.has_frames && !batch) {
     err = "--frames needs --screenshot DIR (the interactive viewer plays every frame)";
-  } else if (!o.frames.empty()) {
+  } else if (o.has_frames) {
     err = ParseFrameRange(o.frames, n, &frames);
   } else if (!(o.fps > 0)) {
     err = "--fps must be positive";

@@ -13,7 +13,7 @@
 // Keys: space play/pause, left/right step, tab (shift+tab) next (previous) detector, s save a
 // screenshot (view_FRAME_DETECTOR.png in the working directory), q or escape quit.
 //
-// Non-interactive: with `screenshot_dir`, runs frames 0 .. the last of `frames` (all when empty)
+// Non-interactive: with `screenshot_dir`, runs frames 0 .. the last of `frames` (all without it)
 // through the same path in a hidden window, writes DIR/view_FRAME.png for each requested frame
 // (a staged directory, see sim/output.h) and returns.
 #pragma once
@@ -28,6 +28,7 @@ struct ViewerOptions {
   std::vector<std::string> overrides;  // --set KEY=VALUE (sim/scene.h LoadScene)
   std::string detector = "fast";       // first detector shown
   std::string frames;                  // --frames RANGE (screenshot mode only)
+  bool has_frames = false;             // --frames was given (then "" is an error)
   std::string screenshot_dir;          // --screenshot DIR: non-interactive
   bool force = false;                  // replace an existing DIR
   double fps = 15;                     // playback rate (at most; frames are processed as they come)

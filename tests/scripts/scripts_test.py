@@ -87,6 +87,53 @@ class Tools(unittest.TestCase):
         self.assertEqual([e for e in os.listdir(self.tmp) if e.endswith(".partial")], [],
                          "a failed run leaves no staging directory")
 
+    def test_drivers_never_touch_what_they_did_not_write(self):
+        mine = os.path.join(self.tmp, "mine")
+        os.makedirs(mine)
+        with open(os.path.join(mine, "thesis.tex"), "w") as f:
+            f.write("precious")
+        for name in ("mine.old", "mine.partial"):
+            os.makedirs(os.path.join(self.tmp, name))
+        a_file = os.path.join(self.tmp, "res.txt")
+        with open(a_file, "w") as f:
+            f.write("data")
+        base = [PY, os.path.join(ROOT, "scripts", "monte_carlo.py"), "--seeds", "2", "--frames", "0",
+                "--detectors", "oracle", "--mvrp", MVRP]
+        r = subprocess.run(base + ["--out", mine, "--force"], capture_output=True, text=True)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("is not an mvrp result", r.stderr)
+        r = subprocess.run(base + ["--out", a_file, "--force"], capture_output=True, text=True)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("exists and is not a directory", r.stderr)
+        with open(os.path.join(mine, "thesis.tex")) as f:
+            self.assertEqual(f.read(), "precious")
+        with open(a_file) as f:
+            self.assertEqual(f.read(), "data")
+        self.assertTrue(os.path.isdir(os.path.join(self.tmp, "mine.old")))
+        self.assertTrue(os.path.isdir(os.path.join(self.tmp, "mine.partial")))
+        # A new result beside them leaves them alone too.
+        r = subprocess.run(base + ["--out", os.path.join(self.tmp, "new")], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(sorted(os.listdir(self.tmp)),
+                         ["mine", "mine.old", "mine.partial", "new", "res.txt"])
+
+    def test_param_sweep_varies_yaml_lists_and_checks_every_value_first(self):
+        out = os.path.join(self.tmp, "lists")
+        r = subprocess.run([PY, os.path.join(ROOT, "scripts", "param_sweep.py"), "--vary",
+                            "prior.sigma=[0,0,0,0,0,0],[1,1,1,1,1,1]", "--frames", "0",
+                            "--detectors", "oracle", "--out", out, "--mvrp", MVRP],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(out, "param_sweep.csv"), newline="") as f:
+            values = sorted({x["prior.sigma"] for x in csv.DictReader(f)})
+        self.assertEqual(values, ["[0,0,0,0,0,0]", "[1,1,1,1,1,1]"])
+        bad = subprocess.run([PY, os.path.join(ROOT, "scripts", "param_sweep.py"), "--vary",
+                              "estimator.t1_px=3,abc", "--out", os.path.join(self.tmp, "bad"),
+                              "--mvrp", MVRP], capture_output=True, text=True)
+        self.assertNotEqual(bad.returncode, 0)
+        self.assertIn("estimator.t1_px: expected a number, got 'abc'", bad.stderr)
+        self.assertNotIn("param_sweep: run 1", bad.stderr, "no sweep ran before the check")
+
     def test_plots_are_redrawn_from_a_sweep_directory(self):
         out = os.path.join(self.tmp, "sweep")
         r = subprocess.run([MVRP, "sweep", "--quiet", "--no-plots", "--frames", "0:3",

@@ -78,6 +78,7 @@ TEST_F(Output, ExistingDirectoryNeedsForceAndIsReplacedWhole) {
   const fs::path out = dir_ / "run";
   fs::create_directories(out);
   std::ofstream(out / "old.csv") << "old";
+  std::ofstream(out / kResultMarker) << "an earlier mvrp result";
   StagedDir refused(out.string(), false);
   EXPECT_NE(refused.error().find("exists and is not empty (use --force"), std::string::npos);
   StagedDir forced(out.string(), true);
@@ -85,8 +86,47 @@ TEST_F(Output, ExistingDirectoryNeedsForceAndIsReplacedWhole) {
   ASSERT_EQ(WriteFileAtomic(forced.Path("new.csv"), "new"), "");
   EXPECT_TRUE(fs::exists(out / "old.csv")) << "the old result stays until the new one is complete";
   ASSERT_EQ(forced.Commit(), "");
-  EXPECT_EQ(Entries(out), std::vector<std::string>{"new.csv"});
+  EXPECT_EQ(Entries(out), (std::vector<std::string>{kResultMarker, "new.csv"}));
   EXPECT_EQ(Entries(dir_), std::vector<std::string>{"run"}) << "no old copy left aside";
+}
+
+TEST_F(Output, ForceNeverReplacesADirectoryMvrpDidNotWrite) {
+  const fs::path out = dir_ / "mine";
+  fs::create_directories(out);
+  std::ofstream(out / "thesis.tex") << "precious";
+  StagedDir s(out.string(), true);
+  EXPECT_NE(s.error().find("is not an mvrp result"), std::string::npos) << s.error();
+  EXPECT_TRUE(fs::exists(out / "thesis.tex"));
+}
+
+TEST_F(Output, StagingOfADeadRunIsRemovedOthersAreKept) {
+  // A pid that cannot exist (above pid_max) stands for a run that was killed.
+  fs::create_directories(dir_ / ".run.partial-999999999");
+  fs::create_directories(dir_ / ".run.partial-999999999.old");
+  fs::create_directories(dir_ / (".run.partial-" + std::to_string(::getppid())));  // alive
+  fs::create_directories(dir_ / ".other.partial-999999999");
+  StagedDir s((dir_ / "run").string(), false);
+  ASSERT_EQ(s.error(), "");
+  const auto e = Entries(dir_);
+  EXPECT_EQ(std::count(e.begin(), e.end(), ".run.partial-999999999"), 0);
+  EXPECT_EQ(std::count(e.begin(), e.end(), ".run.partial-999999999.old"), 0);
+  EXPECT_EQ(std::count(e.begin(), e.end(), ".run.partial-" + std::to_string(::getppid())), 1);
+  EXPECT_EQ(std::count(e.begin(), e.end(), ".other.partial-999999999"), 1) << "another result's";
+}
+
+TEST_F(Output, SeveralFilesAreWrittenAsOne) {
+  std::ofstream(dir_ / "a.txt") << "old a";
+  ASSERT_EQ(
+      WriteFilesAtomic({{(dir_ / "a.txt").string(), "new a"}, {(dir_ / "b.txt").string(), "b"}}),
+      "");
+  EXPECT_EQ(Read(dir_ / "a.txt"), "new a");
+  EXPECT_EQ(Read(dir_ / "b.txt"), "b");
+  // The second target cannot be written: the first keeps its old content.
+  const std::string e = WriteFilesAtomic(
+      {{(dir_ / "a.txt").string(), "newer a"}, {(dir_ / "no" / "c.txt").string(), "c"}});
+  EXPECT_NE(e.find("c.txt"), std::string::npos) << e;
+  EXPECT_EQ(Read(dir_ / "a.txt"), "new a");
+  EXPECT_EQ(Entries(dir_), (std::vector<std::string>{"a.txt", "b.txt"})) << "no temporaries left";
 }
 
 TEST_F(Output, NeverTheWorkingDirectoryOrAParent) {

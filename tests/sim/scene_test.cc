@@ -326,6 +326,16 @@ TEST_F(SceneFiles, BadOverridesAreNamedAsSuch) {
             std::string::npos);
 }
 
+TEST_F(SceneFiles, OverridesLeaveAliasesAlone) {
+  Scene s;
+  const std::string p = Write("alias.yaml", Minimal("prior: &p {seed: 3}\nrender: {sensor: *p}\n"));
+  ASSERT_EQ(LoadScene(p, &s, {"prior.seed=5"}), "");
+  EXPECT_EQ(s.prior.seed, 5u);
+  EXPECT_EQ(s.sensor_seed, 3u) << "the alias keeps the anchor's value";
+  EXPECT_NE(LoadScene(p, &s, {"estimator.t1_px.=3"}).find("empty component"), std::string::npos);
+  EXPECT_NE(LoadScene(p, &s, {"estimator.=3"}).find("empty component"), std::string::npos);
+}
+
 TEST_F(SceneFiles, MissingFile) {
   Scene s;
   EXPECT_NE(LoadScene((dir_ / "none.yaml").string(), &s).find("none.yaml: cannot open scene file"),

@@ -192,7 +192,10 @@ TEST(SweepCli, WritesEveryOutputAndRefusesAnExistingDirectory) {
       << err;
   EXPECT_EQ(RunCli("sweep --quiet --frames 0 --force --out ..", &err), 2);
   EXPECT_EQ(RunCli("sweep --quiet --seed -3 --out " + (dir / "y").string(), &err), 2);
-  EXPECT_EQ(err, "mvrp: --seed: expected a non-negative whole number, got '-3' (see mvrp --help)");
+  EXPECT_EQ(
+      err,
+      "mvrp: --seed: expected a non-negative whole number of at most 18 digits, got '-3' (see "
+      "mvrp --help)");
   EXPECT_EQ(RunCli("sweep --quiet --frames '' --out " + (dir / "y").string(), &err), 2);
   EXPECT_NE(err.find("--frames : empty"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(dir / "y"));
@@ -200,6 +203,32 @@ TEST(SweepCli, WritesEveryOutputAndRefusesAnExistingDirectory) {
   for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
     EXPECT_EQ(e.path().filename().string().find("." + dir.filename().string() + ".partial"),
               std::string::npos);
+  fs::remove_all(dir);
+}
+
+// SIGINT in the middle of a sweep: the run stops, says so, and leaves no staging directory.
+TEST(SweepCli, AnInterruptedSweepLeavesNothing) {
+  const char* exe = std::getenv("MVRP_EXE");
+  if (!exe) GTEST_SKIP() << "MVRP_EXE not set (run through ctest)";
+  const fs::path dir = fs::temp_directory_path() / ("mvrp_sweep_int_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string scene = std::string(MVRP_SOURCE_DIR) + "/scenes/turbulent_flight.yaml";
+  const int rc = std::system(("timeout -s INT 1 " + std::string(exe) + " sweep " + scene +
+                              " --quiet --no-plots --detectors all --out " + (dir / "r").string() +
+                              " 2>" + (dir / "err").string())
+                                 .c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  std::ifstream in(dir / "err");
+  std::string line;
+  std::getline(in, line);
+  if (WEXITSTATUS(rc) != 0) {
+    EXPECT_NE(line.find("interrupted"), std::string::npos) << line;
+    EXPECT_FALSE(fs::exists(dir / "r"));
+  }
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos)
+        << e.path().filename();
   fs::remove_all(dir);
 }
 
