@@ -206,6 +206,34 @@ TEST(SweepCli, WritesEveryOutputAndRefusesAnExistingDirectory) {
   fs::remove_all(dir);
 }
 
+// The chain counts the frames since its initial value was trusted: after a lost frame the
+// position bound is twice as wide, so the chain accepts the receiver having moved on.
+TEST(DetectorChain, CountsFramesSinceTrustedAcrossLostFrames) {
+  Scene scene = Paper();
+  scene.estimator["diverged_step_m"] = 1.0;
+  const Pose p0 = scene.trajectory[0];
+  Pose p1 = p0;
+  p1.y -= 1.5;  // 1.5 m on: beyond one frame's bound, within two
+  std::string err;
+  auto truth_at = [&](const Pose& p, bool visible) {
+    auto t = FrameTruth(scene, p);
+    for (auto& b : t) b.visible = b.visible && visible;
+    return t;
+  };
+  auto chain = DetectorChain::Create(scene, "oracle", p0, &err);
+  ASSERT_TRUE(chain) << err;
+  EXPECT_EQ(chain->Step(cv::Mat(), truth_at(p0, true)).mvrp.status, FrameStatus::kOk);
+  EXPECT_EQ(chain->Step(cv::Mat(), truth_at(p0, false)).mvrp.status, FrameStatus::kLost);
+  const auto& f = chain->Step(cv::Mat(), truth_at(p1, true));
+  EXPECT_EQ(f.mvrp.status, FrameStatus::kOk) << "two frames since the last trusted estimate";
+  EXPECT_LT((f.mvrp.pose.Vector() - p1.Vector()).norm(), 1e-5);
+  // Without the lost frame in between, the same jump is one frame's: diverged.
+  auto direct = DetectorChain::Create(scene, "oracle", p0, &err);
+  ASSERT_TRUE(direct) << err;
+  direct->Step(cv::Mat(), truth_at(p0, true));
+  EXPECT_EQ(direct->Step(cv::Mat(), truth_at(p1, true)).mvrp.status, FrameStatus::kDiverged);
+}
+
 // SIGINT in the middle of a sweep: the run stops, says so, and leaves no staging directory.
 TEST(SweepCli, AnInterruptedSweepLeavesNothing) {
   const char* exe = std::getenv("MVRP_EXE");
