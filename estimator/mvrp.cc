@@ -38,6 +38,7 @@ constexpr OptionSpec kOptionSpecs[] = {
     {"diverged_step_m", false, 0.0, false},
     {"diverged_step_deg", false, 0.0, false},
     {"gross_error_worst_only", true, 0.0, true, 1.0},
+    {"min_pairs", true, 3.0, true, 1000.0},
 };
 
 const OptionSpec* FindSpec(const std::string& key) {
@@ -73,6 +74,7 @@ double* Field(MvrpOptions* o, const std::string& key, int** int_field) {
   if (key == "max_iterations") *int_field = &o->max_iterations;
   if (key == "lm_max_iterations") *int_field = &o->lm_max_iterations;
   if (key == "gross_error_worst_only") *int_field = &o->gross_error_worst_only;
+  if (key == "min_pairs") *int_field = &o->min_pairs;
   return nullptr;
 }
 
@@ -146,7 +148,8 @@ std::map<std::string, double> MvrpOptionValues(const MvrpOptions& o) {
           {"diverged_rms_px", o.diverged_rms_px},
           {"diverged_step_m", o.diverged_step_m},
           {"diverged_step_deg", o.diverged_step_deg},
-          {"gross_error_worst_only", o.gross_error_worst_only}};
+          {"gross_error_worst_only", o.gross_error_worst_only},
+          {"min_pairs", o.min_pairs}};
 }
 
 const char* ToString(FrameStatus s) {
@@ -197,7 +200,8 @@ FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extrac
     out.t_match_ms += MsSince(t_match);
     out.pairs = std::move(pairs);
     out.rejected = std::move(rejected);
-    if (out.pairs.size() < 3) {  // LM needs N_M >= 3: lost, initial carried forward
+    // LM needs N_M >= 3 (§4.3); min_pairs may ask for more: lost, initial carried forward.
+    if (static_cast<int>(out.pairs.size()) < options_.min_pairs) {
       out.pose = initial;
       out.status = FrameStatus::kLost;
       out.reproj_rms_px = 0;
@@ -239,7 +243,7 @@ FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
   out.pose = initial;
   out.pairs = pairs;
   out.iterations = 1;
-  if (pairs.size() < 3) {
+  if (static_cast<int>(pairs.size()) < o.min_pairs) {
     out.status = FrameStatus::kLost;
     return out;
   }

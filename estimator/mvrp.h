@@ -9,8 +9,8 @@
 // estimator takes the extracted pixels and never sees an image.
 //
 // Outcome (FrameEstimate::status):
-//   lost      fewer than 3 pairs survive elimination in some pass (LM needs N_M >= 3): the pose is
-//             `initial`, carried forward;
+//   lost      fewer than min_pairs (3: LM needs N_M >= 3) pairs survive elimination in some pass:
+//             the pose is `initial`, carried forward;
 //   diverged  the final reprojection RMS exceeds diverged_rms_px, or the position moved more than
 //             diverged_step_m (Euclidean) from `initial`, or any angle more than diverged_step_deg
 //             (wrapped), or the solver failed: the pose is the solver's (the caller decides what to
@@ -56,6 +56,9 @@ struct MvrpOptions {
   // §4.2 step 3 removes every flagged pair, then re-tests (0, the paper). 1: remove only the
   // worst flagged pair per pass (see estimator/gross_error.h).
   int gross_error_worst_only = 0;
+  // Fewer surviving pairs than this -> lost. 3 is the paper's N_M >= 3; with 3 the fit is exactly
+  // determined and cannot be checked (RMS 0), so 4 trades availability for frames that can be.
+  int min_pairs = 3;
 
   // "" when valid, else the first problem ("expected ... for <key>, got ...").
   std::string Check() const;

@@ -340,8 +340,9 @@ TEST(MvrpOptions, ValuesListEveryKeyAndRoundTrip) {
   o.lm_max_iterations = 12;
   o.diverged_step_deg = 15;
   o.gross_error_worst_only = 1;
+  o.min_pairs = 4;
   const auto values = MvrpOptionValues(o);
-  EXPECT_EQ(values.size(), 9u);
+  EXPECT_EQ(values.size(), 10u);
   MvrpOptions copy;
   for (const auto& [key, value] : values) EXPECT_EQ(SetMvrpOption(&copy, key, value), "") << key;
   EXPECT_EQ(MvrpOptionValues(copy), values);
@@ -349,6 +350,25 @@ TEST(MvrpOptions, ValuesListEveryKeyAndRoundTrip) {
   EXPECT_EQ(values.at("tolerance"), 1e-6);
   EXPECT_EQ(values.at("gross_error_worst_only"), 1);
   EXPECT_NE(SetMvrpOption(&copy, "gross_error_worst_only", 2), "");
+  EXPECT_NE(SetMvrpOption(&copy, "min_pairs", 2), "") << "LM needs at least 3";
+  EXPECT_EQ(values.at("min_pairs"), 4);
+}
+
+// min_pairs = 4: an exactly determined 3-pair fit (which cannot be checked) is lost, not ok.
+TEST(MvrpEstimator, MinPairsFourRefusesExactlyDeterminedFits) {
+  const Pose truth = PreContact();
+  const auto uv = testing::ProjectBeacons(truth, PaperBeacons());
+  const std::vector<Eigen::Vector2d> three = {uv[0], uv[3], uv[6]},
+                                     four = {uv[0], uv[3], uv[5], uv[6]};
+  const Pose start = Offset(truth, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1);
+  EXPECT_EQ(PaperEstimator().Estimate(three, start).status, FrameStatus::kOk)
+      << "the paper's N_M >= 3";
+  MvrpOptions o;
+  o.min_pairs = 4;
+  const FrameEstimate f = PaperEstimator(o).Estimate(three, start);
+  EXPECT_EQ(f.status, FrameStatus::kLost);
+  EXPECT_EQ(f.pose.Vector(), start.Vector()) << "carried forward";
+  EXPECT_EQ(PaperEstimator(o).Estimate(four, start).status, FrameStatus::kOk);
 }
 
 // After frames whose estimate was not trusted, the initial value is that many frames old: the
