@@ -115,13 +115,4 @@ Projection Project(const Intrinsics& K, const Eigen::Matrix4d& camera_from_tanke
   }
   return p;
 }
-
-std::vector<Projection> ProjectAll(const Intrinsics& K, const Eigen::Matrix4d& camera_from_tanker,
-                                   const std::vector<Eigen::Vector3d>& points_tanker) {
-  std::vector<Projection> out;
-  out.reserve(points_tanker.size());
-  for (const auto& p : points_tanker) out.push_back(Project(K, camera_from_tanker, p));
-  return out;
-}
-
 }  // namespace mvrp

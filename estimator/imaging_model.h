@@ -121,7 +121,5 @@ struct Projection {
 
 Projection Project(const Intrinsics& K, const Eigen::Matrix4d& camera_from_tanker,
                    const Eigen::Vector3d& p_tanker);
-std::vector<Projection> ProjectAll(const Intrinsics& K, const Eigen::Matrix4d& camera_from_tanker,
-                                   const std::vector<Eigen::Vector3d>& points_tanker);
 
 }  // namespace mvrp

@@ -98,11 +98,6 @@ class MvrpEstimator {
   FrameEstimate Estimate(const std::vector<Eigen::Vector2d>& extracted, const Pose& initial,
                          int frames_since_trusted = 1) const;
 
-  const Intrinsics& intrinsics() const { return K_; }
-  double pitch_deg() const { return pitch_deg_; }
-  const std::vector<Eigen::Vector3d>& beacons() const { return beacons_; }
-  const MvrpOptions& options() const { return options_; }
-
  private:
   Intrinsics K_;
   double pitch_deg_;

@@ -1,5 +1,6 @@
-// CPU-side triangle mesh in the tanker frame (X right, Y forward, Z up, metres), separate from its
-// GPU upload (Magnum Trade::MeshData). One colour per vertex (the material's base colour).
+// CPU-side triangle mesh in the tanker frame (axes as stated in estimator/imaging_model.h,
+// metres), separate from its GPU upload (Magnum Trade::MeshData). One colour per vertex (the
+// material's base colour).
 #pragma once
 
 #include <cstdint>

@@ -69,8 +69,6 @@ class Renderer {
   void Render(const RenderView& view, const std::vector<Eigen::Vector3d>& beacons,
               RenderedFrame* out);
 
-  const RenderOptions& options() const { return options_; }
-
  private:
   struct Gpu;
   Renderer(GlContext* context, const RenderOptions& options, int width, int height);

@@ -25,7 +25,6 @@ class SceneRenderer {
   void Render(int index, const Pose& truth, RenderedFrame* out);
 
   RenderView View(int index, const Pose& truth) const;
-  const MeshData& mesh() const { return mesh_; }
   std::string ContextDescription() const { return context_->Description(); }
 
  private:

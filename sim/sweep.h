@@ -81,7 +81,6 @@ class DetectorChain {
   // N_miss).
   const Frame& Step(const cv::Mat& v, const std::vector<BeaconTruth>& truth);
   const std::string& name() const { return name_; }
-  const Frame& last() const { return frame_; }
 
  private:
   struct Impl;
