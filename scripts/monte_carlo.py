@@ -15,7 +15,7 @@ import argparse
 import os
 import sys
 
-from sweeplib import METRICS, ROOT, DEFAULT_MVRP, check_mvrp, fail, mean_sd, read_summary, \
+from sweeplib import METRICS, add_common_args, check_mvrp, fail, mean_sd, read_summary, \
     run_sweep, staged
 
 TOOL = "monte_carlo.py"
@@ -23,13 +23,8 @@ TOOL = "monte_carlo.py"
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
-    ap.add_argument("--scene", default=os.path.join(ROOT, "scenes", "noisy_sensor.yaml"))
+    add_common_args(ap, "noisy_sensor.yaml", "monte_carlo")
     ap.add_argument("--seeds", type=int, default=10)
-    ap.add_argument("--detectors", default="harris,susan,fast")
-    ap.add_argument("--frames", default="")
-    ap.add_argument("--out", default=os.path.join(ROOT, "results", "monte_carlo"))
-    ap.add_argument("--mvrp", default=DEFAULT_MVRP)
-    ap.add_argument("--force", action="store_true", help="replace an existing non-empty --out")
     args = ap.parse_args()
     if args.seeds < 2:
         fail(TOOL, "--seeds: expected at least 2")

@@ -18,7 +18,7 @@ import itertools
 import os
 import sys
 
-from sweeplib import METRICS, ROOT, DEFAULT_MVRP, check_mvrp, check_settings, fail, read_summary, \
+from sweeplib import METRICS, add_common_args, check_mvrp, check_settings, fail, read_summary, \
     run_sweep, split_values, staged
 
 TOOL = "param_sweep.py"
@@ -27,13 +27,8 @@ TOOL = "param_sweep.py"
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
     ap.add_argument("--vary", action="append", default=[], metavar="KEY=V1,V2,...")
-    ap.add_argument("--scene", default=os.path.join(ROOT, "scenes", "paper.yaml"))
-    ap.add_argument("--detectors", default="harris,susan,fast")
-    ap.add_argument("--frames", default="")
+    add_common_args(ap, "paper.yaml", "param_sweep")
     ap.add_argument("--seed", default="")
-    ap.add_argument("--out", default=os.path.join(ROOT, "results", "param_sweep"))
-    ap.add_argument("--mvrp", default=DEFAULT_MVRP)
-    ap.add_argument("--force", action="store_true", help="replace an existing non-empty --out")
     args = ap.parse_args()
     if not args.vary:
         fail(TOOL, "--vary: expected at least one KEY=V1,V2,... (e.g. estimator.t1_px=3,5,8)")

@@ -16,6 +16,16 @@ METRICS = ["t_fe_ms", "n_miss", "e_x", "e_y", "e_z", "e_psi", "e_theta", "e_phi"
 MARKER = ".mvrp-result"  # as sim/output.h: --force replaces only directories that hold it
 
 
+def add_common_args(ap, scene, out):
+    """The options every driver takes: scene, detectors, frames, output, binary, --force."""
+    ap.add_argument("--scene", default=os.path.join(ROOT, "scenes", scene))
+    ap.add_argument("--detectors", default="harris,susan,fast")
+    ap.add_argument("--frames", default="")
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", out))
+    ap.add_argument("--mvrp", default=DEFAULT_MVRP)
+    ap.add_argument("--force", action="store_true", help="replace an existing non-empty --out")
+
+
 def fail(tool, message):
     sys.exit(f"{tool}: {message}")
 
