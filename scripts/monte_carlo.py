@@ -16,7 +16,7 @@ import os
 import sys
 
 from sweeplib import METRICS, add_common_args, check_mvrp, fail, mean_sd, read_summary, \
-    run_sweep, staged
+    run_main, run_sweep, staged
 
 TOOL = "monte_carlo.py"
 
@@ -60,4 +60,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_main(TOOL, main)

@@ -19,7 +19,7 @@ import os
 import sys
 
 from sweeplib import METRICS, add_common_args, check_mvrp, check_settings, fail, read_summary, \
-    run_sweep, split_values, staged
+    run_main, run_sweep, split_values, staged
 
 TOOL = "param_sweep.py"
 
@@ -78,4 +78,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_main(TOOL, main)

@@ -4,11 +4,15 @@
     MPLBACKEND=Agg /usr/bin/python3 scripts/plot_errors.py DIR [--estimator mvrp]
 
 Reads DIR/frames.csv and writes DIR/errors_{x,y,z,psi,theta,phi}.png (one line per detector) and
-DIR/errors.png (all six). Angle errors are wrapped to (-180, 180] degrees.
+DIR/errors.png (all six). Angle errors are wrapped to (-180, 180] degrees. Each plot is written
+under a temporary name and renamed, so a failure (disk full) or a signal never leaves a truncated
+PNG; a failure prints one line and exits 1, SIGINT/SIGTERM end it without a traceback.
 """
 import argparse
+import contextlib
 import csv
 import os
+import signal
 import sys
 
 import matplotlib
@@ -54,7 +58,22 @@ def draw(ax, series, comp, unit):
     ax.grid(alpha=0.3)
 
 
+def save(fig, path, dpi):
+    tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + f".tmp-{os.getpid()}")
+    try:
+        fig.savefig(tmp, dpi=dpi, format="png")
+        os.replace(tmp, path)
+    except OSError as e:
+        with contextlib.suppress(OSError):
+            os.remove(tmp)
+        sys.exit(f"plot_errors.py: {path}: cannot write ({e.strerror or e})")
+    finally:
+        plt.close(fig)
+
+
 def main():
+    signal.signal(signal.SIGINT, signal.SIG_DFL)  # die quietly, like any other tool
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
     ap.add_argument("dir")
     ap.add_argument("--estimator", default="mvrp")
@@ -71,16 +90,14 @@ def main():
         ax.set_title(f"Estimation error of {comp} ({args.estimator}; cf. paper {fig})")
         ax.legend(fontsize=7, ncol=2)
         f.tight_layout()
-        f.savefig(os.path.join(args.dir, f"errors_{comp}.png"), dpi=110)
-        plt.close(f)
+        save(f, os.path.join(args.dir, f"errors_{comp}.png"), 110)
     f, axes = plt.subplots(3, 2, figsize=(12, 9))
     for ax, (comp, unit, _) in zip(axes.T.flat, COMPONENTS):
         draw(ax, series, comp, unit)
     axes[0][0].legend(fontsize=7, ncol=2)
     f.suptitle(f"Pose estimation error along the trajectory ({args.estimator})")
     f.tight_layout()
-    f.savefig(os.path.join(args.dir, "errors.png"), dpi=100)
-    plt.close(f)
+    save(f, os.path.join(args.dir, "errors.png"), 100)
 
 
 if __name__ == "__main__":

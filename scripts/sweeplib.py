@@ -3,12 +3,13 @@ its summary.csv, and write a result directory under a staging name that is renam
 """
 import contextlib
 import csv
+import ctypes
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
-import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_MVRP = os.path.join(ROOT, "build", "sim", "mvrp")
@@ -36,19 +37,85 @@ def check_mvrp(tool, mvrp):
 
 
 def _is_result(path):
-    return not os.listdir(path) or any(
-        os.path.exists(os.path.join(path, f))
-        for f in (MARKER, "truth.csv", "monte_carlo.csv", "param_sweep.csv"))
+    """Only the marker makes a directory an mvrp result (or it is empty), as in sim/output.cc."""
+    return not os.listdir(path) or os.path.isfile(os.path.join(path, MARKER))
+
+
+def hidden_stem(name):
+    """As sim/output.cc HiddenStem: the name, or when too long for a suffix within the 255-byte
+    limit, its first 160 bytes, "~" and its FNV-1a hash."""
+    b = os.fsencode(name)
+    if len(b) <= 190:
+        return name
+    h = 2166136261
+    for c in b:
+        h = ((h ^ c) * 16777619) & 0xFFFFFFFF
+    return os.fsdecode(b[:160]) + f"~{h:08x}"
+
+
+def _pid_after(name, prefix):
+    if not name.startswith(prefix):
+        return None
+    digits = ""
+    for c in name[len(prefix):]:
+        if not c.isdigit():
+            break
+        digits += c
+    return int(digits) if 0 < len(digits) <= 9 else None
+
+
+def _dead(pid):
+    if pid == os.getpid():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:
+        return False
+    return False
+
+
+def recover_dead_runs(tool, out):
+    """As sim/output.cc: staging directories of runs that died are removed, and an old result set
+    aside by an interrupted replace is renamed back when `out` is missing."""
+    parent = os.path.dirname(os.path.abspath(out))
+    stem = "." + hidden_stem(os.path.basename(os.path.abspath(out)))
+    try:
+        names = os.listdir(parent)
+    except OSError:
+        return
+    for n in sorted(names):
+        path = os.path.join(parent, n)
+        pid = _pid_after(n, stem + ".old-")
+        if pid is not None and _dead(pid):
+            if not os.path.exists(out):
+                os.rename(path, out)
+                print(f"{tool}: {out}: restored the previous result (a replace was interrupted)",
+                      file=sys.stderr)
+            else:
+                shutil.rmtree(path, ignore_errors=True)
+        pid = _pid_after(n, stem + ".partial-")
+        if pid is not None and _dead(pid):
+            shutil.rmtree(path, ignore_errors=True)
+
+
+def _first_unremovable(path):
+    for d, _, _ in os.walk(path):
+        if not os.access(d, os.W_OK | os.X_OK):
+            return d
+    return None
 
 
 def _staging_for(tool, out, force):
-    """A fresh, uniquely named staging directory beside `out`, after the checks: never the
+    """The staging directory beside `out` (".NAME.partial-PID"), after the checks: never the
     working directory or a parent, never over a file, an existing non-empty `out` only with
-    force and only when it is an mvrp result."""
+    force and only when it is an mvrp result whose files can be removed."""
     out_abs = os.path.realpath(out)
     cwd = os.getcwd()
     if out_abs == "/" or cwd == out_abs or cwd.startswith(out_abs.rstrip("/") + "/"):
         fail(tool, f"--out {out}: refusing to write over the working directory or a parent")
+    recover_dead_runs(tool, out)
     if os.path.exists(out) and not os.path.isdir(out):
         fail(tool, f"--out {out}: exists and is not a directory")
     if os.path.isdir(out) and os.listdir(out):
@@ -57,38 +124,74 @@ def _staging_for(tool, out, force):
         if not _is_result(out):
             fail(tool, f"--out {out}: exists and is not an mvrp result (no {MARKER}); "
                        "--force replaces only mvrp results: remove it yourself")
+        ro = _first_unremovable(out)
+        if ro:
+            fail(tool, f"--out {out}: cannot be replaced: {ro} is read-only, so the old result "
+                       "could not be removed (make it writable or remove it yourself)")
     parent = os.path.dirname(out_abs)
     os.makedirs(parent, exist_ok=True)
-    staging = tempfile.mkdtemp(prefix="." + os.path.basename(out_abs) + ".partial-", dir=parent)
+    staging = os.path.join(parent, "." + hidden_stem(os.path.basename(out_abs)) +
+                           f".partial-{os.getpid()}")
+    shutil.rmtree(staging, ignore_errors=True)
+    os.mkdir(staging)
     with open(os.path.join(staging, MARKER), "w") as f:
         f.write("written by mvrp-sim\n")
     return staging
 
 
-def _commit(staging, out):
-    """Moves the complete staging directory into place; the old result goes only then."""
-    old = None
-    if os.path.exists(out):
-        old = staging + ".old"
-        os.rename(out, old)
+def _exchange(a, b):
+    """Atomically swaps two paths (renameat2 RENAME_EXCHANGE); False where not supported."""
     try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        return libc.renameat2(-100, os.fsencode(a), -100, os.fsencode(b), 2) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def _commit(staging, out):
+    """Moves the complete staging directory into place in one exchange, so `out` is at every
+    moment the old or the new result; the old one is removed only then."""
+    if not os.path.exists(out):
         os.rename(staging, out)
-    except OSError:
-        if old:
+        return
+    old = staging
+    if not _exchange(staging, out):
+        old = staging.replace(".partial-", ".old-")
+        os.rename(out, old)  # restored by the next run if we die before the next line
+        try:
+            os.rename(staging, out)
+        except OSError:
             os.rename(old, out)
-        raise
-    if old:
-        shutil.rmtree(old, ignore_errors=True)
+            raise
+    shutil.rmtree(old)
+
+
+class Interrupted(Exception):
+    pass
+
+
+def _on_term(signum, frame):
+    raise Interrupted()
 
 
 @contextlib.contextmanager
 def staged(tool, out, force):
     """with staged(...) as staging: fill staging; it becomes `out` only if the block completes.
-    On any failure the staging directory is removed and nothing else is touched."""
+    On any failure or signal (SIGINT, SIGTERM) the staging directory is removed, nothing else is
+    touched, and the tool exits with one line (130 or 143 after a signal)."""
+    signal.signal(signal.SIGTERM, _on_term)
     staging = _staging_for(tool, out, force)
     try:
         yield staging
         _commit(staging, out)
+    except KeyboardInterrupt:
+        shutil.rmtree(staging, ignore_errors=True)
+        print(f"{tool}: interrupted (nothing written)", file=sys.stderr)
+        sys.exit(130)
+    except Interrupted:
+        shutil.rmtree(staging, ignore_errors=True)
+        print(f"{tool}: interrupted (nothing written)", file=sys.stderr)
+        sys.exit(143)
     except OSError as e:
         shutil.rmtree(staging, ignore_errors=True)
         fail(tool, f"--out {out}: {e.strerror or e}")
@@ -121,7 +224,16 @@ def split_values(text):
 
 def run_sweep(tool, mvrp, scene, out, args):
     cmd = [mvrp, "sweep", scene, "--out", out, "--quiet", "--no-plots"] + args
-    if subprocess.run(cmd).returncode != 0:
+    child = subprocess.Popen(cmd)
+    try:
+        rc = child.wait()
+    except BaseException:  # a signal to this driver ends its sweep too
+        child.terminate()
+        child.wait()
+        raise
+    if rc in (130, 143):
+        raise KeyboardInterrupt()
+    if rc != 0:
         fail(tool, "the sweep failed: " + " ".join(cmd))
 
 
@@ -139,3 +251,12 @@ def mean_sd(values):
     mean = sum(values) / len(values)
     sd = math.sqrt(sum((x - mean) ** 2 for x in values) / (len(values) - 1)) if len(values) > 1 else 0.0
     return mean, sd
+
+
+def run_main(tool, main):
+    """Runs a driver's main: Ctrl-C anywhere ends it with one line and status 130, no traceback."""
+    try:
+        main()
+    except KeyboardInterrupt:
+        print(f"{tool}: interrupted (nothing written)", file=sys.stderr)
+        sys.exit(130)

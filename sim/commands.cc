@@ -64,6 +64,13 @@ std::string WriteFrame(const std::string& png, const RenderedFrame& frame, bool 
   return WriteFilesAtomic(files);
 }
 
+// Prints "mvrp CMD: ERR" and returns the exit status of a run-time failure: 128 + the signal when
+// the run was interrupted, else kExitFailure.
+int RunFailure(const char* cmd, const std::string& err) {
+  std::cerr << "mvrp " << cmd << ": " << OneLine(err) << "\n";
+  return Interrupted() ? InterruptedExitStatus() : kExitFailure;
+}
+
 }  // namespace
 
 std::string OneLine(std::string text) {
@@ -150,35 +157,20 @@ int RunRenderCommand(const RenderCommandOptions& o) {
   std::string truth = TruthCsvHeader("visible");
   char name[64];
   for (int f = 0; f < n; ++f) {
-    if (Interrupted()) {
-      std::cerr << "mvrp render: interrupted (nothing written)\n";
-      return kExitFailure;
-    }
+    if (Interrupted()) return RunFailure("render", "interrupted (nothing written)");
     renderer->Render(f, scene.trajectory[f], &frame);
     std::snprintf(name, sizeof name, "frame_%04d.png", f);
     err = WriteFrame(staged->Path(name), frame, o.depth);
-    if (!err.empty()) {
-      std::cerr << "mvrp render: " << err << "\n";
-      return kExitFailure;
-    }
+    if (!err.empty()) return RunFailure("render", err);
     truth += TruthCsvRows(f, FrameTruth(scene, scene.trajectory[f], &frame.beacon_visible), true);
   }
   err = WriteFileAtomic(staged->Path("truth.csv"), truth);
   if (err.empty()) err = staged->Commit();
-  if (!err.empty()) {
-    std::cerr << "mvrp render: " << err << "\n";
-    return kExitFailure;
-  }
+  if (!err.empty()) return RunFailure("render", err);
   return 0;
 }
 
 namespace {
-
-std::string ShellQuote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
 
 std::string FileSafe(const std::string& name) {
   std::string o;
@@ -227,10 +219,7 @@ int RunSweepCommand(const SweepCommandOptions& o) {
   }
   SweepResult result;
   err = RunSweep(scene, config, &result);
-  if (!err.empty()) {
-    std::cerr << "mvrp sweep: " << err << "\n";
-    return kExitFailure;
-  }
+  if (!err.empty()) return RunFailure("sweep", err);
   std::string scene_json = SceneToJson(scene);
   scene_json.insert(2, "\"mvrp_version\": " + JsonString(MVRP_VERSION) +
                            ",\n  \"git_commit\": " + JsonString(MVRP_GIT_COMMIT) +
@@ -250,25 +239,21 @@ int RunSweepCommand(const SweepCommandOptions& o) {
   }
   for (const auto& [name, data] : files) {
     err = WriteFileAtomic(staged.Path(name), data);
-    if (!err.empty()) {
-      std::cerr << "mvrp sweep: " << err << "\n";
-      return kExitFailure;
-    }
+    if (!err.empty()) return RunFailure("sweep", err);
   }
+  // The plots are part of the result the user asked for: when they cannot be drawn (the script
+  // fails, the disk is full, the run is interrupted) nothing is committed.
   if (o.plots) {
-    const std::string cmd = "MPLBACKEND=Agg /usr/bin/python3 " +
-                            ShellQuote(std::string(MVRP_SOURCE_DIR) + "/scripts/plot_errors.py") +
-                            " " + ShellQuote(staged.Path("")) + (o.quiet ? " 2>/dev/null" : "") +
-                            " >/dev/null";
-    if (std::system(cmd.c_str()) != 0)
-      std::cerr << "mvrp sweep: warning: plotting failed (scripts/plot_errors.py); the CSV results "
-                   "are complete\n";
+    err = RunChild({"/usr/bin/python3", std::string(MVRP_SOURCE_DIR) + "/scripts/plot_errors.py",
+                    staged.Path("")});
+    if (!err.empty())
+      return RunFailure("sweep", err == "interrupted"
+                                     ? "interrupted while plotting (nothing written)"
+                                     : "plotting failed (" + err +
+                                           "); nothing written (--no-plots skips the plots)");
   }
   err = staged.Commit();
-  if (!err.empty()) {
-    std::cerr << "mvrp sweep: " << err << "\n";
-    return kExitFailure;
-  }
+  if (!err.empty()) return RunFailure("sweep", err);
   if (!o.quiet)
     std::fprintf(stderr, "sweep: wrote %s in %.1f s\n", o.out.c_str(),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

@@ -3,8 +3,14 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 
 #include <algorithm>
 #include <filesystem>
@@ -18,52 +24,139 @@ namespace mvrp {
 namespace fs = std::filesystem;
 
 namespace {
+std::atomic<int> g_signal{0};
+extern "C" void OnInterrupt(int sig) { g_signal = sig; }
+
+std::string Hex32(std::uint32_t h) {
+  char b[9];
+  std::snprintf(b, sizeof b, "%08x", h);
+  return b;
+}
+
 std::string TempName(const fs::path& target) {
   return (target.parent_path() /
-          ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid())))
+          ("." + HiddenStem(target.filename().string()) + ".tmp-" + std::to_string(::getpid())))
       .string();
 }
-}  // namespace
 
-namespace {
-std::atomic<bool> g_interrupted{false};
-extern "C" void OnInterrupt(int) { g_interrupted = true; }
-
-// An mvrp result (or nothing): the marker, or an output written before markers existed.
+// Only the marker makes a directory an mvrp result (or the directory is empty): a file that an
+// mvrp result also holds (truth.csv) says nothing about what else is in there.
 bool IsResultDir(const fs::path& d) {
   std::error_code ec;
-  if (fs::is_empty(d, ec)) return true;
-  for (const char* f : {kResultMarker, "truth.csv", "monte_carlo.csv", "param_sweep.csv"})
-    if (fs::exists(d / f, ec)) return true;
-  return false;
+  return fs::is_empty(d, ec) || fs::is_regular_file(d / kResultMarker, ec);
 }
 
-// Removes ".NAME.partial-PID" directories beside `target` whose process no longer exists.
-void RemoveDeadStaging(const fs::path& parent, const std::string& name) {
-  const std::string prefix = "." + name + ".partial-";
+// "" when every directory of the tree at `d` lets its entries be removed, else the first that
+// does not (for the message). access() is what the kernel will check (root passes it).
+std::string FirstUnremovable(const fs::path& d) {
+  if (::access(d.c_str(), W_OK | X_OK) != 0) return d.string();
   std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(d, ec); !ec && it != fs::end(it);
+       it.increment(ec)) {
+    if (it->is_directory(ec) && !it->is_symlink(ec) &&
+        ::access(it->path().c_str(), W_OK | X_OK) != 0)
+      return it->path().string();
+  }
+  return "";
+}
+
+// The pid in "<prefix><digits>[...]", or -1.
+long PidAfter(const std::string& n, const std::string& prefix) {
+  if (n.rfind(prefix, 0) != 0) return -1;
+  size_t i = prefix.size(), j = i;
+  while (j < n.size() && std::isdigit(static_cast<unsigned char>(n[j]))) ++j;
+  if (j == i || j - i > 9) return -1;
+  return std::stol(n.substr(i, j - i));
+}
+
+bool Dead(long pid) {
+  return pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+// Cleans up after runs that died writing `final_dir` (their process is gone): their staging
+// directories are removed; an old result set aside by an interrupted replace is renamed back to
+// `final_dir` when that is missing (and removed when the new result made it).
+void RecoverDeadRuns(const fs::path& parent, const fs::path& final_dir) {
+  const std::string stem = "." + HiddenStem(final_dir.filename().string());
+  std::error_code ec;
+  std::vector<fs::path> staging, old;
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind(prefix, 0) != 0) continue;
-    std::string pid_text = n.substr(prefix.size());
-    if (const auto dot = pid_text.find('.'); dot != std::string::npos) pid_text.resize(dot);
-    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long pid = std::stol(pid_text);
-    if (pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
-      fs::remove_all(e.path(), ec);
+    if (long pid = PidAfter(n, stem + ".partial-"); pid >= 0 && Dead(pid)) staging.push_back(e);
+    if (long pid = PidAfter(n, stem + ".old-"); pid >= 0 && Dead(pid)) old.push_back(e);
   }
+  for (const auto& p : old) {
+    if (!fs::exists(final_dir, ec)) {
+      fs::rename(p, final_dir, ec);
+      if (!ec) {
+        std::fprintf(stderr, "mvrp: %s: restored the previous result (a replace was interrupted)\n",
+                     final_dir.string().c_str());
+        continue;
+      }
+    }
+    fs::remove_all(p, ec);
+  }
+  for (const auto& p : staging) fs::remove_all(p, ec);
+}
+
+// Atomically exchanges two directory entries; false where the file system cannot (then errno).
+bool Exchange(const std::string& a, const std::string& b) {
+  return ::renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE) == 0;
 }
 }  // namespace
 
+std::string HiddenStem(const std::string& name) {
+  // 255-byte names: "." + stem + ".partial-" + a pid (up to 10) + ".set"-like tails fit in 64.
+  if (name.size() <= 190) return name;
+  std::uint32_t h = 2166136261u;  // FNV-1a
+  for (unsigned char c : name) h = (h ^ c) * 16777619u;
+  return name.substr(0, 160) + "~" + Hex32(h);
+}
+
 void InstallInterruptHandlers() {
-  struct sigaction sa {};
+  struct sigaction sa {};  // no SA_RESTART: a blocking wait returns EINTR and sees the flag
   sa.sa_handler = OnInterrupt;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-bool Interrupted() { return g_interrupted; }
+bool Interrupted() { return g_signal != 0; }
+
+int InterruptedExitStatus() { return 128 + (g_signal != 0 ? g_signal.load() : SIGINT); }
+
+std::string RunChild(const std::vector<std::string>& argv) {
+  if (Interrupted()) return "interrupted";
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return argv[0] + ": cannot run (" + std::strerror(errno) + ")";
+  if (pid == 0) {
+    // The child ignores SIGINT (a Ctrl-C reaches the whole process group: mvrp alone decides and
+    // ends the child with SIGTERM, so a Python child never prints a KeyboardInterrupt traceback).
+    ::signal(SIGINT, SIG_IGN);
+    ::signal(SIGTERM, SIG_DFL);
+    ::execv(args[0], args.data());
+    const std::string e = argv[0] + ": cannot run (" + std::strerror(errno) + ")\n";
+    if (::write(STDERR_FILENO, e.data(), e.size()) < 0) _exit(127);
+    _exit(127);
+  }
+  int status = 0;
+  bool forwarded = false;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return argv[0] + ": cannot wait for it (" + std::strerror(errno) + ")";
+    if (Interrupted() && !forwarded) {
+      ::kill(pid, SIGTERM);
+      forwarded = true;
+    }
+  }
+  if (Interrupted()) return "interrupted";
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+  if (WIFSIGNALED(status))
+    return argv[0] + ": killed by signal " + std::to_string(WTERMSIG(status));
+  return argv[0] + ": exited with status " + std::to_string(WEXITSTATUS(status));
+}
 
 std::string WriteFileAtomic(const std::string& path, const std::string& data) {
   const fs::path target = fs::path(path).lexically_normal();
@@ -154,6 +247,8 @@ StagedDir::StagedDir(const std::string& final_dir, bool force) : force_(force) {
              ": refusing to write results over the working directory or one of its parents";
     return;
   }
+  const fs::path parent = f.parent_path().empty() ? fs::path(".") : f.parent_path();
+  if (fs::is_directory(parent, ec)) RecoverDeadRuns(parent, f);
   if (fs::exists(f, ec) && !fs::is_directory(f, ec)) {
     error_ = final_ + ": exists and is not a directory";
     return;
@@ -168,12 +263,20 @@ StagedDir::StagedDir(const std::string& final_dir, bool force) : force_(force) {
                "); --force replaces only mvrp results: remove it yourself";
       return;
     }
+    if (const std::string d = FirstUnremovable(f); !d.empty()) {
+      error_ = final_ + ": cannot be replaced: " + d +
+               " is read-only, so the old result could not be removed (make it writable or "
+               "remove it yourself)";
+      return;
+    }
   }
-  const fs::path parent = f.parent_path().empty() ? fs::path(".") : f.parent_path();
   fs::create_directories(parent, ec);
-  RemoveDeadStaging(parent, f.filename().string());
-  staging_ =
-      (parent / ("." + f.filename().string() + ".partial-" + std::to_string(::getpid()))).string();
+  if (::access(parent.c_str(), W_OK | X_OK) != 0) {
+    error_ = final_ + ": cannot write in " + parent.string() + " (" + std::strerror(errno) + ")";
+    return;
+  }
+  stem_ = (parent / ("." + HiddenStem(f.filename().string()))).string();
+  staging_ = stem_ + ".partial-" + std::to_string(::getpid());
   fs::remove_all(staging_, ec);
   if (!fs::create_directory(staging_, ec) || ec) {
     error_ = final_ + ": cannot create output directory (" +
@@ -181,7 +284,8 @@ StagedDir::StagedDir(const std::string& final_dir, bool force) : force_(force) {
     staging_.clear();
     return;
   }
-  std::ofstream(fs::path(staging_) / kResultMarker) << "written by mvrp-sim\n";
+  if (std::string e = WriteFileAtomic(Path(kResultMarker), "written by mvrp-sim\n"); !e.empty())
+    error_ = e;
 }
 
 StagedDir::~StagedDir() {
@@ -197,26 +301,38 @@ std::string StagedDir::Path(const std::string& name) const {
 
 std::string StagedDir::Commit() {
   if (!error_.empty()) return error_;
+  if (Interrupted()) return "interrupted (nothing written)";
   std::error_code ec;
-  // An old directory is moved aside first and deleted only once the new one is in place.
-  std::string old;
-  if (fs::exists(final_, ec)) {
-    if (!force_ && !fs::is_empty(final_, ec))
-      return final_ + ": appeared while writing; not replaced";
-    old = staging_ + ".old";
+  if (!fs::exists(final_, ec)) {
+    fs::rename(staging_, final_, ec);
+    if (ec) return final_ + ": cannot move results into place (" + ec.message() + ")";
+    committed_ = true;
+    return "";
+  }
+  if (!force_ && !fs::is_empty(final_, ec))
+    return final_ + ": appeared while writing; not replaced";
+  // Replace: one atomic exchange, after which the staging name holds the old result.
+  std::string old = staging_;
+  if (!Exchange(staging_, final_)) {
+    // No exchange on this file system: set the old one aside under a name the next run restores.
+    old = stem_ + ".old-" + std::to_string(::getpid());
     fs::remove_all(old, ec);
     fs::rename(final_, old, ec);
     if (ec) return final_ + ": cannot replace (" + ec.message() + ")";
+    fs::rename(staging_, final_, ec);
+    if (ec) {
+      std::error_code restore;
+      fs::rename(old, final_, restore);
+      return final_ + ": cannot move results into place (" + ec.message() + ")" +
+             (restore ? "; the previous result is in " + old : "");
+    }
   }
-  fs::rename(staging_, final_, ec);
-  if (ec) {
-    std::error_code restore;
-    if (!old.empty()) fs::rename(old, final_, restore);
-    return final_ + ": cannot move results into place (" + ec.message() + ")" +
-           (restore ? "; the previous result is in " + old : "");
-  }
-  if (!old.empty()) fs::remove_all(old, ec);
   committed_ = true;
+  fs::remove_all(old, ec);
+  if (ec || fs::exists(old))
+    return final_ +
+           ": the new result is in place, but the previous one could not be removed from " + old +
+           " (" + (ec ? ec.message() : std::string("not empty")) + ")";
   return "";
 }
 

@@ -2,8 +2,15 @@
 // temporary name beside the target and renamed; whole output directories are filled under a
 // staging name (".NAME.partial-PID") and renamed into place when everything is written. Every
 // result directory holds a marker file (kResultMarker); --force replaces only a directory that
-// is empty or has one, so it never deletes anything mvrp did not write. SIGINT and SIGTERM set a
-// flag (Interrupted()) that the long loops check, so an interrupted run cleans up after itself.
+// is empty or holds the marker, so it never deletes anything mvrp did not write.
+//
+// Replacing (--force) swaps the new directory and the old one in one atomic rename
+// (renameat2 RENAME_EXCHANGE), so at every moment DIR is either the old or the new result. Where
+// the file system cannot exchange, the old result is first renamed to ".NAME.old-PID"; a run killed
+// between the two renames leaves it there and the next run renames it back to DIR.
+//
+// SIGINT and SIGTERM set a flag (Interrupted()) that the long loops check, so an interrupted run
+// cleans up after itself and exits with 128 + the signal's number.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -19,6 +26,19 @@ constexpr const char* kResultMarker = ".mvrp-result";
 void InstallInterruptHandlers();
 // True once SIGINT or SIGTERM arrived.
 bool Interrupted();
+// The exit status of an interrupted run: 128 + the signal (130 for SIGINT, 143 for SIGTERM).
+int InterruptedExitStatus();
+
+// The name used for the hidden staging and temporary names of `name`: `name` itself, or, when it
+// is too long to take a suffix within the 255-byte name limit, its first 160 bytes, "~" and a hash
+// of the whole (scripts/sweeplib.py computes the same).
+std::string HiddenStem(const std::string& name);
+
+// Runs argv[0] (a path) with the arguments and waits for it. The child ignores SIGINT; when this
+// process is interrupted (SIGINT to the group, or SIGINT/SIGTERM to this process alone) the child
+// is ended with SIGTERM. "" when it exited 0, else a one-line error ("interrupted" when
+// Interrupted()).
+std::string RunChild(const std::vector<std::string>& argv);
 
 // Writes `data` to `path` atomically. "" on success, else a one-line error naming the path.
 std::string WriteFileAtomic(const std::string& path, const std::string& data);
@@ -48,7 +68,7 @@ class StagedDir {
   std::string Commit();
 
  private:
-  std::string final_, staging_, error_;
+  std::string final_, stem_, staging_, error_;  // stem_: parent/.NAME
   bool force_ = false, committed_ = false;
 };
 

@@ -37,6 +37,11 @@ endif()
 add_test(NAME PythonTools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/scripts_test.py
                                   $<TARGET_FILE:mvrp>)
 
+# Issue 10's promises through the real command line (signals, --force, disk full, drivers).
+add_test(NAME CliRobustness COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli_robustness_test.py
+                                   $<TARGET_FILE:mvrp>)
+set_tests_properties(CliRobustness PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # The code follows .clang-format (the Debian clang-format that install-deps.sh installs).
 find_program(MVRP_CLANG_FORMAT NAMES clang-format)
 if(MVRP_CLANG_FORMAT)

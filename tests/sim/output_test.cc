@@ -99,6 +99,68 @@ TEST_F(Output, ForceNeverReplacesADirectoryMvrpDidNotWrite) {
   EXPECT_TRUE(fs::exists(out / "thesis.tex"));
 }
 
+// Issue 10.1: a file an mvrp result also holds (truth.csv, monte_carlo.csv) does not make a
+// directory one; only the marker does.
+TEST_F(Output, OnlyTheMarkerMakesADirectoryReplaceable) {
+  const fs::path out = dir_ / "d";
+  fs::create_directories(out / "raw");
+  std::ofstream(out / "truth.csv") << "a";
+  std::ofstream(out / "monte_carlo.csv") << "a";
+  std::ofstream(out / "thesis.tex") << "b";
+  StagedDir s(out.string(), true);
+  EXPECT_NE(s.error().find("is not an mvrp result"), std::string::npos) << s.error();
+  EXPECT_TRUE(fs::exists(out / "thesis.tex"));
+  EXPECT_TRUE(fs::exists(out / "raw"));
+}
+
+// Issue 10.4: a replace killed between its two renames (the file system could not exchange)
+// leaves the old result under .NAME.old-PID; the next run puts it back instead of deleting it.
+TEST_F(Output, AnInterruptedReplaceIsRestoredByTheNextRun) {
+  const fs::path old = dir_ / ".run.old-999999999";
+  fs::create_directories(old);
+  std::ofstream(old / kResultMarker) << "x";
+  std::ofstream(old / "frames.csv") << "the old result";
+  fs::create_directories(dir_ / ".run.partial-999999999");  // the new one, incomplete
+  StagedDir s((dir_ / "run").string(), false);
+  EXPECT_NE(s.error().find("exists and is not empty"), std::string::npos) << s.error();
+  EXPECT_EQ(Read(dir_ / "run" / "frames.csv"), "the old result");
+  EXPECT_EQ(Entries(dir_), std::vector<std::string>{"run"});
+  // When the new result did make it into place, the set-aside old one is removed.
+  fs::create_directories(old);
+  StagedDir again((dir_ / "run").string(), true);
+  ASSERT_EQ(again.error(), "");
+  EXPECT_FALSE(fs::exists(old));
+  EXPECT_EQ(Read(dir_ / "run" / "frames.csv"), "the old result");
+}
+
+// Issue 10.4: the replace is one exchange: no moment without a result, nothing left aside.
+TEST_F(Output, ReplaceIsAnExchange) {
+  const fs::path out = dir_ / "run";
+  for (const char* content : {"first", "second", "third"}) {
+    StagedDir s(out.string(), true);
+    ASSERT_EQ(s.error(), "");
+    ASSERT_EQ(WriteFileAtomic(s.Path("f.csv"), content), "");
+    ASSERT_EQ(s.Commit(), "");
+    EXPECT_EQ(Read(out / "f.csv"), content);
+    EXPECT_EQ(Entries(dir_), std::vector<std::string>{"run"});
+  }
+}
+
+// Issue 10.15: a 250-byte name still gets its staging directory (the suffix would overflow the
+// 255-byte name limit).
+TEST_F(Output, LongNamesFitTheNameLimit) {
+  const std::string name(250, 'n');
+  StagedDir s((dir_ / name).string(), false);
+  ASSERT_EQ(s.error(), "");
+  ASSERT_EQ(WriteFileAtomic(s.Path("f.csv"), "1"), "");
+  ASSERT_EQ(s.Commit(), "");
+  EXPECT_EQ(Read(dir_ / name / "f.csv"), "1");
+  EXPECT_LE(HiddenStem(name).size(), 190u);
+  EXPECT_NE(HiddenStem(name), HiddenStem(std::string(249, 'n') + "m")) << "hash of the whole name";
+  EXPECT_EQ(HiddenStem("short"), "short");
+  EXPECT_EQ(WriteFileAtomic((dir_ / (name + ".txt")).string(), "x"), "");
+}
+
 TEST_F(Output, StagingOfADeadRunIsRemovedOthersAreKept) {
   // A pid that cannot exist (above pid_max) stands for a run that was killed.
   fs::create_directories(dir_ / ".run.partial-999999999");
