@@ -5,7 +5,8 @@
         [--detectors harris,susan,fast] [--frames RANGE] [--out results/monte_carlo] [--force]
         [--mvrp build/sim/mvrp]
 
-Runs `mvrp sweep --seed S` for S = 1..N into OUT/seed_S (each a complete sweep directory), then
+Runs `mvrp sweep --seed S` for S = 1..N as a campaign (scripts/campaign.py: OUT/runs/NNNNN, each a
+complete sweep directory, OUT/merged/ with intervals and percentiles; run again, it resumes), then
 writes OUT/monte_carlo.csv and OUT/monte_carlo.md: per detector and estimator, the mean and the
 standard deviation over seeds of each sweep's mean t_FE, N_miss and |e| of the six components.
 The seed drives the sensor noise of every frame and the GPS/INS prior of the first, so use a scene
@@ -13,10 +14,9 @@ with sensor noise (the paper scene renders without noise: its seeds only move th
 """
 import argparse
 import os
-import sys
 
-from sweeplib import METRICS, add_common_args, check_mvrp, fail, mean_sd, read_summary, \
-    run_main, run_sweep, staged
+import campaign
+from sweeplib import METRICS, add_common_args, fail, mean_sd, read_summary, run_main
 
 TOOL = "monte_carlo.py"
 
@@ -28,35 +28,32 @@ def main():
     args = ap.parse_args()
     if args.seeds < 2:
         fail(TOOL, "--seeds: expected at least 2")
-    check_mvrp(TOOL, args.mvrp)
-    with staged(TOOL, args.out, args.force) as staging:
-        values = {}  # (detector, estimator) -> metric -> [per seed]
-        for seed in range(1, args.seeds + 1):
-            print(f"monte_carlo: seed {seed} of {args.seeds}", file=sys.stderr, flush=True)
-            out = os.path.join(staging, f"seed_{seed}")
-            extra = ["--seed", str(seed), "--detectors", args.detectors]
-            if args.frames:
-                extra += ["--frames", args.frames]
-            run_sweep(TOOL, args.mvrp, args.scene, out, extra)
-            for key, row in read_summary(out).items():
-                d = values.setdefault(key, {m: [] for m in METRICS})
-                for m in METRICS:
-                    d[m].append(row[m])
-        stats = {key: {m: mean_sd(v) for m, v in d.items()} for key, d in values.items()}
-        with open(os.path.join(staging, "monte_carlo.csv"), "w") as f:
-            f.write("detector,estimator,seeds," + ",".join(f"{m}_mean,{m}_sd" for m in METRICS) + "\n")
-            for (det, est), d in stats.items():
-                cells = [f"{x:.5f}" for m in METRICS for x in d[m]]
-                f.write(f"{det},{est},{args.seeds}," + ",".join(cells) + "\n")
-        with open(os.path.join(staging, "monte_carlo.md"), "w") as f:
-            f.write(f"# Monte Carlo over {args.seeds} seeds: {os.path.basename(args.scene)}\n\n")
-            f.write("Mean ± standard deviation over seeds of each sweep's mean.\n\n")
-            f.write("| detector | estimator | " + " | ".join(METRICS) + " |\n")
-            f.write("|---|---|" + "---|" * len(METRICS) + "\n")
-            for (det, est), d in stats.items():
-                cells = [f"{d[m][0]:.3f} ± {d[m][1]:.3f}" for m in METRICS]
-                f.write(f"| {det} | {est} | " + " | ".join(cells) + " |\n")
-    print(open(os.path.join(args.out, "monte_carlo.md")).read())
+    spec = {"name": "monte_carlo", "scenes": [os.path.abspath(args.scene)],
+            "seeds": list(range(1, args.seeds + 1)), "grid": {}, "set": {},
+            "detectors": args.detectors, "frames": args.frames}
+    tasks = campaign.run_preset(TOOL, spec, args.out, args.mvrp, args.force, args.jobs)
+    values = {}  # (detector, estimator) -> metric -> [per seed]
+    for t in tasks:
+        for key, row in read_summary(os.path.join(args.out, "runs", t["id"])).items():
+            d = values.setdefault(key, {m: [] for m in METRICS})
+            for m in METRICS:
+                d[m].append(row[m])
+    stats = {key: {m: mean_sd(v) for m, v in d.items()} for key, d in values.items()}
+    csv_lines = ["detector,estimator,seeds," + ",".join(f"{m}_mean,{m}_sd" for m in METRICS)]
+    for (det, est), d in stats.items():
+        cells = [f"{x:.5f}" for m in METRICS for x in d[m]]
+        csv_lines.append(f"{det},{est},{args.seeds}," + ",".join(cells))
+    md = [f"# Monte Carlo over {args.seeds} seeds: {os.path.basename(args.scene)}\n",
+          "Mean ± standard deviation over seeds of each sweep's mean (bootstrap intervals and "
+          "percentiles: merged/merged.md).\n",
+          "| detector | estimator | " + " | ".join(METRICS) + " |",
+          "|---|---|" + "---|" * len(METRICS)]
+    for (det, est), d in stats.items():
+        md.append(f"| {det} | {est} | " + " | ".join(f"{d[m][0]:.3f} ± {d[m][1]:.3f}"
+                                                      for m in METRICS) + " |")
+    campaign.write_atomic(os.path.join(args.out, "monte_carlo.csv"), "\n".join(csv_lines) + "\n")
+    campaign.write_atomic(os.path.join(args.out, "monte_carlo.md"), "\n".join(md) + "\n")
+    print("\n".join(md))
 
 
 if __name__ == "__main__":

@@ -7,19 +7,24 @@
 
 Each --vary names a scene key (as `mvrp sweep --set` takes it: estimator.t1_px,
 detectors.fast.threshold, render.sensor.noise_sigma, ...) and its values, comma-separated; every
-combination of the values runs one `mvrp sweep --set KEY=VALUE ...` into OUT/run_NNN. The table
+combination of the values runs one `mvrp sweep --set KEY=VALUE ...`: a preset of
+scripts/campaign.py (OUT is a campaign directory: OUT/runs/NNNNN, OUT/merged/; running it again
+resumes it). The table
 OUT/param_sweep.{csv,md} has one row per combination, detector and estimator with the settings,
 mean t_FE, N_miss, |e| of the six components and the share of `ok` frames, so "which detector and
 estimator settings give the most accurate pose" is one sort away.
 """
 import argparse
 import csv
+import io
 import itertools
+import json
 import os
-import sys
+import subprocess
 
-from sweeplib import METRICS, add_common_args, check_mvrp, check_settings, fail, read_summary, \
-    run_main, run_sweep, split_values, staged
+import campaign
+from sweeplib import METRICS, add_common_args, check_mvrp, fail, read_summary, run_main, \
+    split_values
 
 TOOL = "param_sweep.py"
 
@@ -41,40 +46,41 @@ def main():
             fail(TOOL, f"--vary {v}: {key} is varied twice")
         keys.append(key)
         choices.append(split_values(values))
+    import yaml
     check_mvrp(TOOL, args.mvrp)
+    seed = args.seed or str(json.loads(subprocess.run(
+        [args.mvrp, "scene", args.scene], capture_output=True, text=True).stdout or "{}").get("seed", 1))
+    if not seed.isdigit():
+        fail(TOOL, f"--seed {seed}: expected a non-negative integer")
     combos = list(itertools.product(*choices))
-    for combo in combos:  # every combination is checked before the first sweep runs
-        check_settings(TOOL, args.mvrp, args.scene, [f"{k}={v}" for k, v in zip(keys, combo)])
-    with staged(TOOL, args.out, args.force) as staging:
-        rows = []
-        for i, combo in enumerate(combos):
-            print(f"param_sweep: run {i + 1} of {len(combos)}: " +
-                  " ".join(f"{k}={v}" for k, v in zip(keys, combo)), file=sys.stderr, flush=True)
-            out = os.path.join(staging, f"run_{i:03d}")
-            extra = ["--detectors", args.detectors]
-            for k, v in zip(keys, combo):
-                extra += ["--set", f"{k}={v}"]
-            if args.frames:
-                extra += ["--frames", args.frames]
-            if args.seed:
-                extra += ["--seed", args.seed]
-            run_sweep(TOOL, args.mvrp, args.scene, out, extra)
-            for (det, est), m in read_summary(out).items():
-                rows.append((f"run_{i:03d}", combo, det, est, m))
-        with open(os.path.join(staging, "param_sweep.csv"), "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["run"] + keys + ["detector", "estimator"] + METRICS)
-            for run, combo, det, est, m in rows:
-                w.writerow([run, *combo, det, est] + [f"{m[k]:.5f}" for k in METRICS])
-        with open(os.path.join(staging, "param_sweep.md"), "w") as f:
-            f.write(f"# Settings sweep of {os.path.basename(args.scene)} (estimator mvrp)\n\n")
-            f.write("| " + " | ".join(keys) + " | detector | " + " | ".join(METRICS) + " |\n")
-            f.write("|" + "---|" * (len(keys) + 1 + len(METRICS)) + "\n")
-            for run, combo, det, est, m in rows:
-                if est == "mvrp":
-                    f.write("| " + " | ".join(combo) + f" | {det} | " +
-                            " | ".join(f"{m[k]:.3f}" for k in METRICS) + " |\n")
-    print(open(os.path.join(args.out, "param_sweep.md")).read())
+    grid = {}
+    for k, values in zip(keys, choices):
+        try:
+            grid[k] = [yaml.safe_load(v) for v in values]
+        except yaml.YAMLError:
+            fail(TOOL, f"--vary {k}: a value is not YAML")
+    spec = {"name": "param_sweep", "scenes": [os.path.abspath(args.scene)], "seeds": [int(seed)],
+            "grid": grid, "set": {}, "detectors": args.detectors, "frames": args.frames}
+    tasks = campaign.run_preset(TOOL, spec, args.out, args.mvrp, args.force, args.jobs)
+    rows = []
+    for t, combo in zip(tasks, combos):  # one scene and one seed: task i is combination i
+        for (det, est), m in read_summary(os.path.join(args.out, "runs", t["id"])).items():
+            rows.append((t["id"], combo, det, est, m))
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["run"] + keys + ["detector", "estimator"] + METRICS)
+    for run, combo, det, est, m in rows:
+        w.writerow([run, *combo, det, est] + [f"{m[k]:.5f}" for k in METRICS])
+    md = [f"# Settings sweep of {os.path.basename(args.scene)} (estimator mvrp)\n",
+          "| " + " | ".join(keys) + " | detector | " + " | ".join(METRICS) + " |",
+          "|" + "---|" * (len(keys) + 1 + len(METRICS))]
+    for run, combo, det, est, m in rows:
+        if est == "mvrp":
+            md.append("| " + " | ".join(combo) + f" | {det} | " +
+                      " | ".join(f"{m[k]:.3f}" for k in METRICS) + " |")
+    campaign.write_atomic(os.path.join(args.out, "param_sweep.csv"), buf.getvalue())
+    campaign.write_atomic(os.path.join(args.out, "param_sweep.md"), "\n".join(md) + "\n")
+    print("\n".join(md))
 
 
 if __name__ == "__main__":

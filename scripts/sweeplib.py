@@ -25,6 +25,7 @@ def add_common_args(ap, scene, out):
     ap.add_argument("--out", default=os.path.join(ROOT, "results", out))
     ap.add_argument("--mvrp", default=DEFAULT_MVRP)
     ap.add_argument("--force", action="store_true", help="replace an existing non-empty --out")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="sweeps at once")
 
 
 def fail(tool, message):
@@ -107,10 +108,10 @@ def _first_unremovable(path):
     return None
 
 
-def _staging_for(tool, out, force):
-    """The staging directory beside `out` (".NAME.partial-PID"), after the checks: never the
-    working directory or a parent, never over a file, an existing non-empty `out` only with
-    force and only when it is an mvrp result whose files can be removed."""
+def check_out(tool, out, force):
+    """The checks before writing the result directory `out`: never the working directory or a
+    parent, never over a file, an existing non-empty `out` only with force and only when it is an
+    mvrp result whose files can be removed. Dead runs' leftovers beside it are cleaned first."""
     out_abs = os.path.realpath(out)
     cwd = os.getcwd()
     if out_abs == "/" or cwd == out_abs or cwd.startswith(out_abs.rstrip("/") + "/"):
@@ -128,6 +129,12 @@ def _staging_for(tool, out, force):
         if ro:
             fail(tool, f"--out {out}: cannot be replaced: {ro} is read-only, so the old result "
                        "could not be removed (make it writable or remove it yourself)")
+
+
+def _staging_for(tool, out, force):
+    """The staging directory beside `out` (".NAME.partial-PID"), after check_out."""
+    check_out(tool, out, force)
+    out_abs = os.path.realpath(out)
     parent = os.path.dirname(out_abs)
     os.makedirs(parent, exist_ok=True)
     staging = os.path.join(parent, "." + hidden_stem(os.path.basename(out_abs)) +
@@ -166,8 +173,9 @@ def _commit(staging, out):
     shutil.rmtree(old)
 
 
-class Interrupted(Exception):
-    pass
+class Interrupted(KeyboardInterrupt):
+    """SIGTERM, raised where the driver is (run_main installs the handler), like Ctrl-C."""
+    status = 143
 
 
 def _on_term(signum, frame):
@@ -177,21 +185,11 @@ def _on_term(signum, frame):
 @contextlib.contextmanager
 def staged(tool, out, force):
     """with staged(...) as staging: fill staging; it becomes `out` only if the block completes.
-    On any failure or signal (SIGINT, SIGTERM) the staging directory is removed, nothing else is
-    touched, and the tool exits with one line (130 or 143 after a signal)."""
-    signal.signal(signal.SIGTERM, _on_term)
+    On any failure or signal the staging directory is removed and nothing else is touched."""
     staging = _staging_for(tool, out, force)
     try:
         yield staging
         _commit(staging, out)
-    except KeyboardInterrupt:
-        shutil.rmtree(staging, ignore_errors=True)
-        print(f"{tool}: interrupted (nothing written)", file=sys.stderr)
-        sys.exit(130)
-    except Interrupted:
-        shutil.rmtree(staging, ignore_errors=True)
-        print(f"{tool}: interrupted (nothing written)", file=sys.stderr)
-        sys.exit(143)
     except OSError as e:
         shutil.rmtree(staging, ignore_errors=True)
         fail(tool, f"--out {out}: {e.strerror or e}")
@@ -222,21 +220,6 @@ def split_values(text):
     return values
 
 
-def run_sweep(tool, mvrp, scene, out, args):
-    cmd = [mvrp, "sweep", scene, "--out", out, "--quiet", "--no-plots"] + args
-    child = subprocess.Popen(cmd)
-    try:
-        rc = child.wait()
-    except BaseException:  # a signal to this driver ends its sweep too
-        child.terminate()
-        child.wait()
-        raise
-    if rc in (130, 143):
-        raise KeyboardInterrupt()
-    if rc != 0:
-        fail(tool, "the sweep failed: " + " ".join(cmd))
-
-
 def read_summary(sweep_dir):
     """{(detector, estimator): {metric: value}} from DIR/summary.csv, the paper's rows left out."""
     out = {}
@@ -254,9 +237,11 @@ def mean_sd(values):
 
 
 def run_main(tool, main):
-    """Runs a driver's main: Ctrl-C anywhere ends it with one line and status 130, no traceback."""
+    """Runs a driver's main: SIGINT or SIGTERM anywhere end it with one line and 130 or 143, no
+    traceback (what it was writing is removed on the way out)."""
+    signal.signal(signal.SIGTERM, _on_term)
     try:
         main()
-    except KeyboardInterrupt:
-        print(f"{tool}: interrupted (nothing written)", file=sys.stderr)
-        sys.exit(130)
+    except KeyboardInterrupt as e:
+        print(f"{tool}: interrupted", file=sys.stderr)
+        sys.exit(getattr(e, "status", 130))

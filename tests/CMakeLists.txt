@@ -37,6 +37,10 @@ endif()
 add_test(NAME PythonTools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/scripts_test.py
                                   $<TARGET_FILE:mvrp>)
 
+# Campaigns through GNU parallel and a real single-node SLURM cluster the test starts (as root).
+add_test(NAME Campaign COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/campaign_test.py
+                               $<TARGET_FILE:mvrp>)
+
 # Issue 10's promises through the real command line (signals, --force, disk full, drivers).
 add_test(NAME CliRobustness COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli_robustness_test.py
                                    $<TARGET_FILE:mvrp>)

@@ -37,7 +37,7 @@ class Tools(unittest.TestCase):
         self.assertLess(float(rows[("oracle", "mvrp")]["e_y_mean"]), 1e-5)
         # The seeds drive sensor noise: the detector's error differs between them.
         self.assertGreater(float(rows[("fast", "mvrp")]["e_y_sd"]), 0.0)
-        self.assertTrue(os.path.isdir(os.path.join(out, "seed_2")))
+        self.assertTrue(os.path.isdir(os.path.join(out, "runs", "00001")))
         self.assertFalse(os.path.exists(out + ".partial"))
         # An existing result is replaced only with --force.
         again = [PY, os.path.join(ROOT, "scripts", "monte_carlo.py"), "--seeds", "2", "--frames",
@@ -69,7 +69,7 @@ class Tools(unittest.TestCase):
             if x["detector"] == "oracle":
                 self.assertLess(float(x["e_y"]), 1e-5)
         # Each run really used its settings: scene.json of run 1 (t1 = 3, noise 6).
-        with open(os.path.join(out, "run_001", "scene.json")) as f:
+        with open(os.path.join(out, "runs", "00001", "scene.json")) as f:
             text = f.read()
         self.assertIn('"t1_px": 3', text)
         self.assertIn('"noise_sigma": 6', text)

@@ -117,43 +117,50 @@ class Cli(unittest.TestCase):
         self.assertEqual(self.entries(), ["r"], "no hidden copy left")
 
     def driver(self, *extra):
-        return [PY, os.path.join(ROOT, "scripts", "monte_carlo.py"), "--seeds", "6", "--frames",
-                "0:70", "--detectors", "all", "--mvrp", MVRP, *extra]
+        return [PY, os.path.join(ROOT, "scripts", "monte_carlo.py"), "--seeds", "4", "--frames",
+                "0:70", "--detectors", "harris,susan,fast", "--jobs", "2", "--mvrp", MVRP, *extra]
+
+    def hidden(self):
+        return [os.path.join(r, n) for r, ds, fs in os.walk(self.tmp) for n in ds + fs
+                if ".partial-" in n or ".tmp-" in n or ".old-" in n]
+
+    def wait_for_sweeps(self):
+        deadline = time.time() + 60
+        while not children_running("sweep .*--out " + self.tmp):
+            self.assertLess(time.time(), deadline)
+            time.sleep(0.01)
+        time.sleep(0.3)
 
     def test_drivers_stop_cleanly_on_signals(self):  # item 6
         out = os.path.join(self.tmp, "mc")
         for sig, group in ((signal.SIGINT, True), (signal.SIGTERM, False)):
             p = subprocess.Popen(self.driver("--out", out), stderr=subprocess.PIPE, text=True,
                                  start_new_session=True)
-            deadline = time.time() + 60
-            while not children_running("sweep " + os.path.join(ROOT, "scenes")):
-                self.assertLess(time.time(), deadline)
-                time.sleep(0.01)
-            time.sleep(0.3)
+            self.wait_for_sweeps()
             (os.killpg if group else os.kill)(p.pid, sig)
             err = p.communicate(timeout=60)[1]
             self.assertEqual(p.returncode, 128 + sig, err)
-            self.assertIn("interrupted (nothing written)", err)
+            self.assertIn("interrupted", err)
             self.assertNotIn("Traceback", err)
-            self.assertEqual(self.entries(), [])
+            time.sleep(0.5)
+            self.assertFalse(children_running("sweep .*--out " + self.tmp), "sweeps ended too")
+            self.assertEqual(self.hidden(), [], "no staging or temporary left")
+            self.assertFalse(os.path.exists(os.path.join(out, "monte_carlo.md")))
 
     def test_a_killed_driver_leaves_staging_that_the_next_run_removes(self):  # item 6
         out = os.path.join(self.tmp, "mc")
-        p = subprocess.Popen(self.driver("--out", out), stderr=subprocess.DEVNULL)
-        deadline = time.time() + 60
-        while not any(n.startswith(".mc.partial-") for n in self.entries()):
-            self.assertLess(time.time(), deadline)
-            time.sleep(0.01)
-        p.kill()
+        p = subprocess.Popen(self.driver("--out", out), stderr=subprocess.DEVNULL,
+                             start_new_session=True)
+        self.wait_for_sweeps()
+        os.killpg(p.pid, signal.SIGKILL)  # the driver, GNU parallel and every sweep
         p.wait()
-        subprocess.run(["pkill", "-f", "sweep.*" + self.tmp])
-        time.sleep(0.2)
-        self.assertEqual(self.entries(), [f".mc.partial-{p.pid}"])
-        r = subprocess.run([PY, os.path.join(ROOT, "scripts", "monte_carlo.py"), "--seeds", "2",
-                            "--frames", "0:1", "--detectors", "oracle", "--out", out, "--mvrp",
-                            MVRP], capture_output=True, text=True)
+        time.sleep(0.3)
+        self.assertNotEqual(self.hidden(), [], "a sweep was killed in the middle")
+        r = subprocess.run(self.driver("--out", out), capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stderr)
-        self.assertEqual(self.entries(), ["mc"])
+        self.assertEqual(self.hidden(), [])
+        self.assertEqual(len(os.listdir(os.path.join(out, "runs"))), 4)
+        self.assertTrue(os.path.isfile(os.path.join(out, "monte_carlo.md")))
 
 
 if __name__ == "__main__":
