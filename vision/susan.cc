@@ -18,7 +18,6 @@ std::string SusanOptions::Check() const {
   std::string e;
   if (!(e = CheckOpenRange("t", t, 0, 255)).empty()) return e;
   if (!(e = CheckOpenRange("g", g, 1, 37)).empty()) return e;
-  if (!(e = CheckRange("centroid_min_dist", centroid_min_dist, 0, 3.2)).empty()) return e;
   if (!(e = CheckRange("min_response", min_response, 0, 37)).empty()) return e;
   if (!(e = CheckRange("nms_radius", nms_radius, 1, 10)).empty()) return e;
   if (!(e = CheckRange("border", border, 3, 1000)).empty()) return e;
@@ -45,6 +44,30 @@ double SusanUsanArea(const cv::Mat& v, int x, int y, double t) {
   return n;
 }
 
+bool SusanFalseCornerTests(const std::array<float, 49>& c) {
+  auto at = [&](int dx, int dy) { return static_cast<double>(c[(dy + 3) * 7 + dx + 3]); };
+  double n = 0, mx = 0, my = 0;
+  for (const cv::Point& d : SusanMask()) {
+    const double s = at(d.x, d.y);
+    n += s, mx += s * d.x, my += s * d.y;
+  }
+  // Centroid: |m/n|² > ½.
+  if (!(2 * (mx * mx + my * my) > n * n)) return false;
+  // Contiguity along the dominant axis of m (x only where |m_y| < |m_x|); m ≠ 0 here. The slope
+  // and its multiples are single precision, as in Smith's program, so that halves round alike.
+  const bool along_x = std::abs(my) < std::abs(mx);
+  const double major = along_x ? mx : my, minor = along_x ? my : mx;
+  const int sign = major > 0 ? 1 : -1;
+  const float slope = static_cast<float>(minor) / static_cast<float>(std::abs(major));
+  double sum = 0;
+  for (int k = 1; k <= 3; ++k) {
+    const int a = k * sign;
+    const int b = static_cast<int>(std::lround(static_cast<float>(k) * slope));  // half: away
+    sum += along_x ? at(a, b) : at(b, a);
+  }
+  return sum > 2.9;
+}
+
 SusanDetector::SusanDetector(const SusanOptions& options, std::string name)
     : options_(options), name_(std::move(name)) {
   kernel7_ = cv::Mat::ones(7, 7, CV_8UC1);
@@ -67,25 +90,13 @@ SusanDetector::SusanDetector(const SusanOptions& options, std::string name)
 
 DetectorParams SusanDetector::Params() const { return ToParams(options_); }
 
-bool SusanDetector::PassesFalseCornerTests(const uchar* nucleus, size_t step, float n) const {
+bool SusanDetector::PassesFalseCornerTests(const uchar* nucleus) const {
+  std::array<float, 49> c;
   const int i0 = nucleus[0];
-  float sx = 0, sy = 0;
-  for (const cv::Point& d : SusanMask()) {
-    const float c = lut_[nucleus[d.y * static_cast<ptrdiff_t>(step) + d.x] - i0 + 255];
-    sx += c * static_cast<float>(d.x);
-    sy += c * static_cast<float>(d.y);
-  }
-  const float cx = sx / n, cy = sy / n;
-  const float dist = std::sqrt(cx * cx + cy * cy);
-  if (!(dist >= options_.centroid_min_dist) || dist == 0) return false;
-  // Contiguity: the mask pixels from the nucleus towards the centroid belong to the USAN.
-  for (int s = 1; s <= 3; ++s) {
-    const int dx = static_cast<int>(std::lround(s * cx / dist));
-    const int dy = static_cast<int>(std::lround(s * cy / dist));
-    if (dx * dx + dy * dy > 10) break;
-    if (lut_[nucleus[dy * static_cast<ptrdiff_t>(step) + dx] - i0 + 255] <= 0.5f) return false;
-  }
-  return true;
+  const ptrdiff_t step = static_cast<ptrdiff_t>(step_);
+  for (int dy = -3, k = 0; dy <= 3; ++dy)
+    for (int dx = -3; dx <= 3; ++dx) c[k++] = lut_[nucleus[dy * step + dx] - i0 + 255];
+  return SusanFalseCornerTests(c);
 }
 
 void SusanDetector::Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) {
@@ -125,7 +136,7 @@ void SusanDetector::Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) {
     if (n >= g) return;
     const float r = g - n;
     if (r <= min_response) return;
-    if (options_.false_corner_tests && !PassesFalseCornerTests(p, step_, n)) return;
+    if (options_.false_corner_tests && !PassesFalseCornerTests(p)) return;
     response_.at<float>(y, x) = r;
     candidates_.emplace_back(x, y);
   };

@@ -4,10 +4,22 @@
 //   so max n = 37),   R(r0) = g − n(r0) where n(r0) < g, else 0,   g = ½·max n = 18.5,
 //
 // then non-maximum suppression in a 5×5 window (nms_radius = 2). c comes from a 511-entry look-up
-// table indexed by I(r) − I(r0) + 255. Smith's false-corner tests (the USAN centroid must lie at
-// least centroid_min_dist from the nucleus, and the mask pixels on the line from the nucleus
-// towards it must belong to the USAN) are an option, off by default because the paper does not use
-// them; note they reject the centre of a symmetric blob, i.e. a beacon.
+// table indexed by I(r) − I(r0) + 255.
+//
+// Smith's false-corner tests (SusanFalseCornerTests) are an option, off by default because the
+// paper does not use them; they reject the centre of a symmetric blob, i.e. a beacon. They are the
+// tests of his program (SUSAN 2l, susan_corners), as he defines them. Over the 37-pixel mask, with
+// n = Σ c and the first moment m = Σ c·(dx, dy):
+//   centroid: the USAN's centre of gravity m/n lies more than 1/√2 px from the nucleus,
+//     2·|m|² > n² (strictly);
+//   contiguity: the three pixels towards it belong to the USAN. The walk steps k = 1, 2, 3 px along
+//     the dominant axis of m (x where |m_y| < |m_x|, else y), in the direction of its sign, and
+//     round(k·f) px along the other axis, f = minor / |major| (halves away from zero); it may
+//     leave the mask (offsets (3, ±2), (±2, 3), (3, 3) lie in its 7×7 box only). The three
+//     similarities must sum to more than 2.9.
+// His program evaluates the same expressions on his integer table ⌊100·c⌋ (thresholds n²/2 and
+// 290); here they use the float table. Elsewhere his program differs from the paper's detector:
+// t = 20 by default, 7×7 suppression, a 5-px border (t, nms_radius = 3, border = 5 give those).
 //
 // Speed: n < g needs many dissimilar pixels, and two vectorised tests reject the rest exactly.
 // (1) With D the largest difference with c(D) ≥ (g − 1)/36, a nucleus whose 7×7 neighbourhood lies
@@ -41,21 +53,20 @@
 namespace mvrp {
 
 struct SusanOptions {
-  double t = 60;                      // brightness difference threshold t, grey levels
-  double g = 18.5;                    // geometric threshold, ½ max n for the 37-pixel mask
-  bool false_corner_tests = false;    // Smith's centroid-distance and contiguity tests
-  double centroid_min_dist = 0.7071;  // for those tests: min |USAN centroid − nucleus|, px
-  double min_response = 0;            // R > min_response (R ≤ g)
-  int nms_radius = 2;                 // 5×5 (§3.2)
-  int border = 4;                     // px from the image edge; at least the mask radius 3
-  int max_points = 200;               // keep the strongest
+  double t = 60;                    // brightness difference threshold t, grey levels
+  double g = 18.5;                  // geometric threshold, ½ max n for the 37-pixel mask
+  bool false_corner_tests = false;  // Smith's centroid and contiguity tests (see above)
+  double min_response = 0;          // R > min_response (R ≤ g)
+  int nms_radius = 2;               // 5×5 (§3.2)
+  int border = 4;                   // px from the image edge; at least the mask radius 3
+  int max_points = 200;             // keep the strongest
 
   std::string Check() const;
   template <class V>
   void Visit(V&& v) {
     v("t", t), v("g", g), v("false_corner_tests", false_corner_tests);
-    v("centroid_min_dist", centroid_min_dist), v("min_response", min_response);
-    v("nms_radius", nms_radius), v("border", border), v("max_points", max_points);
+    v("min_response", min_response), v("nms_radius", nms_radius), v("border", border),
+        v("max_points", max_points);
   }
 };
 
@@ -66,6 +77,11 @@ const std::array<cv::Point, 37>& SusanMask();
 // (std::exp, no table, no early rejection): for tests.
 double SusanUsanArea(const cv::Mat& v, int x, int y, double t);
 
+// Smith's false-corner tests (above) for a nucleus with n < g. c: the similarity c(r, r0) of each
+// pixel of the 7×7 neighbourhood, row-major, c[(dy + 3)·7 + dx + 3]; the nucleus is c[24] (1).
+// True when both tests pass.
+bool SusanFalseCornerTests(const std::array<float, 49>& c);
+
 class SusanDetector : public Detector {
  public:
   explicit SusanDetector(const SusanOptions& options, std::string name = "susan");
@@ -74,7 +90,7 @@ class SusanDetector : public Detector {
   DetectorParams Params() const override;
 
  private:
-  bool PassesFalseCornerTests(const uchar* nucleus, size_t step, float n) const;
+  bool PassesFalseCornerTests(const uchar* nucleus) const;
 
   SusanOptions options_;
   std::string name_;

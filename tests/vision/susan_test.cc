@@ -1,8 +1,12 @@
 // SUSAN (vision/susan.h): n(r0) on hand-made configurations, the detector (with its vectorised
-// early rejections) against a brute-force evaluation of the definition, and the false-corner tests.
+// early rejections) against a brute-force evaluation of the definition, Smith's false-corner tests
+// on hand-made USANs, and the detector with them against Smith's program (susan_corners of SUSAN
+// 2l, transcribed below from its definitions).
 #include "vision/susan.h"
 
+#include <cstdlib>
 #include <random>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -55,7 +59,17 @@ std::vector<FeaturePoint> BruteForce(const cv::Mat& v, const SusanOptions& o) {
   for (int y = o.border; y < v.rows - o.border; ++y)
     for (int x = o.border; x < v.cols - o.border; ++x) {
       const double n = SusanUsanArea(v, x, y, o.t);
-      if (n < o.g && o.g - n > o.min_response) r.at<double>(y, x) = o.g - n;
+      if (!(n < o.g && o.g - n > o.min_response)) continue;
+      if (o.false_corner_tests) {
+        std::array<float, 49> c;
+        for (int dy = -3, k = 0; dy <= 3; ++dy)
+          for (int dx = -3; dx <= 3; ++dx) {
+            const double d = v.at<uchar>(y + dy, x + dx) - v.at<uchar>(y, x);
+            c[k++] = static_cast<float>(std::exp(-std::pow(d / o.t, 6)));
+          }
+        if (!SusanFalseCornerTests(c)) continue;
+      }
+      r.at<double>(y, x) = o.g - n;
     }
   std::vector<FeaturePoint> out;
   for (int y = 0; y < v.rows; ++y)
@@ -77,7 +91,7 @@ std::vector<FeaturePoint> BruteForce(const cv::Mat& v, const SusanOptions& o) {
 
 TEST(SusanTest, DetectorEqualsBruteForceDefinition) {
   std::mt19937 rng(5);
-  int total = 0;
+  std::vector<std::pair<double, cv::Mat>> images;  // (t, image)
   for (double t : {25.0, 60.0}) {
     for (int trial = 0; trial < 3; ++trial) {
       // Smooth shading, blocks, spots and noise.
@@ -92,31 +106,257 @@ TEST(SusanTest, DetectorEqualsBruteForceDefinition) {
       for (int y = 0; y < v.rows; ++y)
         for (int x = 0; x < v.cols; ++x)
           v.at<uchar>(y, x) = cv::saturate_cast<uchar>(v.at<uchar>(y, x) + x / 10 + noise(rng));
+      images.emplace_back(t, v);
+    }
+  }
+  int total[2] = {0, 0}, changed = 0;
+  for (const auto& [t, v] : images) {
+    std::vector<FeaturePoint> pts[2];
+    for (int tests = 0; tests < 2; ++tests) {
       SusanOptions o;
       o.t = t;
+      o.false_corner_tests = tests;
       o.max_points = 100000;
-      SusanDetector d(o);
-      std::vector<FeaturePoint> got;
-      d.Detect(v, &got);
+      std::vector<FeaturePoint>& got = pts[tests];
+      SusanDetector(o).Detect(v, &got);
       std::vector<FeaturePoint> want = BruteForce(v, o);
       std::sort(got.begin(), got.end(), [](const FeaturePoint& a, const FeaturePoint& b) {
         return a.pt.y != b.pt.y ? a.pt.y < b.pt.y : a.pt.x < b.pt.x;
       });
-      ASSERT_EQ(got.size(), want.size()) << "t " << t << " trial " << trial;
+      ASSERT_EQ(got.size(), want.size()) << "t " << t << " tests " << tests;
       for (size_t i = 0; i < got.size(); ++i) {
         EXPECT_EQ(got[i].pt, want[i].pt);
         EXPECT_NEAR(got[i].response, want[i].response, 1e-4);
       }
-      total += static_cast<int>(got.size());
+      total[tests] += static_cast<int>(got.size());
     }
+    changed +=
+        pts[0].size() != pts[1].size() ||
+        !std::equal(pts[0].begin(), pts[0].end(), pts[1].begin(),
+                    [](const FeaturePoint& a, const FeaturePoint& b) { return a.pt == b.pt; });
   }
-  EXPECT_GT(total, 30);
+  EXPECT_GT(total[0], 30);
+  EXPECT_GT(total[1], 10);
+  EXPECT_GE(changed, 4);  // the false-corner tests change most images' points
 }
 
 // A straight edge: n ≈ 22 ≥ g everywhere (the sharp step), so no corner.
 TEST(SusanTest, SharpEdgeUsanIsAboutHalfTheMask) {
   const cv::Mat edge = testing::Edge(40, 40, 20.5);
   for (int x = 16; x <= 24; ++x) EXPECT_GE(SusanUsanArea(edge, x, 20, 60), 18.5) << x;
+}
+
+// Smith's tests on hand-made USANs: c over the 7×7 neighbourhood, the nucleus 1, the rest 0 unless
+// set. Each verdict must also hold for the 7 other rotations and reflections of the USAN (the
+// definitions are symmetric: the walk's axis and its rounding of halves away from zero are).
+struct Usan {
+  std::array<float, 49> c{};
+  Usan() { Set(0, 0, 1); }
+  Usan& Set(int dx, int dy, float v) {
+    c[(dy + 3) * 7 + dx + 3] = v;
+    return *this;
+  }
+};
+
+void ExpectVerdict(const Usan& u, bool want, const char* what) {
+  for (int sym = 0; sym < 8; ++sym) {
+    std::array<float, 49> t{};
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int dx = -3; dx <= 3; ++dx) {
+        int x = (sym & 1) ? -dx : dx, y = (sym & 2) ? -dy : dy;
+        if (sym & 4) std::swap(x, y);
+        t[(y + 3) * 7 + x + 3] = u.c[(dy + 3) * 7 + dx + 3];
+      }
+    EXPECT_EQ(SusanFalseCornerTests(t), want) << what << ", symmetry " << sym;
+  }
+}
+
+// Centroid: |m/n|² > ½ strictly. USAN: the nucleus, (1, 1), (2, 2), (−1, 0), (1, 0) and (0, ±1)
+// at ½: n = 6, m = (3, 3), so |m/n|² = ½ exactly; (3, 3), outside the mask, completes the walk.
+TEST(SusanTest, SmithCentroidTestIsStrict) {
+  Usan u;
+  u.Set(1, 1, 1).Set(2, 2, 1).Set(3, 3, 1).Set(-1, 0, 1).Set(1, 0, 1);
+  u.Set(0, -1, 0.5f).Set(0, 1, 0.5f);
+  ExpectVerdict(u, false, "|m/n|² = ½");
+  // c at (dx, dy) raised by δ: 2|m|² − n² = 12δ(dx + dy − 1) + δ²(2dx² + 2dy² − 1).
+  const float delta = 1.0f / 1024;
+  Usan below = u, above = u;
+  below.Set(-1, -1, delta);  // −36δ + 3δ² < 0
+  above.Set(2, 1, delta);    // 24δ + 9δ² > 0
+  ExpectVerdict(below, false, "just under ½");
+  ExpectVerdict(above, true, "just over ½");
+  // The symmetric blob: its centroid is the nucleus.
+  Usan blob;
+  for (const cv::Point& d : SusanMask())
+    if (d.x * d.x + d.y * d.y <= 2) blob.Set(d.x, d.y, 1);
+  ExpectVerdict(blob, false, "centred blob");
+}
+
+// Contiguity: the three similarities along the walk must sum to more than 2.9 (Smith: > 290 on
+// his 0–100 table). USAN along +x: the nucleus, (1, 0), (2, 0) and (3, 0) at v.
+TEST(SusanTest, SmithContiguitySumsThreePixelsAboveTwoPointNine) {
+  for (auto [v, want] : {std::pair(0.85f, false), std::pair(0.89f, false), std::pair(0.91f, true),
+                         std::pair(0.95f, true), std::pair(1.0f, true)}) {
+    Usan u;
+    u.Set(1, 0, 1).Set(2, 0, 1).Set(3, 0, v);
+    ExpectVerdict(u, want, ("sum 2 + " + std::to_string(v)).c_str());
+  }
+  // The sum, not each pixel: 0.95 + 0.96 + 1 > 2.9, but 1 + 1 + 0.85 is not.
+  Usan u;
+  u.Set(1, 0, 0.95f).Set(2, 0, 0.96f).Set(3, 0, 1);
+  ExpectVerdict(u, true, "0.95 + 0.96 + 1");
+  // A gap next to the nucleus with the far pixels similar: rejected.
+  Usan gap;
+  gap.Set(1, 0, 0).Set(2, 0, 1).Set(3, 0, 1).Set(3, 1, 1).Set(3, -1, 1);
+  ExpectVerdict(gap, false, "gap at (1, 0)");
+}
+
+// The walk reaches (3, 3), outside the 37-pixel mask: the diagonal USAN (1, 1), (2, 2) is kept only
+// when (3, 3) is similar too.
+TEST(SusanTest, SmithContiguityWalkLeavesTheMask) {
+  Usan u;
+  u.Set(1, 1, 1).Set(2, 2, 1);
+  ExpectVerdict(u, false, "(3, 3) dissimilar");
+  u.Set(3, 3, 1);
+  ExpectVerdict(u, true, "(3, 3) similar");
+}
+
+// Minor-axis offsets round(k·f), halves away from zero: with m = (4, 2), f = ½, the walk is (1, 1),
+// (2, 1), (3, 2); rounding halves down would read (1, 0) and (3, 1), dissimilar here. USAN: the
+// nucleus, (1, 1), (2, 1), (2, 0) at ½ (m = (4, 2)) and (3, 2) outside the mask.
+TEST(SusanTest, SmithContiguityRoundsHalvesAwayFromZero) {
+  Usan u;
+  u.Set(1, 1, 1).Set(2, 1, 1).Set(2, 0, 0.5f).Set(3, 2, 1);
+  ExpectVerdict(u, true, "walk (1, 1), (2, 1), (3, 2)");
+  u.Set(3, 2, 0);
+  ExpectVerdict(u, false, "(3, 2) dissimilar");
+  // The dominant axis is x only where |m_y| < |m_x|; ties walk the diagonal (either axis does).
+  Usan tie;
+  tie.Set(1, 1, 1).Set(2, 2, 1).Set(3, 3, 1).Set(1, 0, 1).Set(0, 1, 1);
+  ExpectVerdict(tie, true, "diagonal tie");
+}
+
+// Smith's corner finder as his program computes it (SUSAN 2l, susan_corners with its defaults),
+// written here from its definitions: the table b(d) = ⌊100·exp(−(d/t)⁶)⌋ evaluated in single
+// precision as his is, n = Σ b over the 37-pixel mask (100 for the nucleus), candidates n < 1850
+// (g = 18.5), integer first moments m, the centroid test |m|² > ⌊n²/2⌋, the walk as in
+// SusanFalseCornerTests with his rounding (x + 0.5 truncated, by sign), its sum > 290, R = 1850 −
+// n, 7×7 suppression (pixels before in raster order strictly, after it or equal) and a 5-px border.
+struct SmithCorner {
+  cv::Point pt;
+  int r;
+};
+
+std::vector<SmithCorner> SmithSusanCorners(const cv::Mat& v, int t) {
+  std::array<int, 511> b;
+  for (int d = -255; d <= 255; ++d) {
+    float q = static_cast<float>(d) / static_cast<float>(t);
+    q = q * q;
+    q = q * q * q;
+    b[d + 255] = static_cast<int>(static_cast<float>(100.0 * std::exp(-static_cast<double>(q))));
+  }
+  auto round_half_out = [](double a) { return static_cast<int>(a < 0 ? a - 0.5 : a + 0.5); };
+  const int max_no = 1850, border = 5, h = 3;
+  cv::Mat r = cv::Mat::zeros(v.size(), CV_32SC1);
+  for (int y = border; y < v.rows - border; ++y)
+    for (int x = border; x < v.cols - border; ++x) {
+      auto sim = [&](int dx, int dy) {
+        return b[v.at<uchar>(y, x) - v.at<uchar>(y + dy, x + dx) + 255];
+      };
+      int n = 0, mx = 0, my = 0;
+      for (const cv::Point& d : SusanMask()) {
+        const int c = sim(d.x, d.y);
+        n += c, mx += c * d.x, my += c * d.y;
+      }
+      if (n >= max_no || !(mx * mx + my * my > n * n / 2)) continue;
+      int sum = 0;
+      for (int k = 1; k <= 3; ++k) {
+        if (my * my < mx * mx) {
+          const float f = static_cast<float>(my) / static_cast<float>(std::abs(mx));
+          sum += sim(k * (mx > 0 ? 1 : -1), round_half_out(static_cast<float>(k) * f));
+        } else {
+          const float f = static_cast<float>(mx) / static_cast<float>(std::abs(my));
+          sum += sim(round_half_out(static_cast<float>(k) * f), k * (my > 0 ? 1 : -1));
+        }
+      }
+      if (sum > 290) r.at<int>(y, x) = max_no - n;
+    }
+  std::vector<SmithCorner> out;
+  for (int y = border; y < v.rows - border; ++y)
+    for (int x = border; x < v.cols - border; ++x) {
+      const int c = r.at<int>(y, x);
+      bool keep = c > 0;
+      for (int dy = -h; dy <= h && keep; ++dy)
+        for (int dx = -h; dx <= h && keep; ++dx) {
+          if (dx == 0 && dy == 0) continue;
+          const int q = r.at<int>(y + dy, x + dx);
+          keep = (dy < 0 || (dy == 0 && dx < 0)) ? c > q : c >= q;
+        }
+      if (keep) out.push_back({cv::Point(x, y), c});
+    }
+  return out;
+}
+
+// The detector set up as Smith's program (t, 7×7 suppression, 5-px border), tests on or off.
+SusanOptions SmithSetup(double t, bool tests) {
+  SusanOptions o;
+  o.t = t;
+  o.nms_radius = 3;
+  o.border = 5;
+  o.max_points = 1000000;
+  o.false_corner_tests = tests;
+  return o;
+}
+
+std::vector<FeaturePoint> DetectSorted(const cv::Mat& v, const SusanOptions& o) {
+  std::vector<FeaturePoint> pts;
+  SusanDetector(o).Detect(v, &pts);
+  std::sort(pts.begin(), pts.end(), [](const FeaturePoint& a, const FeaturePoint& b) {
+    return a.pt.y != b.pt.y ? a.pt.y < b.pt.y : a.pt.x < b.pt.x;
+  });
+  return pts;
+}
+
+// Flat regions at levels 50 apart (2.5t at t = 20): every similarity is exactly 0 or 1 in both
+// tables, so the detector with the tests must give Smith's points and responses exactly.
+TEST(SusanTest, FalseCornerTestsGiveSmithsProgramsPoints) {
+  const int t = 20;
+  const int levels[] = {30, 80, 130, 180, 230};
+  int total = 0, total_untested = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    std::mt19937 rng(11 + trial);
+    auto uni = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+    cv::Mat v(90, 120, CV_8UC1, cv::Scalar(levels[uni(0, 4)]));
+    for (int s = 0; s < 14; ++s) {
+      const cv::Scalar level(levels[uni(0, 4)]);
+      const int kind = uni(0, 3);
+      const cv::Point p(uni(0, v.cols - 1), uni(0, v.rows - 1));
+      if (kind == 0) {  // a polygon of 3–5 vertices around p
+        std::vector<cv::Point> poly;
+        for (int k = uni(3, 5); k > 0; --k)
+          poly.emplace_back(p.x + uni(-25, 25), p.y + uni(-25, 25));
+        cv::fillPoly(v, std::vector<std::vector<cv::Point>>{poly}, level, cv::LINE_8);
+      } else if (kind == 1) {  // a rectangle
+        cv::rectangle(v, cv::Rect(p.x, p.y, uni(1, 30), uni(1, 30)), level, cv::FILLED);
+      } else if (kind == 2) {  // a line 1–3 px wide
+        cv::line(v, p, cv::Point(uni(0, v.cols - 1), uni(0, v.rows - 1)), level, uni(1, 3),
+                 cv::LINE_8);
+      } else {  // a spot of 1–3 px
+        cv::rectangle(v, cv::Rect(p.x, p.y, uni(1, 3), uni(1, 3)), level, cv::FILLED);
+      }
+    }
+    const std::vector<SmithCorner> want = SmithSusanCorners(v, t);
+    const std::vector<FeaturePoint> got = DetectSorted(v, SmithSetup(t, true));
+    ASSERT_EQ(got.size(), want.size()) << "trial " << trial;
+    for (size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].pt, cv::Point2f(want[i].pt)) << "trial " << trial;
+      EXPECT_NEAR(got[i].response, want[i].r / 100.0, 1e-4) << "trial " << trial;
+    }
+    total += static_cast<int>(got.size());
+    total_untested += static_cast<int>(DetectSorted(v, SmithSetup(t, false)).size());
+  }
+  EXPECT_GT(total, 50);
+  EXPECT_GT(total_untested, total);  // the tests rejected some
 }
 
 // An anti-aliased edge of high contrast (> 2t): its middle pixels match neither side, their USAN
