@@ -9,9 +9,11 @@
 #include <tuple>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "tests/vision/synthetic.h"
+#include "vision/v_channel.h"
 
 namespace mvrp {
 namespace {
@@ -237,39 +239,66 @@ TEST(SusanTest, SmithContiguityRoundsHalvesAwayFromZero) {
 }
 
 // Smith's corner finder as his program computes it (SUSAN 2l, susan_corners with its defaults),
-// written here from its definitions: the table b(d) = ⌊100·exp(−(d/t)⁶)⌋ evaluated in single
-// precision as his is, n = Σ b over the 37-pixel mask (100 for the nucleus), candidates n < 1850
-// (g = 18.5), integer first moments m, the centroid test |m|² > ⌊n²/2⌋, the walk as in
-// SusanFalseCornerTests with his rounding (x + 0.5 truncated, by sign), its sum > 290, R = 1850 −
-// n, 7×7 suppression (pixels before in raster order strictly, after it or equal) and a 5-px border.
-struct SmithCorner {
-  cv::Point pt;
-  int r;
+// written here from its definitions, in integers on a table of similarities in units of 1/q: his
+// table is SmithTable (q = 100). n = Σ b over the 37-pixel mask (q for the nucleus), candidates
+// n < 18.5·q, integer first moments m, the centroid test |m|² > ⌊n²/2⌋, the walk as in
+// SusanFalseCornerTests with his rounding (a ± 0.5 truncated, by sign), its sum > ⌊2.9·q⌋ (his
+// 290), R = 18.5·q − n, 7×7 suppression (pixels before in raster order strictly, after it or
+// equal) and a 5-px border.
+struct SusanTable {
+  int64_t q;
+  std::array<int64_t, 511> b;  // similarity for I(r0) − I(r) + 255, in units of 1/q
+  bool float_response = false;  // R = g − n in single precision, as the detector (not Smith) has it
 };
 
-std::vector<SmithCorner> SmithSusanCorners(const cv::Mat& v, int t) {
-  std::array<int, 511> b;
+// His table: ⌊100·exp(−(d/t)⁶)⌋ evaluated in single precision as his program does (so differences
+// up to ≈ 0.46t give 99, not 100).
+SusanTable SmithTable(int t) {
+  SusanTable tab{100, {}, false};
   for (int d = -255; d <= 255; ++d) {
-    float q = static_cast<float>(d) / static_cast<float>(t);
-    q = q * q;
-    q = q * q * q;
-    b[d + 255] = static_cast<int>(static_cast<float>(100.0 * std::exp(-static_cast<double>(q))));
+    float x = static_cast<float>(d) / static_cast<float>(t);
+    x = x * x;
+    x = x * x * x;
+    tab.b[d + 255] =
+        static_cast<int>(static_cast<float>(100.0 * std::exp(-static_cast<double>(x))));
   }
+  return tab;
+}
+
+// The detector's table in fixed point, as it sums n: its float values rounded to units of 2⁻²⁰;
+// and its response, g − n in single precision.
+SusanTable FineTable(double t) {
+  SusanTable tab{int64_t{1} << 20, {}, true};
+  for (int d = -255; d <= 255; ++d) {
+    const float c = static_cast<float>(std::exp(-std::pow(d / t, 6)));
+    tab.b[d + 255] = std::lround(c * static_cast<double>(tab.q));
+  }
+  return tab;
+}
+
+struct SmithCorner {
+  cv::Point pt;
+  double r;  // R in units of 1/q (float_response: in grey-level units)
+};
+
+std::vector<SmithCorner> SmithSusanCorners(const cv::Mat& v, const SusanTable& tab) {
   auto round_half_out = [](double a) { return static_cast<int>(a < 0 ? a - 0.5 : a + 0.5); };
-  const int max_no = 1850, border = 5, h = 3;
-  cv::Mat r = cv::Mat::zeros(v.size(), CV_32SC1);
+  const int64_t max_no = 37 * tab.q / 2, contiguous = 29 * tab.q / 10;
+  const int border = 5, h = 3;
+  std::vector<double> r(v.total(), 0);
+  auto at = [&](int x, int y) -> double& { return r[static_cast<size_t>(y) * v.cols + x]; };
   for (int y = border; y < v.rows - border; ++y)
     for (int x = border; x < v.cols - border; ++x) {
       auto sim = [&](int dx, int dy) {
-        return b[v.at<uchar>(y, x) - v.at<uchar>(y + dy, x + dx) + 255];
+        return tab.b[v.at<uchar>(y, x) - v.at<uchar>(y + dy, x + dx) + 255];
       };
-      int n = 0, mx = 0, my = 0;
+      int64_t n = 0, mx = 0, my = 0;
       for (const cv::Point& d : SusanMask()) {
-        const int c = sim(d.x, d.y);
+        const int64_t c = sim(d.x, d.y);
         n += c, mx += c * d.x, my += c * d.y;
       }
       if (n >= max_no || !(mx * mx + my * my > n * n / 2)) continue;
-      int sum = 0;
+      int64_t sum = 0;
       for (int k = 1; k <= 3; ++k) {
         if (my * my < mx * mx) {
           const float f = static_cast<float>(my) / static_cast<float>(std::abs(mx));
@@ -279,22 +308,35 @@ std::vector<SmithCorner> SmithSusanCorners(const cv::Mat& v, int t) {
           sum += sim(round_half_out(static_cast<float>(k) * f), k * (my > 0 ? 1 : -1));
         }
       }
-      if (sum > 290) r.at<int>(y, x) = max_no - n;
+      if (sum <= contiguous) continue;
+      at(x, y) =
+          tab.float_response
+              ? 18.5f - static_cast<float>(static_cast<double>(n) / static_cast<double>(tab.q))
+              : static_cast<double>(max_no - n);
     }
   std::vector<SmithCorner> out;
   for (int y = border; y < v.rows - border; ++y)
     for (int x = border; x < v.cols - border; ++x) {
-      const int c = r.at<int>(y, x);
+      const double c = at(x, y);
       bool keep = c > 0;
       for (int dy = -h; dy <= h && keep; ++dy)
         for (int dx = -h; dx <= h && keep; ++dx) {
           if (dx == 0 && dy == 0) continue;
-          const int q = r.at<int>(y + dy, x + dx);
+          const double q = at(x + dx, y + dy);
           keep = (dy < 0 || (dy == 0 && dx < 0)) ? c > q : c >= q;
         }
       if (keep) out.push_back({cv::Point(x, y), c});
     }
   return out;
+}
+
+// Points common to the two (both in raster order).
+int Common(const std::vector<SmithCorner>& a, const std::vector<FeaturePoint>& b) {
+  int n = 0;
+  for (const SmithCorner& c : a)
+    n += std::any_of(b.begin(), b.end(),
+                     [&](const FeaturePoint& p) { return p.pt == cv::Point2f(c.pt); });
+  return n;
 }
 
 // The detector set up as Smith's program (t, 7×7 suppression, 5-px border), tests on or off.
@@ -345,7 +387,7 @@ TEST(SusanTest, FalseCornerTestsGiveSmithsProgramsPoints) {
         cv::rectangle(v, cv::Rect(p.x, p.y, uni(1, 3), uni(1, 3)), level, cv::FILLED);
       }
     }
-    const std::vector<SmithCorner> want = SmithSusanCorners(v, t);
+    const std::vector<SmithCorner> want = SmithSusanCorners(v, SmithTable(t));
     const std::vector<FeaturePoint> got = DetectSorted(v, SmithSetup(t, true));
     ASSERT_EQ(got.size(), want.size()) << "trial " << trial;
     for (size_t i = 0; i < got.size(); ++i) {
@@ -357,6 +399,61 @@ TEST(SusanTest, FalseCornerTestsGiveSmithsProgramsPoints) {
   }
   EXPECT_GT(total, 50);
   EXPECT_GT(total_untested, total);  // the tests rejected some
+}
+
+// On a rendered frame (t = 60): the transcription of Smith's program on the detector's own table
+// (FineTable) gives exactly the detector's points with the tests, so the two compute the same
+// tests; on his table (1/100, truncated) the points differ a little. Returns the counts: his
+// program, the detector set up as it with and without the tests, the points common to his and the
+// detector's with the tests, and the detector in the paper's setup (5×5 suppression, 4-px border)
+// with and without them.
+std::array<long, 7> CompareOnFrame(const cv::Mat& v, double t, const std::string& what) {
+  const std::vector<FeaturePoint> on = DetectSorted(v, SmithSetup(t, true));
+  const std::vector<SmithCorner> fine = SmithSusanCorners(v, FineTable(t));
+  EXPECT_EQ(static_cast<size_t>(Common(fine, on)), fine.size()) << what;
+  EXPECT_EQ(on.size(), fine.size()) << what;
+  const std::vector<SmithCorner> smith = SmithSusanCorners(v, SmithTable(static_cast<int>(t)));
+  SusanOptions paper;
+  paper.t = t;
+  paper.max_points = 1000000;
+  SusanOptions paper_on = paper;
+  paper_on.false_corner_tests = true;
+  return {static_cast<long>(smith.size()),
+          static_cast<long>(on.size()),
+          static_cast<long>(DetectSorted(v, SmithSetup(t, false)).size()),
+          static_cast<long>(Common(smith, on)),
+          static_cast<long>(DetectSorted(v, paper_on).size()),
+          static_cast<long>(DetectSorted(v, paper).size()),
+          0};
+}
+
+TEST(SusanTest, FalseCornerTestsAsSmithsProgramOnARenderedFrame) {
+  const cv::Mat v = cv::imread("tests/data/paper_v_000.png", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(v.empty());
+  const std::array<long, 7> n = CompareOnFrame(v, 60, "paper_v_000");
+  EXPECT_GT(n[1], 10);
+  EXPECT_LT(n[1], n[2]);  // the tests reject points here
+}
+
+// Measurement, not run by default: CompareOnFrame on every frame of a directory written by
+// `mvrp render --all`, printing the counts. MVRP_SUSAN_FRAMES=DIR [MVRP_SUSAN_T=60]
+//   build/tests/mvrp_vision_tests --gtest_also_run_disabled_tests --gtest_filter='*CountsOnFrames'
+TEST(SusanTest, DISABLED_CountsOnFrames) {
+  const char* dir = std::getenv("MVRP_SUSAN_FRAMES");
+  ASSERT_TRUE(dir && *dir) << "set MVRP_SUSAN_FRAMES";
+  const double t = std::getenv("MVRP_SUSAN_T") ? std::atof(std::getenv("MVRP_SUSAN_T")) : 60;
+  std::vector<cv::String> files;
+  cv::glob(std::string(dir) + "/frame_*.png", files);
+  ASSERT_FALSE(files.empty());
+  std::printf("t %g\nframe smith tests_7x7 plain_7x7 common tests_5x5 plain_5x5\n", t);
+  std::array<long, 7> sum{};
+  for (const cv::String& f : files) {
+    const std::array<long, 7> n = CompareOnFrame(VChannel(cv::imread(f, cv::IMREAD_COLOR)), t, f);
+    std::printf("%s %ld %ld %ld %ld %ld %ld\n", f.substr(f.size() - 8, 4).c_str(), n[0], n[1], n[2],
+                n[3], n[4], n[5]);
+    for (int i = 0; i < 7; ++i) sum[i] += n[i];
+  }
+  std::printf("all %ld %ld %ld %ld %ld %ld\n", sum[0], sum[1], sum[2], sum[3], sum[4], sum[5]);
 }
 
 // An anti-aliased edge of high contrast (> 2t): its middle pixels match neither side, their USAN
