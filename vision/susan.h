@@ -6,20 +6,24 @@
 // then non-maximum suppression in a 5×5 window (nms_radius = 2). c comes from a 511-entry look-up
 // table indexed by I(r) − I(r0) + 255.
 //
-// Smith's false-corner tests (SusanFalseCornerTests) are an option, off by default because the
-// paper does not use them; they reject the centre of a symmetric blob, i.e. a beacon. They are the
-// tests of his program (SUSAN 2l, susan_corners), as he defines them. Over the 37-pixel mask, with
-// n = Σ c and the first moment m = Σ c·(dx, dy):
+// Smith's false-corner tests (SusanFalseCornerTests) are an option, off by default: the paper does
+// not use them, and they reject the centre of a symmetric blob, i.e. a beacon (on the 71 paper
+// frames they keep 2113 of 3715 points, miss 1.2 beacons a frame and leave 85% of frames ok). They
+// are the tests of his program (SUSAN 2l, susan_corners), as he defines them. Over the 37-pixel
+// mask, with n = Σ c and the first moment m = Σ c·(dx, dy):
 //   centroid: the USAN's centre of gravity m/n lies more than 1/√2 px from the nucleus,
 //     2·|m|² > n² (strictly);
-//   contiguity: the three pixels towards it belong to the USAN. The walk steps k = 1, 2, 3 px along
-//     the dominant axis of m (x where |m_y| < |m_x|, else y), in the direction of its sign, and
+//   contiguity: the pixels towards it belong to the USAN. The walk steps k = 1, 2, 3 px along the
+//     dominant axis of m (x where |m_y| < |m_x|, else y), in the direction of its sign, and
 //     round(k·f) px along the other axis, f = minor / |major| (halves away from zero); it may
-//     leave the mask (offsets (3, ±2), (±2, 3), (3, 3) lie in its 7×7 box only). The three
+//     leave the mask (offsets like (3, 2) and (3, 3) lie in its 7×7 box only). The three
 //     similarities must sum to more than 2.9.
-// His program evaluates the same expressions on his integer table ⌊100·c⌋ (thresholds n²/2 and
-// 290); here they use the float table. Elsewhere his program differs from the paper's detector:
+// His program evaluates the same expressions in integers on his table ⌊100·c⌋ (thresholds n²/2
+// and 290), up to 0.01 below c (0.99 from a few grey levels to ≈ 0.45t); here they use the float
+// table, so points near a threshold differ (paper frames, t = 60, his setup: 1847 of his 1951
+// points are among the option's 1899). Elsewhere his program differs from the paper's detector:
 // t = 20 by default, 7×7 suppression, a 5-px border (t, nms_radius = 3, border = 5 give those).
+// tests/vision/susan_test.cc checks the option against a transcription of his program.
 //
 // Speed: n < g needs many dissimilar pixels, and two vectorised tests reject the rest exactly.
 // (1) With D the largest difference with c(D) ≥ (g − 1)/36, a nucleus whose 7×7 neighbourhood lies
