@@ -190,6 +190,7 @@ int RunSweepCommand(const SweepCommandOptions& o) {
     scene.seed = scene.sensor_seed = scene.prior.seed = o.seed;
   }
   SweepConfig config;
+  config.jobs = o.jobs > 0 ? o.jobs : DefaultJobs();
   std::string err = ParseDetectorList(o.detectors, &config.detectors);
   if (err.empty() && (o.has_frames || !o.frames.empty()))
     err = ParseFrameRange(o.frames, static_cast<int>(scene.trajectory.size()), &config.frames);

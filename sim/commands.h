@@ -38,6 +38,7 @@ struct SweepCommandOptions {
   std::string frames;           // --frames RANGE
   bool has_frames = false;      // --frames was given (then "" is an error)
   bool quiet = false, force = false, plots = true;
+  int jobs = 0;  // --jobs N; 0: all cores
   std::string command_line;
 };
 int RunSweepCommand(const SweepCommandOptions& o);

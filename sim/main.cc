@@ -84,6 +84,9 @@ int Run(int argc, char** argv) {
   sweep_cmd->add_option("--seed", sweep.seed, "master seed (replaces the scene's seeds)")
       ->check(WholeNumber(18));
   sweep_cmd->add_option("--frames", sweep.frames, "START:END[:STEP] (inclusive) or i,j,k");
+  sweep_cmd
+      ->add_option("--jobs", sweep.jobs, "threads for the detector chains (default: all cores)")
+      ->check(CLI::Range(1, 1024));
   sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress on stderr");
   sweep_cmd->add_flag("--force", sweep.force, "replace an existing DIR");
   sweep_cmd->add_flag("!--no-plots", sweep.plots, "skip the matplotlib plots");

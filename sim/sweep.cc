@@ -1,6 +1,7 @@
 #include "sim/sweep.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "estimator/covariance.h"
 #include "sim/output.h"
@@ -185,11 +187,72 @@ std::string ParseFrameRange(const std::string& text, int n, std::vector<int>* fr
   return "";
 }
 
+namespace {
+
+// One rendered frame as every chain sees it.
+struct FrameInput {
+  int frame = 0;
+  Pose truth_pose;
+  std::vector<BeaconTruth> truth;
+  cv::Mat v;
+  // The Cramér–Rao bound (unit pixel sigma) with the visible beacons, shared by all chains.
+  Eigen::Matrix<double, 6, 1> crb = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+// The rows (mvrp, then solvepnp) of one chain's frame.
+void AppendRows(const FrameInput& in, const DetectorChain& chain, const DetectorChain::Frame& cf,
+                double t1, std::vector<FrameRow>* out) {
+  // The detector's pixel error: inlier pairs (within T1 of their beacon's truth projection).
+  double err_sq = 0;
+  int err_n = 0;
+  for (const auto& m : cf.mvrp.pairs) {
+    if (!in.truth[m.beacon].visible) continue;
+    const double d2 = (cf.extracted[m.point] - in.truth[m.beacon].uv).squaredNorm();
+    if (d2 <= t1 * t1) {
+      err_sq += d2;
+      ++err_n;
+    }
+  }
+  for (const FrameEstimate* e : {&cf.mvrp, &cf.pnp}) {
+    FrameRow r;
+    r.frame = in.frame;
+    r.detector = chain.name();
+    r.estimator = e == &cf.mvrp ? "mvrp" : "solvepnp";
+    r.truth = in.truth_pose;
+    r.estimate = e->pose;
+    r.n_visible = cf.n_visible;
+    r.n_extracted = static_cast<int>(cf.extracted.size());
+    r.n_miss = cf.n_miss;
+    r.n_matched = static_cast<int>(e->pairs.size());
+    r.n_rejected = static_cast<int>(cf.mvrp.rejected.size());
+    r.reproj_rms_px = e->reproj_rms_px;
+    r.iterations = e->iterations;
+    r.status = ToString(e->status);
+    r.t_fe_ms = cf.t_fe_ms;
+    r.t_match_ms = cf.mvrp.t_match_ms;
+    r.t_lm_ms = e->t_lm_ms;
+    r.pixel_err_sq_sum = err_sq;
+    r.pixel_err_count = err_n;
+    r.crb_unit_sigma = in.crb;
+    out->push_back(std::move(r));
+  }
+}
+
+// Frames are rendered in blocks; while the chains work through one block (on `jobs` threads, each
+// chain through the block's frames in order, so every chain sees exactly the sequence it would
+// alone), the next block is rendered. Rows are assembled in frame, detector, estimator order.
+constexpr size_t kBlockFrames = 8;
+
+}  // namespace
+
+int DefaultJobs() { return std::max(1u, std::thread::hardware_concurrency()); }
+
 std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult* result) {
   const int n_frames = static_cast<int>(scene.trajectory.size());
   std::vector<int> frames = config.frames;
   if (frames.empty())
     for (int f = 0; f < n_frames; ++f) frames.push_back(f);
+  if (config.jobs < 1) return "--jobs: expected at least 1";
 
   const Pose prior = PriorPose(scene, scene.trajectory[frames.front()]);
   const double t1 = EstimatorOptions(scene).t1_px;
@@ -206,64 +269,79 @@ std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult*
   result->truth_csv = TruthCsvHeader("visible");
 
   RenderedFrame frame;
-  cv::Mat v;
-  for (size_t fi = 0; fi < frames.size(); ++fi) {
-    if (Interrupted()) return "interrupted (nothing written)";
-    const int f = frames[fi];
-    const Pose& truth_pose = scene.trajectory[f];
-    renderer->Render(f, truth_pose, &frame);
-    const auto truth = FrameTruth(scene, truth_pose, &frame.beacon_visible);
-    result->truth_csv += TruthCsvRows(f, truth, true);
-    VChannel(frame.rgb, &v);
-
-    // The Cramér–Rao bound (unit pixel sigma) with the visible beacons, shared by all chains.
-    std::vector<Eigen::Vector3d> visible_beacons;
-    for (size_t b = 0; b < truth.size(); ++b)
-      if (truth[b].visible) visible_beacons.push_back(scene.beacons[b]);
-    Eigen::Matrix<double, 6, 1> crb = Eigen::Matrix<double, 6, 1>::Zero();
-    Eigen::Matrix<double, 6, 6> cov;
-    if (visible_beacons.size() >= 3 &&
-        PoseCovariance(scene.intrinsics, scene.pitch_deg, visible_beacons, truth_pose, 1.0, &cov))
-      crb = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
-
-    for (auto& chain : chains) {
-      const DetectorChain::Frame& cf = chain->Step(v, truth);
-      // The detector's pixel error: inlier pairs (within T1 of their beacon's truth projection).
-      double err_sq = 0;
-      int err_n = 0;
-      for (const auto& m : cf.mvrp.pairs) {
-        if (!truth[m.beacon].visible) continue;
-        const double d2 = (cf.extracted[m.point] - truth[m.beacon].uv).squaredNorm();
-        if (d2 <= t1 * t1) {
-          err_sq += d2;
-          ++err_n;
-        }
-      }
-      for (const FrameEstimate* e : {&cf.mvrp, &cf.pnp}) {
-        FrameRow r;
-        r.frame = f;
-        r.detector = chain->name();
-        r.estimator = e == &cf.mvrp ? "mvrp" : "solvepnp";
-        r.truth = truth_pose;
-        r.estimate = e->pose;
-        r.n_visible = cf.n_visible;
-        r.n_extracted = static_cast<int>(cf.extracted.size());
-        r.n_miss = cf.n_miss;
-        r.n_matched = static_cast<int>(e->pairs.size());
-        r.n_rejected = static_cast<int>(cf.mvrp.rejected.size());
-        r.reproj_rms_px = e->reproj_rms_px;
-        r.iterations = e->iterations;
-        r.status = ToString(e->status);
-        r.t_fe_ms = cf.t_fe_ms;
-        r.t_match_ms = cf.mvrp.t_match_ms;
-        r.t_lm_ms = e->t_lm_ms;
-        r.pixel_err_sq_sum = err_sq;
-        r.pixel_err_count = err_n;
-        r.crb_unit_sigma = crb;
-        result->rows.push_back(std::move(r));
-      }
+  // Renders frames[begin, end) into *block (buffers reused). False when interrupted.
+  auto render_block = [&](size_t begin, size_t end, std::vector<FrameInput>* block) {
+    block->resize(end - begin);
+    for (size_t i = begin; i < end; ++i) {
+      if (Interrupted()) return false;
+      FrameInput& in = (*block)[i - begin];
+      in.frame = frames[i];
+      in.truth_pose = scene.trajectory[in.frame];
+      renderer->Render(in.frame, in.truth_pose, &frame);
+      in.truth = FrameTruth(scene, in.truth_pose, &frame.beacon_visible);
+      VChannel(frame.rgb, &in.v);
+      std::vector<Eigen::Vector3d> visible_beacons;
+      for (size_t b = 0; b < in.truth.size(); ++b)
+        if (in.truth[b].visible) visible_beacons.push_back(scene.beacons[b]);
+      Eigen::Matrix<double, 6, 6> cov;
+      in.crb.setZero();
+      if (visible_beacons.size() >= 3 && PoseCovariance(scene.intrinsics, scene.pitch_deg,
+                                                        visible_beacons, in.truth_pose, 1.0, &cov))
+        in.crb = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
     }
-    if (config.progress) config.progress(static_cast<int>(fi) + 1, static_cast<int>(frames.size()));
+    return true;
+  };
+  // Runs every chain through the block; rows[c] gets chain c's rows.
+  std::vector<std::vector<FrameRow>> rows(chains.size());
+  auto run_chain = [&](size_t c, const std::vector<FrameInput>& block) {
+    rows[c].clear();
+    for (const FrameInput& in : block)
+      AppendRows(in, *chains[c], chains[c]->Step(in.v, in.truth), t1, &rows[c]);
+  };
+  auto run_block = [&](const std::vector<FrameInput>& block) {
+    const size_t workers = std::min<size_t>(config.jobs, chains.size());
+    if (workers <= 1) {
+      for (size_t c = 0; c < chains.size(); ++c) run_chain(c, block);
+      return;
+    }
+    std::atomic<size_t> next{0};
+    std::vector<std::thread> threads;
+    for (size_t w = 0; w < workers; ++w)
+      threads.emplace_back([&] {
+        for (size_t c; (c = next++) < chains.size();) run_chain(c, block);
+      });
+    for (auto& t : threads) t.join();
+  };
+  auto collect = [&](const std::vector<FrameInput>& block) {
+    for (size_t i = 0; i < block.size(); ++i) {
+      result->truth_csv += TruthCsvRows(block[i].frame, block[i].truth, true);
+      for (size_t c = 0; c < chains.size(); ++c)
+        for (int e = 0; e < 2; ++e) result->rows.push_back(std::move(rows[c][2 * i + e]));
+    }
+  };
+
+  std::vector<FrameInput> current, next;
+  if (!render_block(0, std::min(kBlockFrames, frames.size()), &current))
+    return "interrupted (nothing written)";
+  for (size_t begin = 0; begin < frames.size(); begin += kBlockFrames) {
+    const size_t next_begin = begin + kBlockFrames;
+    const size_t next_end = std::min(next_begin + kBlockFrames, frames.size());
+    bool rendered = true;
+    if (config.jobs > 1) {
+      // The chains on their threads, the next block's rendering here (the GL context's thread).
+      std::thread work([&] { run_block(current); });
+      if (next_begin < frames.size()) rendered = render_block(next_begin, next_end, &next);
+      work.join();
+    } else {
+      run_block(current);
+      if (next_begin < frames.size()) rendered = render_block(next_begin, next_end, &next);
+    }
+    collect(current);
+    if (config.progress)
+      config.progress(static_cast<int>(std::min(next_begin, frames.size())),
+                      static_cast<int>(frames.size()));
+    if (!rendered || Interrupted()) return "interrupted (nothing written)";
+    std::swap(current, next);
   }
   return "";
 }

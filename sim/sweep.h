@@ -27,8 +27,11 @@ namespace mvrp {
 struct SweepConfig {
   std::vector<std::string> detectors = {"harris", "susan", "fast"};
   std::vector<int> frames;  // frame indices in order; empty = all
-  // Called after each frame with (frames done, frames total); may be empty.
+  // Called as frames complete with (frames done, frames total); may be empty.
   std::function<void(int, int)> progress;
+  // Threads for the detector chains (each chain stays on one thread at a time, in frame order,
+  // so the results do not depend on it); with more than 1 the next frames are rendered meanwhile.
+  int jobs = 1;
 };
 
 // One row of frames.csv: one frame, one detector, one estimator.
@@ -96,6 +99,9 @@ std::vector<std::string> AllDetectorNames();
 std::string ParseDetectorList(const std::string& text, std::vector<std::string>* names);
 // Parses "START:END[:STEP]" (inclusive) or "i,j,k" against n frames.
 std::string ParseFrameRange(const std::string& text, int n, std::vector<int>* frames);
+
+// The default of `mvrp sweep --jobs`: the number of cores.
+int DefaultJobs();
 
 // Runs the sweep in memory. "" on success, else a one-line error.
 std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult* result);

@@ -103,6 +103,26 @@ TEST(Sweep, SameSceneAndSeedSameResults) {
   EXPECT_NE(WithoutTimings(FramesCsv(a.rows)), WithoutTimings(FramesCsv(other.rows)));
 }
 
+// --jobs: the chains on several threads while the next frames render give the same rows, in the
+// same order, as one thread (frames beyond one render block, more chains than threads).
+TEST(Sweep, JobsDoNotChangeTheResults) {
+  Scene scene = Paper();
+  scene.render.sensor.noise_sigma = 1.5;
+  SweepConfig c;
+  c.detectors = {"harris", "fast", "susan+subpix", "oracle", "fast9-cv"};
+  ASSERT_EQ(ParseFrameRange("0:70:3", static_cast<int>(scene.trajectory.size()), &c.frames), "");
+  SweepResult one, three;
+  c.jobs = 1;
+  ASSERT_EQ(RunSweep(scene, c, &one), "");
+  c.jobs = 3;
+  ASSERT_EQ(RunSweep(scene, c, &three), "");
+  ASSERT_EQ(one.rows.size(), c.frames.size() * 5 * 2);
+  EXPECT_EQ(WithoutTimings(FramesCsv(one.rows)), WithoutTimings(FramesCsv(three.rows)));
+  EXPECT_EQ(one.truth_csv, three.truth_csv);
+  c.jobs = 0;
+  EXPECT_NE(RunSweep(scene, c, &three), "");
+}
+
 TEST(Sweep, SummaryHasThePapersRowsAndOneRowPerDetectorAndEstimator) {
   const Scene scene = Paper();
   SweepConfig c;
