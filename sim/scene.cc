@@ -6,8 +6,11 @@
 #include "vision/detector.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -34,9 +37,30 @@ std::string Where(const std::string& file, const YAML::Mark& m) {
 
 std::string Shown(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "nothing";
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsScalar()) return "'" + ShownText(n.Scalar()) + "'";
   if (n.IsSequence()) return "a list";
   return "a map";
+}
+
+// Physical ranges of the scene's numbers (README "Scene files").
+constexpr double kMaxTranslationM = 1e4;  // pose translations: within ±10 km
+constexpr double kMaxAngleDeg = 360;      // pose angles
+constexpr double kMaxBeaconM = 1000;      // beacon coordinates
+constexpr double kMinBeaconSeparationM = 1e-3;
+constexpr int kMaxBeacons = 1000;
+constexpr double kMaxPriorSigmaM = 1000, kMaxPriorSigmaDeg = 180;
+constexpr double kMinFocalPx = 1, kMaxFocalPx = 1e6;
+constexpr double kMaxColor = 1000;  // linear radiance components
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+// Integer bounds as integers (never "2.14748e+09").
+std::string IntRange(long long lo, long long hi) {
+  return "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
 }
 
 // Reads one YAML map, remembering which keys were used so that unknown ones are rejected.
@@ -46,10 +70,21 @@ class MapReader {
       : file_(file), node_(node), path_(path) {
     if (!node.IsMap()) Fail(node, path.empty() ? "the file" : path, "a map", Shown(node));
     std::set<std::string> seen;
-    for (const auto& kv : node_)
-      if (!seen.insert(kv.first.Scalar()).second)
-        throw SceneError(Where(file_, kv.first.Mark()) + ": " + Key(kv.first.Scalar()) +
+    for (const auto& kv : node_) {
+      if (!kv.first.IsScalar())
+        throw SceneError(Where(file_, kv.first.Mark()) + ": " + (path.empty() ? "the file" : path) +
+                         ": expected text keys, got " + Shown(kv.first) + " as a key");
+      const std::string key = kv.first.Scalar();
+      if (key == "<<")
+        throw SceneError(Where(file_, kv.first.Mark()) + ": " + Key(key) +
+                         ": unknown key (YAML merge keys are not supported; write the keys out)");
+      if (!IsUtf8(key))
+        throw SceneError(Where(file_, kv.first.Mark()) + ": " + Key(ShownText(key)) +
+                         ": unknown key (not UTF-8 text)");
+      if (!seen.insert(key).second)
+        throw SceneError(Where(file_, kv.first.Mark()) + ": " + Key(ShownText(key)) +
                          ": duplicate key (each key may appear once)");
+    }
   }
 
   bool Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
@@ -68,14 +103,16 @@ class MapReader {
   }
 
   double Number(const std::string& key, const YAML::Node& n) const {
-    if (n.IsScalar()) {
-      try {
-        const double v = n.as<double>();
-        if (std::isfinite(v)) return v;
-      } catch (const YAML::Exception&) {
-      }
-    }
+    double v = 0;
+    if (n.IsScalar() && ParseDecimal(n.Scalar(), &v)) return v;
     Fail(n, key, "a number", Shown(n));
+  }
+  // A number in [lo, hi]; `range` says so in words ("a translation within ±10000 m").
+  double Number(const std::string& key, const YAML::Node& n, double lo, double hi,
+                const std::string& range) const {
+    const double v = Number(key, n);
+    if (!(v >= lo && v <= hi)) Fail(n, key, range, Shown(n));
+    return v;
   }
 
   double Double(const std::string& key, double def, double lo = -INFINITY, double hi = INFINITY,
@@ -88,11 +125,12 @@ class MapReader {
     if (!Has(key)) Fail(node_, Key(key), "a number (required)", "nothing");
     return DoubleAt(key, lo, hi, range);
   }
-  int Int(const std::string& key, int def, int lo, int hi, const char* range) {
+  int Int(const std::string& key, int def, int lo, int hi, const char* range = nullptr) {
     if (!Has(key)) return def;
     YAML::Node n = Node(key);
     const double v = Number(Key(key), n);
-    if (v != std::floor(v) || v < lo || v > hi) Fail(n, Key(key), range, Shown(n));
+    if (v != std::floor(v) || v < lo || v > hi)
+      Fail(n, Key(key), range ? std::string(range) : IntRange(lo, hi), Shown(n));
     return static_cast<int>(v);
   }
   std::uint64_t Seed(const std::string& key, std::uint64_t def) {
@@ -118,6 +156,7 @@ class MapReader {
     if (!Has(key)) return def;
     YAML::Node n = Node(key);
     if (!n.IsScalar()) Fail(n, Key(key), "a string", Shown(n));
+    if (!IsUtf8(n.Scalar())) Fail(n, Key(key), "UTF-8 text", Shown(n));
     return n.Scalar();
   }
   std::vector<double> Numbers(const std::string& key, const YAML::Node& n, size_t count) const {
@@ -133,16 +172,25 @@ class MapReader {
     if (!Has(key)) return def;
     YAML::Node n = Node(key);
     const auto v = Numbers(Key(key), n, 3);
-    for (double c : v)
-      if (c < 0) Fail(n, Key(key), "non-negative colour components", Shown(n[0]));
+    for (int i = 0; i < 3; ++i)
+      if (!(v[i] >= 0 && v[i] <= kMaxColor))
+        Fail(n[i], Key(key) + "[" + std::to_string(i) + "]",
+             "a colour component in [0, " + Num(kMaxColor) + "]", Shown(n[i]));
     return Eigen::Vector3d(v[0], v[1], v[2]);
   }
-  // Every key of the map as a number (for sections whose keys another module validates).
-  // Booleans (exactly true or false) count as 1/0; the owning module checks the range.
-  ParamMap Params() {
+  // Every key of the map as a number (for sections whose keys another module validates): a key
+  // not in `known` is an unknown key whatever its value. Booleans (exactly true or false) count as
+  // 1/0; the owning module checks the range.
+  ParamMap Params(const std::set<std::string>& known) {
     ParamMap p;
     for (const auto& kv : node_) {
       const std::string key = kv.first.Scalar();
+      if (!known.count(key)) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        throw SceneError(Where(file_, kv.first.Mark()) + ": " + Key(ShownText(key)) +
+                         ": unknown key (expected one of " + list + ")");
+      }
       used_.insert(key);
       if (kv.second.IsScalar() && (kv.second.Scalar() == "true" || kv.second.Scalar() == "false"))
         p[key] = kv.second.Scalar() == "true" ? 1.0 : 0.0;
@@ -161,7 +209,8 @@ class MapReader {
     for (const auto& kv : node_) {
       const std::string key = kv.first.Scalar();
       if (!used_.count(key))
-        throw SceneError(Where(file_, kv.first.Mark()) + ": " + Key(key) + ": unknown key");
+        throw SceneError(Where(file_, kv.first.Mark()) + ": " + Key(ShownText(key)) +
+                         ": unknown key");
     }
   }
 
@@ -179,40 +228,63 @@ class MapReader {
   std::set<std::string> used_;
 };
 
-Pose PoseFrom(const MapReader& r, const std::string& key, const YAML::Node& n) {
+// A pose [x, y, z, psi, theta, phi]; `scale` widens the ranges (2 for a step, which may span
+// from -range to +range).
+Pose PoseFrom(const MapReader& r, const std::string& key, const YAML::Node& n, double scale = 1) {
   const auto v = r.Numbers(key, n, 6);
+  for (int i = 0; i < 6; ++i) {
+    const double lim = scale * (i < 3 ? kMaxTranslationM : kMaxAngleDeg);
+    if (!(std::abs(v[i]) <= lim))
+      r.Fail(n[i], key + "[" + std::to_string(i) + "]",
+             (i < 3 ? "a translation within ±" + Num(lim) + " m"
+                    : "an angle within ±" + Num(lim) + " degrees"),
+             Shown(n[i]));
+  }
   return Pose{v[0], v[1], v[2], v[3], v[4], v[5]};
 }
+
+std::string Location(const std::string& file, const YAML::Node& n) { return Where(file, n.Mark()); }
 
 void ReadCamera(MapReader& root, Scene* s) {
   if (!root.Has("camera"))
     root.Fail(YAML::Node(), "camera", "a camera section (required)", "nothing");
   MapReader c(root.file(), root.Node("camera"), "camera");
-  const int w = c.Int("width", 0, 1, 1 << 16, "a positive integer");
-  const int h = c.Int("height", 0, 1, 1 << 16, "a positive integer");
   if (!c.Has("width"))
     c.Fail(YAML::Node(), "camera.width", "a positive integer (required)", "nothing");
   if (!c.Has("height"))
     c.Fail(YAML::Node(), "camera.height", "a positive integer (required)", "nothing");
+  const int w = c.Int("width", 0, 1, kMaxImageSide);
+  const int h = c.Int("height", 0, 1, kMaxImageSide);
+  s->locations["camera.width"] = Location(c.file(), c.Node("width"));
+  s->locations["camera.height"] = Location(c.file(), c.Node("height"));
   s->pitch_deg = c.Double("pitch_deg", 38.0, -90, 90, "a pitch in [-90, 90] degrees");
   const bool has_fov = c.Has("hfov_deg"), has_f = c.Has("fx") || c.Has("fy");
   if (has_fov == has_f)
     c.Fail(c.Node(has_fov ? "fx" : "hfov_deg"), "camera",
            "either hfov_deg or fx and fy (exactly one of the two)", has_fov ? "both" : "neither");
+  const std::string focal =
+      "a focal length in [" + Num(kMinFocalPx) + ", " + Num(kMaxFocalPx) + "] pixels";
   if (has_fov) {
     s->hfov_deg = c.Double("hfov_deg", 0, 1e-6, 179.999999, "a field of view in (0, 180) degrees");
     if (s->hfov_deg >= 180 || s->hfov_deg <= 0)
       c.Fail(c.Node("hfov_deg"), "camera.hfov_deg", "a field of view in (0, 180) degrees",
              Shown(c.Node("hfov_deg")));
     s->intrinsics = Intrinsics::FromHorizontalFov(w, h, s->hfov_deg);
+    if (!(s->intrinsics.fx >= kMinFocalPx && s->intrinsics.fx <= kMaxFocalPx))
+      c.Fail(c.Node("hfov_deg"), "camera.hfov_deg", "a field of view that gives " + focal,
+             Shown(c.Node("hfov_deg")) + " (fx " + Num(s->intrinsics.fx) + ")");
   } else {
     s->intrinsics.width = w;
     s->intrinsics.height = h;
-    s->intrinsics.fx = c.RequireDouble("fx", 1e-9, INFINITY, "a positive focal length in pixels");
-    s->intrinsics.fy = c.RequireDouble("fy", 1e-9, INFINITY, "a positive focal length in pixels");
+    s->intrinsics.fx = c.RequireDouble("fx", kMinFocalPx, kMaxFocalPx, focal.c_str());
+    s->intrinsics.fy = c.RequireDouble("fy", kMinFocalPx, kMaxFocalPx, focal.c_str());
   }
-  s->intrinsics.cx = c.Double("cx", 0.5 * w);
-  s->intrinsics.cy = c.Double("cy", 0.5 * h);
+  const std::string cx_range =
+      "a principal point in [-width, 2 width] = [" + Num(-w) + ", " + Num(2.0 * w) + "] pixels";
+  const std::string cy_range =
+      "a principal point in [-height, 2 height] = [" + Num(-h) + ", " + Num(2.0 * h) + "] pixels";
+  s->intrinsics.cx = c.Double("cx", 0.5 * w, -w, 2.0 * w, cx_range.c_str());
+  s->intrinsics.cy = c.Double("cy", 0.5 * h, -h, 2.0 * h, cy_range.c_str());
   c.RejectUnknown();
 }
 
@@ -220,55 +292,102 @@ void ReadBeacons(MapReader& root, Scene* s) {
   if (!root.Has("beacons"))
     root.Fail(YAML::Node(), "beacons", "a list of [x, y, z] (required)", "nothing");
   YAML::Node b = root.Node("beacons");
-  if (!b.IsSequence() || b.size() < 3)
-    root.Fail(b, "beacons", "a list of at least 3 beacons [x, y, z]",
+  if (!b.IsSequence() || b.size() < 3 || b.size() > static_cast<size_t>(kMaxBeacons))
+    root.Fail(b, "beacons", "a list of 3 to " + std::to_string(kMaxBeacons) + " beacons [x, y, z]",
               b.IsSequence() ? std::to_string(b.size()) : Shown(b));
   for (size_t i = 0; i < b.size(); ++i) {
-    const auto v = root.Numbers("beacons[" + std::to_string(i) + "]", b[i], 3);
-    s->beacons.emplace_back(v[0], v[1], v[2]);
+    const std::string key = "beacons[" + std::to_string(i) + "]";
+    const auto v = root.Numbers(key, b[i], 3);
+    for (int k = 0; k < 3; ++k)
+      root.Number(key + "[" + std::to_string(k) + "]", b[i][k], -kMaxBeaconM, kMaxBeaconM,
+                  "a coordinate within ±" + Num(kMaxBeaconM) + " m");
+    const Eigen::Vector3d p(v[0], v[1], v[2]);
+    for (size_t j = 0; j < s->beacons.size(); ++j)
+      if ((s->beacons[j] - p).norm() < kMinBeaconSeparationM)
+        root.Fail(b[i], key,
+                  "a beacon at least " + Num(kMinBeaconSeparationM * 1000) + " mm from every other",
+                  "the position of beacons[" + std::to_string(j) + "] (" +
+                      Num((s->beacons[j] - p).norm()) + " m apart)");
+    s->beacons.push_back(p);
   }
 }
 
+std::string FrameCapText(int max_frames) {
+  return "at most " + std::to_string(max_frames) +
+         " frames (trajectory.max_frames; raise it, up to " + std::to_string(kMaxMaxFrames) +
+         ", or thin the trajectory)";
+}
+
 // One segment from -> to in equal steps; every non-zero step component must land exactly on `to`
-// after the same whole number of steps.
-void ReadSegment(const MapReader& r, const std::string& key, const YAML::Node& seg, Scene* s) {
+// after the same whole number (at least 1) of steps.
+struct Segment {
+  std::string key;
+  Eigen::Matrix<double, 6, 1> from, to, step;
+  long steps = 0;
+};
+
+Segment ReadSegment(const MapReader& r, const std::string& key, const YAML::Node& seg,
+                    int max_frames) {
   MapReader m(r.file(), seg, key);
   if (!m.Has("from") || !m.Has("to") || !m.Has("step"))
     m.Fail(seg, key, "a segment with from, to and step (each [x, y, z, psi, theta, phi])",
            "a map without " + std::string(!m.Has("from") ? "from"
                                           : !m.Has("to") ? "to"
                                                          : "step"));
-  const Pose from = PoseFrom(m, key + ".from", m.Node("from"));
-  const Pose to = PoseFrom(m, key + ".to", m.Node("to"));
+  Segment out;
+  out.key = key;
+  out.from = PoseFrom(m, key + ".from", m.Node("from")).Vector();
+  out.to = PoseFrom(m, key + ".to", m.Node("to")).Vector();
   YAML::Node step_node = m.Node("step");
-  const auto st = PoseFrom(m, key + ".step", step_node).Vector();
+  out.step = PoseFrom(m, key + ".step", step_node, 2).Vector();
   m.RejectUnknown();
-  const auto a = from.Vector(), b = to.Vector();
+  const auto &a = out.from, &b = out.to, &st = out.step;
   long n = -1;
   for (int i = 0; i < 6; ++i) {
     const double d = b[i] - a[i];
+    const std::string component = key + ".step[" + std::to_string(i) + "]";
     if (st[i] == 0) {
       if (std::abs(d) > 1e-9)
-        m.Fail(step_node, key + ".step",
-               "a step that reaches `to` (component " + std::to_string(i) + " is 0 but from != to)",
+        m.Fail(step_node[i], component, "a step that reaches `to` (it is 0 but from != to)",
                Shown(step_node[i]));
       continue;
     }
     const double k = d / st[i];
-    const long kr = std::lround(k);
-    if (k < -1e-9 || std::abs(k - kr) > 1e-6)
-      m.Fail(step_node, key + ".step", "a step that reaches `to` in a whole number of steps",
-             "component " + std::to_string(i) + " giving " + std::to_string(k) + " steps");
+    if (k < -1e-9)
+      m.Fail(step_node[i], component,
+             "a step toward `to` (from " + Num(a[i]) + " to " + Num(b[i]) + ")",
+             Shown(step_node[i]));
+    if (std::abs(d) > 1e-9 && k < 1 - 1e-6)
+      m.Fail(step_node[i], component,
+             "a step no longer than the distance from `from` to `to` (" + Num(std::abs(d)) + ")",
+             Shown(step_node[i]) + " (" + Num(k) + " of a step)");
+    const double kr = std::round(k);
+    if (kr > max_frames)
+      m.Fail(step_node[i], component, FrameCapText(max_frames),
+             Shown(step_node[i]) + " (" + Num(kr) + " steps)");
+    if (std::abs(k - kr) > 1e-6)
+      m.Fail(step_node[i], component, "a step that reaches `to` in a whole number of steps",
+             Shown(step_node[i]) + " (" + Num(k) + " steps)");
     if (n >= 0 && kr != n)
       m.Fail(step_node, key + ".step", "the same number of steps in every component",
-             std::to_string(n) + " and " + std::to_string(kr));
-    n = kr;
+             std::to_string(n) + " and " + Num(kr));
+    n = static_cast<long>(kr);
   }
-  if (n < 0) n = 0;
-  if (n > 1000000) m.Fail(step_node, key + ".step", "at most 1e6 steps", std::to_string(n));
-  for (long k = 0; k <= n; ++k) {
-    const Eigen::Matrix<double, 6, 1> v = a + st * static_cast<double>(k);
-    const Pose p = Pose::FromVector(k == n ? b : v);
+  out.steps = n < 0 ? 0 : n;
+  return out;
+}
+
+// The frames a segment adds after `prev` (the last frame so far, if any): a segment starting where
+// the last one ended does not repeat that frame.
+long SegmentFrames(const Segment& seg, const Eigen::Matrix<double, 6, 1>* prev) {
+  const bool joins = prev && (*prev - seg.from).norm() < 1e-9;
+  return seg.steps + 1 - (joins ? 1 : 0);
+}
+
+void AppendSegment(const Segment& seg, Scene* s) {
+  for (long k = 0; k <= seg.steps; ++k) {
+    const Eigen::Matrix<double, 6, 1> v = seg.from + seg.step * static_cast<double>(k);
+    const Pose p = Pose::FromVector(k == seg.steps ? seg.to : v);
     if (k == 0 && !s->trajectory.empty() &&
         (s->trajectory.back().Vector() - p.Vector()).norm() < 1e-9)
       continue;  // a segment starting where the last one ended
@@ -276,52 +395,144 @@ void ReadSegment(const MapReader& r, const std::string& key, const YAML::Node& s
   }
 }
 
+// "a FIFO", "a character device", ... for messages about special files.
+std::string FileKind(const fs::file_status& st) {
+  switch (st.type()) {
+    case fs::file_type::directory:
+      return "a directory";
+    case fs::file_type::fifo:
+      return "a FIFO";
+    case fs::file_type::character:
+      return "a character device";
+    case fs::file_type::block:
+      return "a block device";
+    case fs::file_type::socket:
+      return "a socket";
+    default:
+      return "not a plain file";
+  }
+}
+
+std::string Mib(std::uintmax_t bytes) {
+  return Num(std::round(static_cast<double>(bytes) / (1 << 20) * 10) / 10) + " MiB";
+}
+
+// Reads a regular file of at most `max_bytes` (bounded even if it grows while being read).
+bool ReadBounded(const std::string& path, std::uintmax_t max_bytes, std::string* out,
+                 std::string* why) {
+  if (std::string e = CheckInputFile(path, max_bytes); !e.empty()) {
+    *why = e;
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *why = "cannot open it (" + std::string(std::strerror(errno)) + ")";
+    return false;
+  }
+  out->clear();
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    out->append(buf, static_cast<size_t>(in.gcount()));
+    if (out->size() > max_bytes) {
+      *why = "grew past the " + Mib(max_bytes) + " limit while being read";
+      return false;
+    }
+  }
+  if (in.bad()) {
+    *why = "read error";
+    return false;
+  }
+  return true;
+}
+
+std::string Trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t") - a + 1);
+}
+
+// A header row: every cell a name (a letter first, then letters, digits, _ and a few signs), none
+// of them a spelled-out number (inf, nan).
+bool IsHeaderRow(const std::vector<std::string>& cells) {
+  for (const auto& raw : cells) {
+    const std::string c = Trim(raw);
+    if (c.empty() || !std::isalpha(static_cast<unsigned char>(c[0]))) return false;
+    for (unsigned char ch : c)
+      if (!std::isalnum(ch) && !std::strchr("_ ()[]/.-", ch)) return false;
+    std::string lower;
+    for (unsigned char ch : c) lower += static_cast<char>(std::tolower(ch));
+    if (lower == "inf" || lower == "infinity" || lower == "nan") return false;
+  }
+  return true;
+}
+
 void ReadCsvTrajectory(const MapReader& r, const YAML::Node& node, const std::string& scene_dir,
                        Scene* s) {
   if (!node.IsScalar()) r.Fail(node, "trajectory.csv", "a file path", Shown(node));
+  if (!IsUtf8(node.Scalar())) r.Fail(node, "trajectory.csv", "a UTF-8 file path", Shown(node));
   fs::path p = node.Scalar();
   if (p.is_relative()) p = fs::path(scene_dir) / p;
-  std::ifstream in(p);
-  if (!in)
-    r.Fail(node, "trajectory.csv", "a readable CSV file", "'" + p.string() + "' (cannot open)");
-  std::string line;
+  std::string data, why;
+  if (!ReadBounded(p.string(), kMaxCsvFileBytes, &data, &why))
+    r.Fail(node, "trajectory.csv",
+           "a readable regular CSV file of at most " + Mib(kMaxCsvFileBytes),
+           "'" + ShownText(p.string(), 200) + "' (" + why + ")");
+  const std::string file = p.string();
   int lineno = 0;
-  while (std::getline(in, line)) {
+  bool first_row = true;
+  size_t pos = 0;
+  while (pos < data.size()) {
+    size_t end = data.find('\n', pos);
+    if (end == std::string::npos) end = data.size();
+    std::string line = data.substr(pos, end - pos);
+    pos = end + 1;
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    for (size_t a = 0;;) {
+      const size_t comma = line.find(',', a);
+      cells.push_back(line.substr(a, comma == std::string::npos ? std::string::npos : comma - a));
+      if (comma == std::string::npos) break;
+      a = comma + 1;
+    }
+    const bool header = first_row && IsHeaderRow(cells);
+    first_row = false;
+    if (header) continue;
     std::vector<double> v;
-    std::stringstream ss(line);
-    std::string cell;
     size_t column = 1;  // 1-based character column of the current cell
-    std::string bad;    // what is wrong, with its column
-    while (std::getline(ss, cell, ',')) {
-      try {
-        size_t used = 0;
-        const double x = std::stod(cell, &used);
-        if (cell.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(x)) throw 0;
-        v.push_back(x);
-      } catch (...) {
-        if (bad.empty())
-          bad = ":" + std::to_string(column) + ": trajectory.csv: expected a finite number, got '" +
-                cell + "'";
-      }
+    for (const auto& cell : cells) {
+      double x = 0;
+      if (!ParseDecimal(Trim(cell), &x))
+        throw SceneError(file + ":" + std::to_string(lineno) + ":" + std::to_string(column) +
+                         ": trajectory.csv: expected a number (decimal), got '" + ShownText(cell) +
+                         "'");
+      v.push_back(x);
       column += cell.size() + 1;
     }
-    if (!bad.empty() || v.size() != 6) {
-      if (lineno == 1 && s->trajectory.empty() && line.find('x') != std::string::npos)
-        continue;  // header
-      throw SceneError(p.string() + ":" + std::to_string(lineno) +
-                       (bad.empty()
-                            ? ": trajectory.csv: expected 6 numbers x,y,z,psi,theta,phi, got " +
-                                  std::to_string(v.size()) + " in '" + line + "'"
-                            : bad));
+    if (v.size() != 6)
+      throw SceneError(file + ":" + std::to_string(lineno) +
+                       ": trajectory.csv: expected 6 numbers x,y,z,psi,theta,phi, got " +
+                       std::to_string(v.size()) + " in '" + ShownText(line) + "'");
+    column = 1;
+    for (int i = 0; i < 6; ++i) {
+      const double lim = i < 3 ? kMaxTranslationM : kMaxAngleDeg;
+      if (!(std::abs(v[i]) <= lim))
+        throw SceneError(file + ":" + std::to_string(lineno) + ":" + std::to_string(column) +
+                         ": trajectory.csv: expected " +
+                         (i < 3 ? "a translation within ±" + Num(lim) + " m"
+                                : "an angle within ±" + Num(lim) + " degrees") +
+                         ", got '" + ShownText(cells[i]) + "'");
+      column += cells[i].size() + 1;
     }
+    if (static_cast<long>(s->trajectory.size()) >= s->max_frames)
+      throw SceneError(file + ":" + std::to_string(lineno) + ": trajectory.csv: expected " +
+                       FrameCapText(s->max_frames) + ", got more");
     s->trajectory.push_back(Pose{v[0], v[1], v[2], v[3], v[4], v[5]});
   }
   if (s->trajectory.empty())
     r.Fail(node, "trajectory.csv", "a CSV file with at least one pose",
-           "'" + p.string() + "' (empty)");
+           "'" + ShownText(p.string(), 200) + "' (empty)");
 }
 
 void ReadTrajectory(MapReader& root, const std::string& scene_dir, Scene* s) {
@@ -329,6 +540,7 @@ void ReadTrajectory(MapReader& root, const std::string& scene_dir, Scene* s) {
     root.Fail(YAML::Node(), "trajectory", "a trajectory (segments, poses or csv; required)",
               "nothing");
   MapReader t(root.file(), root.Node("trajectory"), "trajectory");
+  s->max_frames = t.Int("max_frames", kDefaultMaxFrames, 1, kMaxMaxFrames);
   const int kinds = t.Has("segments") + t.Has("poses") + t.Has("csv");
   if (kinds != 1)
     t.Fail(YAML::Node(), "trajectory", "exactly one of segments, poses or csv",
@@ -337,13 +549,25 @@ void ReadTrajectory(MapReader& root, const std::string& scene_dir, Scene* s) {
     YAML::Node segs = t.Node("segments");
     if (!segs.IsSequence() || segs.size() == 0)
       t.Fail(segs, "trajectory.segments", "a non-empty list of segments", Shown(segs));
-    for (size_t i = 0; i < segs.size(); ++i)
-      ReadSegment(t, "trajectory.segments[" + std::to_string(i) + "]", segs[i], s);
+    // Count the frames before making any (a cap on the work and memory of one scene).
+    std::vector<Segment> parsed;
+    long frames = 0;
+    for (size_t i = 0; i < segs.size(); ++i) {
+      parsed.push_back(
+          ReadSegment(t, "trajectory.segments[" + std::to_string(i) + "]", segs[i], s->max_frames));
+      frames += SegmentFrames(parsed.back(), i ? &parsed[i - 1].to : nullptr);
+      if (frames > s->max_frames)
+        t.Fail(segs[i], "trajectory.segments", FrameCapText(s->max_frames),
+               "at least " + std::to_string(frames) + " by " + parsed.back().key);
+    }
+    for (const auto& seg : parsed) AppendSegment(seg, s);
   } else if (t.Has("poses")) {
     YAML::Node poses = t.Node("poses");
     if (!poses.IsSequence() || poses.size() == 0)
       t.Fail(poses, "trajectory.poses", "a non-empty list of [x, y, z, psi, theta, phi]",
              Shown(poses));
+    if (poses.size() > static_cast<size_t>(s->max_frames))
+      t.Fail(poses, "trajectory.poses", FrameCapText(s->max_frames), std::to_string(poses.size()));
     for (size_t i = 0; i < poses.size(); ++i)
       s->trajectory.push_back(PoseFrom(t, "trajectory.poses[" + std::to_string(i) + "]", poses[i]));
   } else {
@@ -359,7 +583,11 @@ void ReadPrior(MapReader& root, Scene* s) {
     YAML::Node n = p.Node("sigma");
     const auto v = p.Numbers("prior.sigma", n, 6);
     for (int i = 0; i < 6; ++i) {
-      if (v[i] < 0) p.Fail(n[i], "prior.sigma", "non-negative standard deviations", Shown(n[i]));
+      const double lim = i < 3 ? kMaxPriorSigmaM : kMaxPriorSigmaDeg;
+      if (!(v[i] >= 0 && v[i] <= lim))
+        p.Fail(n[i], "prior.sigma[" + std::to_string(i) + "]",
+               "a standard deviation in [0, " + Num(lim) + "] " + (i < 3 ? "m" : "degrees"),
+               Shown(n[i]));
       s->prior.sigma[i] = v[i];
     }
   }
@@ -373,7 +601,10 @@ void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
   if (root.Has("render")) {
     MapReader r(root.file(), root.Node("render"), "render");
     o.mesh = r.String("mesh", o.mesh);
+    if (r.Has("mesh")) s->locations["render.mesh"] = Location(r.file(), r.Node("mesh"));
     o.msaa_samples = r.Int("msaa_samples", o.msaa_samples, 0, 4, "0, 1, 2 or 4");
+    if (r.Has("msaa_samples"))
+      s->locations["render.msaa_samples"] = Location(r.file(), r.Node("msaa_samples"));
     if (o.msaa_samples == 3)
       r.Fail(r.Node("msaa_samples"), "render.msaa_samples", "0, 1, 2 or 4", "'3'");
     o.sun_azimuth_deg =
@@ -418,9 +649,11 @@ void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
 void ReadParamSections(MapReader& root, Scene* s) {
   if (root.Has("estimator")) {
     MapReader e(root.file(), root.Node("estimator"), "estimator");
-    s->estimator = e.Params();
     MvrpOptions o;
     const auto known = MvrpOptionValues(o);
+    std::set<std::string> known_keys;
+    for (const auto& kv : known) known_keys.insert(kv.first);
+    s->estimator = e.Params(known_keys);
     for (const auto& [key, value] : s->estimator) {
       const std::string err = SetMvrpOption(&o, key, value);
       if (!err.empty())
@@ -443,7 +676,10 @@ void ReadParamSections(MapReader& root, Scene* s) {
                          ": unknown detector (known: " + known + ")");
       }
       MapReader one(root.file(), dm.Node(name), "detectors." + name);
-      s->detectors[name] = one.Params();
+      std::set<std::string> known_keys;
+      if (auto defaults = CreateDetector(name, {}, nullptr, nullptr))
+        for (const auto& kv : defaults->Params()) known_keys.insert(kv.first);
+      s->detectors[name] = one.Params(known_keys);
       std::string err, bad_key;
       if (!CreateDetector(name, DetectorParamsFor(*s, name), &err, &bad_key)) {
         const YAML::Mark m = bad_key.empty() ? kv.first.Mark() : one.MarkOf(bad_key);
@@ -478,6 +714,16 @@ std::string ParseScene(const YAML::Node& root, const std::string& path, Scene* s
     r.RejectUnknown();
     const std::string k = s.intrinsics.Check();
     if (!k.empty()) return path + ": camera: " + k;
+    const long long samples = static_cast<long long>(s.intrinsics.width) * s.intrinsics.height *
+                              std::max(1, s.render.msaa_samples);
+    if (samples > kMaxImageSamples)
+      return s.Locate("camera.width") +
+             ": expected width * height * max(1, msaa_samples) of at most " +
+             std::to_string(kMaxImageSamples) + " samples (" +
+             std::to_string(kMaxImageSamples * 20 >> 20) + " MiB of GL buffers), got " +
+             std::to_string(s.intrinsics.width) + " * " + std::to_string(s.intrinsics.height) +
+             " * " + std::to_string(std::max(1, s.render.msaa_samples)) + " = " +
+             std::to_string(samples);
   } catch (const SceneError& e) {
     return e.what();
   } catch (const YAML::Exception& e) {
@@ -530,19 +776,18 @@ std::string ApplyOverride(YAML::Node root, const std::string& assignment) {
 std::string LoadScene(const std::string& path, Scene* scene,
                       const std::vector<std::string>& overrides) {
   try {
-    std::error_code ec;
-    const auto st = fs::status(path, ec);
-    if (fs::is_directory(st)) return path + ": cannot open scene file (it is a directory)";
-    if (ec || !fs::is_regular_file(st))
-      return path + ": cannot open scene file (" +
-             (ec ? ec.message() : std::string("no such file")) + ")";
+    std::string text, why;
+    if (!ReadBounded(path, kMaxSceneFileBytes, &text, &why))
+      return path + ": cannot read the scene file: " + why;
     YAML::Node root;
     try {
-      root = YAML::LoadFile(path);
+      const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+      if (docs.size() > 1)
+        return Where(path, docs[1].Mark()) +
+               ": a second YAML document (after ---): a scene file holds exactly one";
+      if (!docs.empty()) root = docs[0];
     } catch (const YAML::ParserException& e) {
-      return Where(path, e.mark) + ": malformed YAML: " + e.msg;
-    } catch (const YAML::BadFile&) {
-      return path + ": cannot open scene file";
+      return Where(path, e.mark) + ": malformed YAML: " + ShownText(e.msg, 200);
     }
     if (!root.IsDefined() || root.IsNull()) return path + ": empty scene file";
     if (!overrides.empty()) {
@@ -565,6 +810,7 @@ std::string LoadScene(const std::string& path, Scene* scene,
         }
         return "--set: " + e;
       }
+      for (const auto& o : overrides) out.locations[o.substr(0, o.find('='))] = "--set";
       *scene = std::move(out);
       return "";
     }
@@ -584,11 +830,6 @@ std::string DefaultScenePath() {
 }
 
 namespace {
-std::string Num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
 std::string Vec(const Eigen::Vector3d& v) {
   return "[" + Num(v[0]) + ", " + Num(v[1]) + ", " + Num(v[2]) + "]";
 }
@@ -621,18 +862,134 @@ ParamMap DetectorParamsFor(const Scene& scene, const std::string& detector) {
   return p;
 }
 
+namespace {
+
+// Length of the well-formed UTF-8 sequence at s[i] (1 to 4), or 0 when it is not one.
+size_t Utf8At(const std::string& s, size_t i) {
+  const auto b = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = b(i);
+  if (c < 0x80) return 1;
+  size_t n;
+  unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+  if (c >= 0xC2 && c <= 0xDF) {
+    n = 2;
+  } else if (c >= 0xE0 && c <= 0xEF) {
+    n = 3;
+    if (c == 0xE0) lo = 0xA0;  // overlong
+    if (c == 0xED) hi = 0x9F;  // surrogates
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    n = 4;
+    if (c == 0xF0) lo = 0x90;  // overlong
+    if (c == 0xF4) hi = 0x8F;  // past U+10FFFF
+  } else {
+    return 0;
+  }
+  if (i + n > s.size()) return 0;
+  if (b(i + 1) < lo || b(i + 1) > hi) return 0;
+  for (size_t k = 2; k < n; ++k)
+    if (b(i + k) < 0x80 || b(i + k) > 0xBF) return 0;
+  return n;
+}
+
+}  // namespace
+
+bool IsUtf8(const std::string& s) {
+  for (size_t i = 0; i < s.size();) {
+    const size_t n = Utf8At(s, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
+std::string ShownText(const std::string& raw, size_t max_chars) {
+  std::string o;
+  size_t chars = 0, i = 0;
+  for (; i < raw.size() && chars < max_chars; ++chars) {
+    const auto c = static_cast<unsigned char>(raw[i]);
+    const size_t n = Utf8At(raw, i);
+    if (n == 0 || c < 0x20 || c == 0x7f || c == '\\') {
+      char b[8];
+      if (c == '\\')
+        std::snprintf(b, sizeof b, "\\\\");
+      else
+        std::snprintf(b, sizeof b, "\\x%02x", c);
+      o += b;
+      ++i;
+    } else {
+      o.append(raw, i, n);
+      i += n;
+    }
+  }
+  if (i < raw.size()) o += "...(" + std::to_string(raw.size()) + " bytes)";
+  return o;
+}
+
+bool ParseDecimal(const std::string& t, double* value) {
+  size_t i = 0;
+  const auto digits = [&]() {
+    const size_t a = i;
+    while (i < t.size() && t[i] >= '0' && t[i] <= '9') ++i;
+    return i - a;
+  };
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  size_t mantissa = digits();
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  if (i != t.size()) return false;
+  // The syntax above is a subset of strtod's in the C locale (the program never changes it).
+  const double v = std::strtod(t.c_str(), nullptr);
+  if (!std::isfinite(v)) return false;  // 1e999
+  *value = v;
+  return true;
+}
+
+std::string CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || st.type() == fs::file_type::not_found)
+    return ec && ec != std::errc::no_such_file_or_directory ? ec.message() : "no such file";
+  if (st.type() != fs::file_type::regular) return "is not a regular file (" + FileKind(st) + ")";
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) return ec.message();
+  if (size > max_bytes)
+    return "is " + Mib(size) + ", more than the " + Mib(max_bytes) + " limit for this input";
+  return "";
+}
+
+std::string Scene::Locate(const std::string& key) const {
+  const auto it = locations.find(key);
+  return (it != locations.end() ? it->second : path) + ": " + key;
+}
+
 std::string JsonString(const std::string& s) {
   std::string o = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
+  for (size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const size_t n = Utf8At(s, i);
+    if (n == 0) {
+      o += "\\ufffd";  // not UTF-8: the replacement character
+      ++i;
+    } else if (c == '"' || c == '\\') {
       o += '\\';
       o += static_cast<char>(c);
-    } else if (c < 0x20) {
+      ++i;
+    } else if (c < 0x20 || c == 0x7f) {
       char b[8];
       std::snprintf(b, sizeof b, "\\u%04x", c);
       o += b;
+      ++i;
     } else {
-      o += static_cast<char>(c);
+      o.append(s, i, n);
+      i += n;
     }
   }
   return o + "\"";
@@ -642,7 +999,7 @@ std::string SceneToJson(const Scene& s) {
   std::ostringstream j;
   const Intrinsics& k = s.intrinsics;
   j << "{\n  \"name\": " << Quote(s.name) << ",\n  \"path\": " << Quote(s.path)
-    << ",\n  \"seed\": " << s.seed << ",\n";
+    << ",\n  \"seed\": " << s.seed << ",\n  \"max_frames\": " << s.max_frames << ",\n";
   j << "  \"camera\": {\"width\": " << k.width << ", \"height\": " << k.height
     << ", \"fx\": " << Num(k.fx) << ", \"fy\": " << Num(k.fy) << ", \"cx\": " << Num(k.cx)
     << ", \"cy\": " << Num(k.cy) << ", \"pitch_deg\": " << Num(s.pitch_deg);

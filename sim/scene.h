@@ -3,6 +3,10 @@
 // One loader fills a Scene and can print every resolved value (ToJson). Unknown keys, wrong types,
 // missing required fields and out-of-range values are errors naming file, line:column, key and
 // what was expected. Library code never exits: LoadScene returns the error text.
+//
+// Every numeric field has a physical range (README "Scene files"); the limits that bound the work
+// and memory of one run are the constants below. Input files (the scene, a trajectory CSV) must be
+// regular files no larger than their bound, checked before they are read.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,6 +30,16 @@ struct PriorOptions {
 // Key/value parameters of one named section entry (a detector's options, the estimator's).
 using ParamMap = std::map<std::string, double>;
 
+// Bounds on the inputs (README "Scene files").
+constexpr std::uintmax_t kMaxSceneFileBytes = 16u << 20;  // 16 MiB
+constexpr std::uintmax_t kMaxCsvFileBytes = 256u << 20;   // 256 MiB
+constexpr int kMaxImageSide = 16384;                      // llvmpipe's GL_MAX_RENDERBUFFER_SIZE
+// width * height * max(1, msaa_samples): the renderer keeps 20 bytes per sample (RGBA32F colour
+// and a 32-bit depth), so this is about 1.3 GB of GL buffers.
+constexpr long long kMaxImageSamples = 1LL << 26;
+constexpr int kDefaultMaxFrames = 100000;  // trajectory.max_frames
+constexpr int kMaxMaxFrames = 10000000;    // the most that trajectory.max_frames may allow
+
 struct Scene {
   std::string path;  // the file it was read from ("" for built-in)
   std::string name;
@@ -40,6 +54,7 @@ struct Scene {
 
   std::vector<Eigen::Vector3d> beacons;  // tanker frame, metres (Table 1)
   std::vector<Pose> trajectory;          // tanker in UAV frame per frame
+  int max_frames = kDefaultMaxFrames;    // trajectory.max_frames: the cap on trajectory.size()
 
   // Estimator section: T1 (px) and T2 (%) of §4.2 and the rest of the estimator's options.
   ParamMap estimator;
@@ -50,6 +65,12 @@ struct Scene {
 
   // Render section; render.mesh is resolved relative to the scene file.
   RenderOptions render;
+
+  // Where keys that later stages check were given: "camera.width" -> "FILE:LINE:COL" (keys that
+  // were not given map to the file alone). See Locate.
+  std::map<std::string, std::string> locations;
+  // "FILE:LINE:COL: KEY" for an error found after loading (the GL's limits, the mesh file).
+  std::string Locate(const std::string& key) const;
 };
 
 // Loads and validates a scene file. Returns "" on success, else a one-line error
@@ -69,8 +90,25 @@ std::string DefaultScenePath();
 // registered detector's resolved parameters.
 std::string SceneToJson(const Scene& scene);
 
-// A JSON string literal (quotes, backslashes and control characters escaped).
+// A JSON string literal, valid JSON for any bytes: quotes, backslashes, control characters and
+// DEL escaped; bytes that are not UTF-8 become U+FFFD.
 std::string JsonString(const std::string& s);
+
+// A value as an error message shows it: at most `max_chars` characters (then "...(N bytes)"),
+// control, DEL and non-UTF-8 bytes written as \xHH, so that no message carries terminal escapes
+// or megabytes of one cell.
+std::string ShownText(const std::string& raw, size_t max_chars = 60);
+
+// True when `s` is well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF).
+bool IsUtf8(const std::string& s);
+
+// The one number syntax of scene files and trajectory CSVs: optional sign, decimal digits with an
+// optional fraction and exponent (1, -2.5, .5, 3e-2). No hex, inf, nan, or surrounding spaces.
+bool ParseDecimal(const std::string& text, double* value);
+
+// "" when `path` is a regular file of at most `max_bytes`, else why not: "no such file",
+// "is not a regular file (a FIFO)", "is 300 MiB, more than the 256 MiB limit", ...
+std::string CheckInputFile(const std::string& path, std::uintmax_t max_bytes);
 
 // The estimator's options: defaults overridden by the `estimator:` section (validated on load).
 struct MvrpOptions;
