@@ -3,7 +3,10 @@
 #include <GL/osmesa.h>
 #include <dlfcn.h>
 
+#include <cctype>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 namespace mvrp {
@@ -13,6 +16,70 @@ std::string GlContext::Description() const {
   const auto* renderer = reinterpret_cast<const char*>(gl_.GetString(GL_RENDERER));
   const auto* version = reinterpret_cast<const char*>(gl_.GetString(GL_VERSION));
   return std::string(renderer ? renderer : "?") + ", " + (version ? version : "?");
+}
+
+namespace {
+
+// An environment value as a message shows it: at most 40 bytes, non-printable bytes as \xHH.
+std::string ShownEnv(const char* v) {
+  std::string o;
+  size_t i = 0;
+  for (; v[i] && i < 40; ++i) {
+    const auto c = static_cast<unsigned char>(v[i]);
+    if (c < 0x20 || c >= 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", c);
+      o += b;
+    } else {
+      o += static_cast<char>(c);
+    }
+  }
+  if (v[i]) o += "...";
+  return "'" + o + "'";
+}
+
+// "MAJOR.MINOR" at the start of `v` as MAJOR * 10 + MINOR (-1 when it is not that).
+int GlVersionOf(const std::string& v, size_t* used) {
+  if (v.size() < 3 || !std::isdigit(static_cast<unsigned char>(v[0])) || v[1] != '.' ||
+      !std::isdigit(static_cast<unsigned char>(v[2])))
+    return -1;
+  *used = 3;
+  return (v[0] - '0') * 10 + (v[2] - '0');
+}
+
+}  // namespace
+
+std::string CheckOsMesaEnvironment() {
+  if (const char* d = std::getenv("GALLIUM_DRIVER"); d && *d) {
+    if (std::strcmp(d, "llvmpipe") != 0 && std::strcmp(d, "softpipe") != 0)
+      return std::string("GALLIUM_DRIVER=") + ShownEnv(d) +
+             " is not a driver of libOSMesa (expected llvmpipe or softpipe, or unset it)";
+  }
+  if (const char* w = std::getenv("LP_NATIVE_VECTOR_WIDTH"); w && *w) {
+    if (std::strcmp(w, "128") != 0 && std::strcmp(w, "256") != 0)
+      return std::string("LP_NATIVE_VECTOR_WIDTH=") + ShownEnv(w) +
+             " would crash llvmpipe (expected 128 or 256, or unset it)";
+  }
+  if (const char* g = std::getenv("MESA_GL_VERSION_OVERRIDE"); g && *g) {
+    const std::string v = g;
+    size_t used = 0;
+    const int ver = GlVersionOf(v, &used);
+    const std::string rest = ver >= 0 ? v.substr(used) : "";
+    if (ver < 33 || (rest != "" && rest != "FC" && rest != "COMPAT"))
+      return "MESA_GL_VERSION_OVERRIDE=" + ShownEnv(g) +
+             " cannot give a GL 3.3 core context (expected 3.3 or higher, e.g. 4.5, or unset it)";
+  }
+  if (const char* g = std::getenv("MESA_GLSL_VERSION_OVERRIDE"); g && *g) {
+    char* end = nullptr;
+    const long v = std::strtol(g, &end, 10);
+    if (*end != '\0' || end == g || v < 330 || v > 999)
+      return std::string("MESA_GLSL_VERSION_OVERRIDE=") + ShownEnv(g) +
+             " is not a GLSL version the shaders can use (expected 330 or higher, or unset it)";
+  }
+  if (const char* e = std::getenv("MESA_EXTENSION_OVERRIDE"); e && std::strchr(e, '-'))
+    return std::string("MESA_EXTENSION_OVERRIDE=") + ShownEnv(e) +
+           " disables GL extensions, which can crash the renderer (unset it, or only add ones)";
+  return "";
 }
 
 struct OsMesaContext::Impl {
@@ -37,6 +104,10 @@ struct OsMesaContext::Impl {
 };
 
 std::unique_ptr<OsMesaContext> OsMesaContext::Create(std::string* error) {
+  if (std::string e = CheckOsMesaEnvironment(); !e.empty()) {
+    *error = "OSMesa: " + e;
+    return nullptr;
+  }
   auto impl = std::make_unique<Impl>();
   std::vector<std::string> names;
   if (const char* env = std::getenv("MVRP_OSMESA_LIBRARY"))

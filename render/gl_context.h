@@ -34,9 +34,17 @@ class GlContext {
   GlApi gl_;
 };
 
+// Mesa reads its settings from the environment, and some values crash libOSMesa inside
+// OSMesaCreateContextAttribs with no message (GALLIUM_DRIVER=bogus, LP_NATIVE_VECTOR_WIDTH=7,
+// MESA_GLSL_VERSION_OVERRIDE=100). "" when the environment is one the installed libOSMesa (Debian's
+// gallium build: llvmpipe and softpipe) can create our context with, else a one-line error naming
+// the variable, its value and what is allowed. OsMesaContext::Create calls it first.
+std::string CheckOsMesaEnvironment();
+
 class OsMesaContext final : public GlContext {
  public:
-  // Creates a GL 3.3+ core context and makes it current. nullptr and *error on failure.
+  // Creates a GL 3.3+ core context and makes it current. nullptr and *error on failure (including
+  // an environment that CheckOsMesaEnvironment rejects).
   static std::unique_ptr<OsMesaContext> Create(std::string* error);
   ~OsMesaContext() override;
   bool MakeCurrent() override;

@@ -10,6 +10,79 @@
 namespace mvrp {
 namespace {
 
+namespace fs = std::filesystem;
+
+// "a FIFO", "a character device", ... for a file that is not a regular one.
+std::string KindOf(const fs::file_status& st) {
+  switch (st.type()) {
+    case fs::file_type::directory:
+      return "a directory";
+    case fs::file_type::fifo:
+      return "a FIFO";
+    case fs::file_type::character:
+      return "a character device";
+    case fs::file_type::block:
+      return "a block device";
+    case fs::file_type::socket:
+      return "a socket";
+    default:
+      return "not a plain file";
+  }
+}
+
+// "" when `path` is a regular file of at most `max_bytes`, else why not.
+std::string CheckFile(const std::string& path, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || st.type() == fs::file_type::not_found)
+    return ec && ec != std::errc::no_such_file_or_directory ? ec.message() : "no such file";
+  if (st.type() != fs::file_type::regular) return "is not a regular file (" + KindOf(st) + ")";
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) return ec.message();
+  if (size > max_bytes)
+    return "is " + std::to_string(size >> 20) + " MiB, more than the " +
+           std::to_string(max_bytes >> 20) + " MiB limit";
+  return "";
+}
+
+// Every file tinygltf reads (the .gltf/.glb and the buffers it names) goes through here: regular
+// files only, and all of them together at most kMaxGltfBytes.
+struct ReadBudget {
+  std::uintmax_t left = kMaxGltfBytes;
+};
+bool ReadWholeFileBounded(std::vector<unsigned char>* out, std::string* err,
+                          const std::string& path, void* user) {
+  auto* budget = static_cast<ReadBudget*>(user);
+  if (std::string e = CheckFile(path, budget->left); !e.empty()) {
+    if (err) *err += "'" + path + "' " + e;
+    return false;
+  }
+  if (!tinygltf::ReadWholeFile(out, err, path, nullptr)) return false;
+  if (out->size() > budget->left) {
+    if (err) *err += "'" + path + "' grew past the size limit while being read";
+    out->clear();
+    return false;
+  }
+  budget->left -= out->size();
+  return true;
+}
+
+// tinygltf's own FileExists opens the file, which blocks on a FIFO; stat does not.
+bool FileExistsStat(const std::string& path, void*) {
+  std::error_code ec;
+  return fs::exists(path, ec);
+}
+
+// Images are not used (the colour is the material's factor): they are never decoded.
+bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+               const unsigned char*, int, void*) {
+  return true;
+}
+
+// Positions beyond this (metres) or non-finite ones are rejected: an aircraft is far smaller, and
+// such values make the mesh vanish or the depth range collapse.
+constexpr double kMaxCoordinateM = 1e5;
+
 // Reads accessor `index` as floats (VEC3) or indices (SCALAR); false when the layout is
 // unsupported.
 bool ReadFloat3(const tinygltf::Model& m, int index, std::vector<Eigen::Vector3f>* out) {
@@ -101,27 +174,50 @@ struct Loader {
         error = path + ": node " + std::to_string(index) + " names a missing mesh";
         return;
       }
-      for (const auto& prim : model.meshes[n.mesh].primitives) Primitive(prim, world);
+      const auto& prims = model.meshes[n.mesh].primitives;
+      for (size_t i = 0; i < prims.size() && error.empty(); ++i)
+        Primitive(prims[i], world, n.mesh, static_cast<int>(i));
     }
     for (int c : n.children) Node(c, world);
     --depth;
   }
 
-  void Primitive(const tinygltf::Primitive& p, const Eigen::Matrix4d& world) {
+  // "mesh 0 primitive 1 (accessor 3, POSITION)" for messages.
+  std::string Name(int mesh_index, int prim, int accessor, const char* what) const {
+    return "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(prim) +
+           (accessor >= 0 ? " (accessor " + std::to_string(accessor) + ", " + what + ")" : "");
+  }
+
+  void Primitive(const tinygltf::Primitive& p, const Eigen::Matrix4d& world, int mesh_index,
+                 int prim) {
     if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) return;  // points/lines are skipped
     const auto pos_it = p.attributes.find("POSITION");
     std::vector<Eigen::Vector3f> pos, nrm;
     if (pos_it == p.attributes.end() || !ReadFloat3(model, pos_it->second, &pos)) {
-      error = path + ": a primitive has no readable float VEC3 POSITION accessor";
+      error = path + ": " + Name(mesh_index, prim, -1, "") +
+              " has no readable float VEC3 POSITION accessor";
       return;
     }
+    for (size_t i = 0; i < pos.size(); ++i)
+      if (!pos[i].allFinite()) {
+        error = path + ": " + Name(mesh_index, prim, pos_it->second, "POSITION") + ": vertex " +
+                std::to_string(i) + " is not finite";
+        return;
+      }
     const auto n_it = p.attributes.find("NORMAL");
     const bool has_normals = n_it != p.attributes.end() && ReadFloat3(model, n_it->second, &nrm) &&
                              nrm.size() == pos.size();
+    if (has_normals)
+      for (size_t i = 0; i < nrm.size(); ++i)
+        if (!nrm[i].allFinite()) {
+          error = path + ": " + Name(mesh_index, prim, n_it->second, "NORMAL") + ": normal " +
+                  std::to_string(i) + " is not finite";
+          return;
+        }
     std::vector<std::uint32_t> idx;
     if (p.indices >= 0) {
       if (!ReadIndices(model, p.indices, &idx)) {
-        error = path + ": a primitive has an unreadable index accessor";
+        error = path + ": " + Name(mesh_index, prim, p.indices, "indices") + " is unreadable";
         return;
       }
     } else {
@@ -130,7 +226,8 @@ struct Loader {
     }
     for (auto i : idx)
       if (i >= pos.size()) {
-        error = path + ": an index points past the vertices";
+        error = path + ": " + Name(mesh_index, prim, p.indices, "indices") +
+                ": an index points past the vertices";
         return;
       }
     std::array<float, 3> color = default_color;
@@ -150,7 +247,16 @@ struct Loader {
     const auto base = static_cast<std::uint32_t>(mesh->vertex_count());
     std::vector<Eigen::Vector3f> world_pos(pos.size());
     for (size_t i = 0; i < pos.size(); ++i) {
-      world_pos[i] = (to_tanker * pos[i].cast<double>().homogeneous()).head<3>().cast<float>();
+      const Eigen::Vector3d w = (to_tanker * pos[i].cast<double>().homogeneous()).head<3>();
+      if (!w.allFinite() || w.cwiseAbs().maxCoeff() > kMaxCoordinateM) {
+        error = path + ": " + Name(mesh_index, prim, pos_it->second, "POSITION") + ": vertex " +
+                std::to_string(i) + " lies at (" + std::to_string(w.x()).substr(0, 16) + ", " +
+                std::to_string(w.y()).substr(0, 16) + ", " + std::to_string(w.z()).substr(0, 16) +
+                ") m after the node transforms, outside ±" +
+                std::to_string(static_cast<long>(kMaxCoordinateM)) + " m";
+        return;
+      }
+      world_pos[i] = w.cast<float>();
     }
     if (!has_normals) {
       nrm.assign(pos.size(), Eigen::Vector3f::Zero());
@@ -181,15 +287,13 @@ struct Loader {
 
 std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
                          const std::array<float, 3>& default_color) {
-  std::error_code ec;
-  const auto st = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::is_regular_file(st))
-    return path + ": cannot open glTF file (" +
-           (ec                                  ? ec.message()
-            : std::filesystem::is_directory(st) ? "it is a directory"
-                                                : "no such file") +
-           ")";
+  if (std::string e = CheckFile(path, kMaxGltfBytes); !e.empty())
+    return path + ": cannot open glTF file (" + e + ")";
   tinygltf::TinyGLTF gltf;
+  ReadBudget budget;
+  gltf.SetFsCallbacks({&FileExistsStat, &tinygltf::ExpandFilePath, &ReadWholeFileBounded,
+                       &tinygltf::WriteWholeFile, &budget});
+  gltf.SetImageLoader(&SkipImage, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   const bool binary = std::filesystem::path(path).extension() == ".glb";

@@ -7,6 +7,7 @@
 
 #include "sim/commands.h"
 #include "sim/output.h"
+#include "sim/scene.h"
 
 namespace {
 
@@ -46,6 +47,15 @@ int Run(int argc, char** argv) {
 
   // `mvrp view ...` runs the viewer executable (GLFW) with the rest of the arguments.
   if (argc >= 2 && std::string(argv[1]) == "view") return mvrp::RunViewCommand(argc - 2, argv + 2);
+  // A first word that is no option and no command (CLI11 would say "A subcommand is required").
+  if (argc >= 2 && argv[1][0] != '-') {
+    const std::string cmd = argv[1];
+    if (cmd != "scene" && cmd != "truth" && cmd != "render" && cmd != "sweep") {
+      std::cerr << "mvrp: unknown command '" << mvrp::ShownText(cmd)
+                << "' (expected one of scene, truth, render, sweep, view; see mvrp --help)\n";
+      return mvrp::kExitBadInput;
+    }
+  }
 
   CLI::App app{"mvrp: monocular vision-based relative pose (MVRP) simulation harness"};
   app.require_subcommand(1);

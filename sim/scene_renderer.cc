@@ -29,9 +29,25 @@ std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene,
   if (std::string e =
           LoadGltfMesh(scene.render.mesh, &r->mesh_, {float(hc.x()), float(hc.y()), float(hc.z())});
       !e.empty()) {
-    *error = e;
+    *error = scene.Locate("render.mesh") + ": " + e;
     return nullptr;
   }
+  // The GL's limits, named by the scene key that asks for more (llvmpipe: 16384, 8 samples).
+  const GlApi& gl = context->gl();
+  GLint max_size = 0, max_samples = 0;
+  gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  gl.GetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  const auto limit = [&](const char* key, int value, GLint max, const char* name) {
+    if (max <= 0 || value <= max) return false;
+    *error = scene.Locate(key) + ": expected at most " + std::to_string(max) + " (" + name +
+             " of " + context->Description() + "), got " + std::to_string(value);
+    return true;
+  };
+  if (limit("camera.width", scene.intrinsics.width, max_size, "GL_MAX_RENDERBUFFER_SIZE") ||
+      limit("camera.height", scene.intrinsics.height, max_size, "GL_MAX_RENDERBUFFER_SIZE") ||
+      (scene.render.msaa_samples >= 2 &&
+       limit("render.msaa_samples", scene.render.msaa_samples, max_samples, "GL_MAX_SAMPLES")))
+    return nullptr;
   r->context_ = std::move(context);
   r->renderer_ = Renderer::Create(r->context_.get(), r->mesh_, scene.render, scene.intrinsics.width,
                                   scene.intrinsics.height, error);

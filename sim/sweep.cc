@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "estimator/covariance.h"
+#include "sim/format.h"
 #include "sim/output.h"
 #include "sim/scene_renderer.h"
 #include "sim/truth.h"
@@ -270,11 +271,7 @@ std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult*
 
 namespace {
 
-std::string Fmt(const char* fmt, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
+std::string Fmt(const char* fmt, double v) { return Format(fmt, v); }
 
 Eigen::Matrix<double, 6, 1> AbsError(const FrameRow& r) {
   Eigen::Matrix<double, 6, 1> e = r.estimate.Vector() - r.truth.Vector();
@@ -289,7 +286,6 @@ std::string FramesCsv(const std::vector<FrameRow>& rows) {
       "frame,detector,estimator,x,y,z,psi,theta,phi,x_est,y_est,z_est,psi_est,theta_est,phi_est,"
       "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,t_fe_ms,"
       "t_match_ms,t_lm_ms\n";
-  char line[640];
   // Rounded to the printed precision (+ 0.0 turns -0 into 0) so that "-0.000000" never appears.
   auto clean = [](Eigen::Matrix<double, 6, 1> v, double scale) {
     for (int i = 0; i < 6; ++i) v[i] = std::round(v[i] * scale) / scale + 0.0;
@@ -297,15 +293,14 @@ std::string FramesCsv(const std::vector<FrameRow>& rows) {
   };
   for (const auto& r : rows) {
     const auto t = clean(r.truth.Vector(), 1e4), e = clean(r.estimate.Vector(), 1e6);
-    std::snprintf(
-        line, sizeof line,
+    AppendFormat(
+        &out,
         "%d,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d,%d,"
         "%.4f,%d,%s,%.4f,%.4f,%.4f\n",
         r.frame, r.detector.c_str(), r.estimator.c_str(), t[0], t[1], t[2], t[3], t[4], t[5], e[0],
         e[1], e[2], e[3], e[4], e[5], r.n_visible, r.n_extracted, r.n_miss, r.n_matched,
         r.n_rejected, r.reproj_rms_px, r.iterations, r.status.c_str(), r.t_fe_ms, r.t_match_ms,
         r.t_lm_ms);
-    out += line;
   }
   return out;
 }
@@ -379,25 +374,21 @@ std::string SummaryCsv(const Scene& scene, const std::vector<FrameRow>& rows) {
       "detector,estimator,frames,t_fe_ms,t_match_ms,t_lm_ms,n_miss,e_x,e_y,e_z,e_psi,e_theta,e_phi,"
       "share_ok,share_lost,share_diverged,pixel_sigma,crb_x,crb_y,crb_z,crb_psi,crb_theta,crb_"
       "phi\n";
-  char line[640];
   for (const auto& s : Summarize(rows)) {
     const auto& e = s.mean_abs_error;
     const auto& c = s.crb_mean_abs;
-    std::snprintf(
-        line, sizeof line,
+    AppendFormat(
+        &out,
         "%s,%s,%d,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.5f,"
         "%.5f,%.5f,%.5f,%.5f,%.5f\n",
         s.detector.c_str(), s.estimator.c_str(), s.frames, s.t_fe_ms, s.t_match_ms, s.t_lm_ms,
         s.n_miss, e[0], e[1], e[2], e[3], e[4], e[5], s.share_ok, s.share_lost, s.share_diverged,
         s.pixel_sigma, c[0], c[1], c[2], c[3], c[4], c[5]);
-    out += line;
   }
   if (IsPaperScene(scene))
     for (const auto& p : kPaperRows) {
-      std::snprintf(line, sizeof line,
-                    "%s,paper,71,%.4f,,,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,,,,,,,,,,\n", p.detector,
-                    p.t_fe_ms, p.n_miss, p.e[0], p.e[1], p.e[2], p.e[3], p.e[4], p.e[5]);
-      out += line;
+      AppendFormat(&out, "%s,paper,71,%.4f,,,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,,,,,,,,,,\n",
+                   p.detector, p.t_fe_ms, p.n_miss, p.e[0], p.e[1], p.e[2], p.e[3], p.e[4], p.e[5]);
     }
   return out;
 }
@@ -453,7 +444,6 @@ std::string SummaryMarkdown(const Scene& scene, const std::vector<FrameRow>& row
 std::string TumTrajectory(const std::vector<FrameRow>& rows, const std::string& detector,
                           const std::string& estimator) {
   std::string out = "# t tx ty tz qx qy qz qw  (tanker in the UAV frame; t = frame index)\n";
-  char line[256];
   int last_frame = -1;
   for (const auto& r : rows) {
     const bool truth = detector.empty();
@@ -462,9 +452,8 @@ std::string TumTrajectory(const std::vector<FrameRow>& rows, const std::string& 
     last_frame = r.frame;
     const Pose& p = truth ? r.truth : r.estimate;
     const Eigen::Quaterniond q(Eigen::Matrix3d(UavFromTanker(p).block<3, 3>(0, 0)));
-    std::snprintf(line, sizeof line, "%d %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", r.frame, p.x, p.y,
-                  p.z, q.x(), q.y(), q.z(), q.w());
-    out += line;
+    AppendFormat(&out, "%d %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", r.frame, p.x, p.y, p.z, q.x(),
+                 q.y(), q.z(), q.w());
   }
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "sim/format.h"
 #include "sim/scene.h"
 
 namespace mvrp {
@@ -29,12 +30,10 @@ std::string TruthCsvHeader(const std::string& visible_column) {
 
 std::string TruthCsvRows(int frame, const std::vector<BeaconTruth>& truth, bool use_visible) {
   std::string out;
-  char line[160];
   for (size_t i = 0; i < truth.size(); ++i) {
     const auto& t = truth[i];
-    std::snprintf(line, sizeof line, "%d,%zu,%.4f,%.4f,%.4f,%d\n", frame, i, t.uv.x(), t.uv.y(),
-                  t.depth, (use_visible ? t.visible : t.in_view) ? 1 : 0);
-    out += line;
+    AppendFormat(&out, "%d,%zu,%.4f,%.4f,%.4f,%d\n", frame, i, t.uv.x(), t.uv.y(), t.depth,
+                 (use_visible ? t.visible : t.in_view) ? 1 : 0);
   }
   return out;
 }
