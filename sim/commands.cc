@@ -3,6 +3,7 @@
 #include "mvrp_git_commit.h"  // generated at build time (sim/git_commit.cmake)
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -210,6 +211,16 @@ int RunSweepCommand(const SweepCommandOptions& o) {
   if (!staged.error().empty()) {
     std::cerr << "mvrp sweep: " << staged.error() << "\n";
     return kExitBadInput;
+  }
+  // A long run says so before it starts: about 0.1 us per pixel to render and 0.1 us per pixel per
+  // detector (scenes/paper.yaml on one core: 71 frames x 3 detectors at 512x384 in about 4 s).
+  const size_t n_frames = config.frames.empty() ? scene.trajectory.size() : config.frames.size();
+  if (n_frames > 1000) {
+    const double px = double(scene.intrinsics.width) * scene.intrinsics.height;
+    const double s = n_frames * px * 1e-7 * (1.0 + config.detectors.size());
+    std::fprintf(stderr,
+                 "sweep: %zu frames x %zu detectors, estimated %.0f min (--frames runs fewer)\n",
+                 n_frames, config.detectors.size(), std::ceil(s / 60));
   }
   const auto start = std::chrono::steady_clock::now();
   const bool tty = isatty(STDERR_FILENO);
