@@ -36,11 +36,12 @@ std::string CheckFile(const std::string& path, std::uintmax_t max_bytes) {
   const auto st = fs::status(path, ec);
   if (ec || st.type() == fs::file_type::not_found)
     return ec && ec != std::errc::no_such_file_or_directory ? ec.message() : "no such file";
-  if (st.type() != fs::file_type::regular) return "is not a regular file (" + KindOf(st) + ")";
+  if (st.type() == fs::file_type::directory) return "it is a directory";
+  if (st.type() != fs::file_type::regular) return "it is not a regular file (" + KindOf(st) + ")";
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) return ec.message();
   if (size > max_bytes)
-    return "is " + std::to_string(size >> 20) + " MiB, more than the " +
+    return "it is " + std::to_string(size >> 20) + " MiB, more than the " +
            std::to_string(max_bytes >> 20) + " MiB limit";
   return "";
 }

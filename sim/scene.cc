@@ -253,8 +253,9 @@ void ReadCamera(MapReader& root, Scene* s) {
     c.Fail(YAML::Node(), "camera.width", "a positive integer (required)", "nothing");
   if (!c.Has("height"))
     c.Fail(YAML::Node(), "camera.height", "a positive integer (required)", "nothing");
-  const int w = c.Int("width", 0, 1, kMaxImageSide);
-  const int h = c.Int("height", 0, 1, kMaxImageSide);
+  const std::string side = "a positive integer of at most " + std::to_string(kMaxImageSide);
+  const int w = c.Int("width", 0, 1, kMaxImageSide, side.c_str());
+  const int h = c.Int("height", 0, 1, kMaxImageSide, side.c_str());
   s->locations["camera.width"] = Location(c.file(), c.Node("width"));
   s->locations["camera.height"] = Location(c.file(), c.Node("height"));
   s->pitch_deg = c.Double("pitch_deg", 38.0, -90, 90, "a pitch in [-90, 90] degrees");
@@ -263,7 +264,7 @@ void ReadCamera(MapReader& root, Scene* s) {
     c.Fail(c.Node(has_fov ? "fx" : "hfov_deg"), "camera",
            "either hfov_deg or fx and fy (exactly one of the two)", has_fov ? "both" : "neither");
   const std::string focal =
-      "a focal length in [" + Num(kMinFocalPx) + ", " + Num(kMaxFocalPx) + "] pixels";
+      "a positive focal length in [" + Num(kMinFocalPx) + ", " + Num(kMaxFocalPx) + "] pixels";
   if (has_fov) {
     s->hfov_deg = c.Double("hfov_deg", 0, 1e-6, 179.999999, "a field of view in (0, 180) degrees");
     if (s->hfov_deg >= 180 || s->hfov_deg <= 0)
@@ -293,8 +294,10 @@ void ReadBeacons(MapReader& root, Scene* s) {
     root.Fail(YAML::Node(), "beacons", "a list of [x, y, z] (required)", "nothing");
   YAML::Node b = root.Node("beacons");
   if (!b.IsSequence() || b.size() < 3 || b.size() > static_cast<size_t>(kMaxBeacons))
-    root.Fail(b, "beacons", "a list of 3 to " + std::to_string(kMaxBeacons) + " beacons [x, y, z]",
-              b.IsSequence() ? std::to_string(b.size()) : Shown(b));
+    root.Fail(
+        b, "beacons",
+        "a list of at least 3 (at most " + std::to_string(kMaxBeacons) + ") beacons [x, y, z]",
+        b.IsSequence() ? std::to_string(b.size()) : Shown(b));
   for (size_t i = 0; i < b.size(); ++i) {
     const std::string key = "beacons[" + std::to_string(i) + "]";
     const auto v = root.Numbers(key, b[i], 3);
@@ -426,7 +429,7 @@ bool ReadBounded(const std::string& path, std::uintmax_t max_bytes, std::string*
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    *why = "cannot open it (" + std::string(std::strerror(errno)) + ")";
+    *why = std::strerror(errno);
     return false;
   }
   out->clear();
@@ -434,7 +437,7 @@ bool ReadBounded(const std::string& path, std::uintmax_t max_bytes, std::string*
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
     out->append(buf, static_cast<size_t>(in.gcount()));
     if (out->size() > max_bytes) {
-      *why = "grew past the " + Mib(max_bytes) + " limit while being read";
+      *why = "it grew past the " + Mib(max_bytes) + " limit while being read";
       return false;
     }
   }
@@ -475,8 +478,8 @@ void ReadCsvTrajectory(const MapReader& r, const YAML::Node& node, const std::st
   std::string data, why;
   if (!ReadBounded(p.string(), kMaxCsvFileBytes, &data, &why))
     r.Fail(node, "trajectory.csv",
-           "a readable regular CSV file of at most " + Mib(kMaxCsvFileBytes),
-           "'" + ShownText(p.string(), 200) + "' (" + why + ")");
+           "a readable CSV file (a regular file of at most " + Mib(kMaxCsvFileBytes) + ")",
+           "'" + ShownText(p.string(), 200) + "': " + why);
   const std::string file = p.string();
   int lineno = 0;
   bool first_row = true;
@@ -505,7 +508,7 @@ void ReadCsvTrajectory(const MapReader& r, const YAML::Node& node, const std::st
       double x = 0;
       if (!ParseDecimal(Trim(cell), &x))
         throw SceneError(file + ":" + std::to_string(lineno) + ":" + std::to_string(column) +
-                         ": trajectory.csv: expected a number (decimal), got '" + ShownText(cell) +
+                         ": trajectory.csv: expected a finite number, got '" + ShownText(cell) +
                          "'");
       v.push_back(x);
       column += cell.size() + 1;
@@ -778,7 +781,7 @@ std::string LoadScene(const std::string& path, Scene* scene,
   try {
     std::string text, why;
     if (!ReadBounded(path, kMaxSceneFileBytes, &text, &why))
-      return path + ": cannot read the scene file: " + why;
+      return path + ": cannot open scene file (" + why + ")";
     YAML::Node root;
     try {
       const std::vector<YAML::Node> docs = YAML::LoadAll(text);
@@ -957,11 +960,12 @@ std::string CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
   const auto st = fs::status(path, ec);
   if (ec || st.type() == fs::file_type::not_found)
     return ec && ec != std::errc::no_such_file_or_directory ? ec.message() : "no such file";
-  if (st.type() != fs::file_type::regular) return "is not a regular file (" + FileKind(st) + ")";
+  if (st.type() == fs::file_type::directory) return "it is a directory";
+  if (st.type() != fs::file_type::regular) return "it is not a regular file (" + FileKind(st) + ")";
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) return ec.message();
   if (size > max_bytes)
-    return "is " + Mib(size) + ", more than the " + Mib(max_bytes) + " limit for this input";
+    return "it is " + Mib(size) + ", more than the " + Mib(max_bytes) + " limit for this input";
   return "";
 }
 

@@ -107,7 +107,8 @@ bool IsUtf8(const std::string& s);
 bool ParseDecimal(const std::string& text, double* value);
 
 // "" when `path` is a regular file of at most `max_bytes`, else why not: "no such file",
-// "is not a regular file (a FIFO)", "is 300 MiB, more than the 256 MiB limit", ...
+// "it is a directory", "it is not a regular file (a FIFO)", "it is 300 MiB, more than the 256 MiB
+// limit for this input".
 std::string CheckInputFile(const std::string& path, std::uintmax_t max_bytes);
 
 // The estimator's options: defaults overridden by the `estimator:` section (validated on load).

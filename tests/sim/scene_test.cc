@@ -210,7 +210,7 @@ TEST_F(SceneFiles, OutOfRangeValues) {
                  "trajectory: {poses: [[0,50,30,0,0,0]]}\n");
   };
   EXPECT_NE(cam("width: 0, height: 384, hfov_deg: 55")
-                .find("camera.width: expected a positive integer, got '0'"),
+                .find("camera.width: expected a positive integer of at most 16384, got '0'"),
             std::string::npos);
   EXPECT_NE(cam("width: 512, height: -4, hfov_deg: 55")
                 .find("camera.height: expected a positive integer"),
@@ -225,10 +225,10 @@ TEST_F(SceneFiles, OutOfRangeValues) {
             std::string::npos);
   EXPECT_NE(Error("camera: {width: 5, height: 5, hfov_deg: 50}\nbeacons: [[0,0,0],[1,0,0]]\n"
                   "trajectory: {poses: [[0,50,30,0,0,0]]}\n")
-                .find("s.yaml:2:10: beacons: expected a list of at least 3 beacons"),
+                .find("s.yaml:2:10: beacons: expected a list of at least 3 (at most 1000) beacons"),
             std::string::npos);
   EXPECT_NE(Error(Minimal("prior: {sigma: [1, 1, -1, 1, 1, 1]}\n"))
-                .find("prior.sigma: expected non-negative"),
+                .find("prior.sigma[2]: expected a standard deviation in [0, 1000] m, got '-1'"),
             std::string::npos);
 }
 
@@ -237,11 +237,17 @@ TEST_F(SceneFiles, StepThatNeverReachesItsEnd) {
       "",
       "trajectory:\n  segments:\n    - from: [0, 80, 60, 0, 0, 0]\n      to: [0, 45, 25, 0, 0, 0]\n"
       "      step: [0, -0.3, -0.5, 0, 0, 0]\n"));
-  EXPECT_NE(e.find("s.yaml:13:13: trajectory.segments[0].step: expected"), std::string::npos) << e;
+  EXPECT_NE(
+      e.find("s.yaml:13:17: trajectory.segments[0].step[1]: expected a step that reaches `to` "
+             "in a whole number of steps, got '-0.3'"),
+      std::string::npos)
+      << e;
   const std::string away = Error(Minimal("",
                                          "trajectory:\n  segments:\n    - {from: [0,80,60,0,0,0], "
                                          "to: [0,45,25,0,0,0], step: [0,0.5,0.5,0,0,0]}\n"));
-  EXPECT_NE(away.find("whole number of steps"), std::string::npos) << away;
+  EXPECT_NE(away.find("step[1]: expected a step toward `to` (from 80 to 45), got '0.5'"),
+            std::string::npos)
+      << away;
 }
 
 TEST_F(SceneFiles, MissingCsvAndBadCsvRow) {
