@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -91,6 +95,66 @@ TEST_F(BrokenGltf, NoMesh) {
 TEST_F(BrokenGltf, MalformedJson) {
   const std::string e = Load(Write("bad.gltf", R"({"asset": {"version": "2.0"}, "nodes": [)"));
   EXPECT_NE(e.find("bad.gltf: not a valid glTF 2.0 file"), std::string::npos) << e;
+}
+
+// One triangle as a .gltf with its buffer beside it (positions, then normals, all float32).
+class GeometryGltf : public BrokenGltf {
+ protected:
+  std::string Triangle(const std::array<float, 9>& pos, const std::string& node = "{\"mesh\": 0}",
+                       const std::array<float, 9>& nrm = {0, 0, 1, 0, 0, 1, 0, 0, 1}) {
+    std::string bin(72, '\0');
+    std::memcpy(&bin[0], pos.data(), 36);
+    std::memcpy(&bin[36], nrm.data(), 36);
+    Write("tri.bin", bin);
+    return Write("tri.gltf",
+                 R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+                     "nodes": [)" +
+                     node + R"(],
+                     "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}}]}],
+                     "buffers": [{"uri": "tri.bin", "byteLength": 72}],
+                     "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
+                                     {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
+                     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3,
+                                    "type": "VEC3"},
+                                   {"bufferView": 1, "componentType": 5126, "count": 3,
+                                    "type": "VEC3"}]})");
+  }
+};
+
+TEST_F(GeometryGltf, AValidTriangleLoads) {
+  MeshData m;
+  EXPECT_EQ(LoadGltfMesh(Triangle({0, 0, 0, 1, 0, 0, 0, 1, 0}), &m), "");
+  EXPECT_EQ(m.indices.size(), 3u);
+}
+
+TEST_F(GeometryGltf, NonFiniteOrAbsurdGeometryNamesTheAccessor) {
+  const float nan = std::nanf("");
+  const std::string a = Load(Triangle({0, 0, 0, nan, 0, 0, 0, 1, 0}));
+  EXPECT_NE(a.find("tri.gltf: mesh 0 primitive 0 (accessor 0, POSITION): vertex 1 is not finite"),
+            std::string::npos)
+      << a;
+  const std::string b = Load(Triangle({0, 0, 0, 1, 0, 0, 0, 3e38f, 0}));
+  EXPECT_NE(b.find("tri.gltf: mesh 0 primitive 0 (accessor 0, POSITION): vertex 2 lies at"),
+            std::string::npos)
+      << b;
+  const std::string c =
+      Load(Triangle({0, 0, 0, 1, 0, 0, 0, 1, 0}, R"({"mesh": 0, "scale": [1e30, 1, 1]})"));
+  EXPECT_NE(c.find("after the node transforms, outside ±100000 m"), std::string::npos) << c;
+  const std::string d = Load(
+      Triangle({0, 0, 0, 1, 0, 0, 0, 1, 0}, R"({"mesh": 0})", {0, 0, 1, 0, 0, INFINITY, 0, 0, 1}));
+  EXPECT_NE(d.find("(accessor 1, NORMAL): normal 1 is not finite"), std::string::npos) << d;
+}
+
+TEST_F(GeometryGltf, SpecialFilesAreNamedAsSuch) {
+  const std::string fifo = (dir_ / "fifo.glb").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(Load(fifo), fifo + ": cannot open glTF file (it is not a regular file (a FIFO))");
+  EXPECT_EQ(Load(dir_.string()), dir_.string() + ": cannot open glTF file (it is a directory)");
+  // A buffer that is a FIFO is refused, not read (reading it would block forever).
+  const std::string gltf = Triangle({0, 0, 0, 1, 0, 0, 0, 1, 0});
+  fs::remove(dir_ / "tri.bin");
+  ASSERT_EQ(::mkfifo((dir_ / "tri.bin").c_str(), 0600), 0);
+  EXPECT_NE(Load(gltf).find("it is not a regular file (a FIFO)"), std::string::npos) << Load(gltf);
 }
 
 }  // namespace
