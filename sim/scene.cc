@@ -538,12 +538,15 @@ void ReadCsvTrajectory(const MapReader& r, const YAML::Node& node, const std::st
            "'" + ShownText(p.string(), 200) + "' (empty)");
 }
 
-void ReadTrajectory(MapReader& root, const std::string& scene_dir, Scene* s) {
+// `file_alone`: the file is checked before --set overrides, which may raise max_frames; the cap
+// is then the largest allowed.
+void ReadTrajectory(MapReader& root, const std::string& scene_dir, Scene* s, bool file_alone) {
   if (!root.Has("trajectory"))
     root.Fail(YAML::Node(), "trajectory", "a trajectory (segments, poses or csv; required)",
               "nothing");
   MapReader t(root.file(), root.Node("trajectory"), "trajectory");
-  s->max_frames = t.Int("max_frames", kDefaultMaxFrames, 1, kMaxMaxFrames);
+  const int max_frames = t.Int("max_frames", kDefaultMaxFrames, 1, kMaxMaxFrames);
+  s->max_frames = file_alone ? kMaxMaxFrames : max_frames;
   const int kinds = t.Has("segments") + t.Has("poses") + t.Has("csv");
   if (kinds != 1)
     t.Fail(YAML::Node(), "trajectory", "exactly one of segments, poses or csv",
@@ -577,6 +580,7 @@ void ReadTrajectory(MapReader& root, const std::string& scene_dir, Scene* s) {
     ReadCsvTrajectory(t, t.Node("csv"), scene_dir, s);
   }
   t.RejectUnknown();
+  s->max_frames = max_frames;
 }
 
 void ReadPrior(MapReader& root, Scene* s) {
@@ -697,8 +701,10 @@ void ReadParamSections(MapReader& root, Scene* s) {
 
 namespace {
 
-// Fills *scene from a parsed scene file (path: for messages and relative paths).
-std::string ParseScene(const YAML::Node& root, const std::string& path, Scene* scene) {
+// Fills *scene from a parsed scene file (path: for messages and relative paths); `file_alone` as
+// for ReadTrajectory.
+std::string ParseScene(const YAML::Node& root, const std::string& path, Scene* scene,
+                       bool file_alone = false) {
   Scene s;
   s.path = path;
   try {
@@ -710,7 +716,7 @@ std::string ParseScene(const YAML::Node& root, const std::string& path, Scene* s
     s.prior.seed = s.seed;
     ReadCamera(r, &s);
     ReadBeacons(r, &s);
-    ReadTrajectory(r, dir.empty() ? "." : dir, &s);
+    ReadTrajectory(r, dir.empty() ? "." : dir, &s, file_alone);
     ReadPrior(r, &s);
     ReadRender(r, dir.empty() ? "." : dir, &s);
     ReadParamSections(r, &s);
@@ -796,7 +802,7 @@ std::string LoadScene(const std::string& path, Scene* scene,
     if (!overrides.empty()) {
       // The file must be valid on its own; then an error is the overrides'.
       Scene base;
-      if (std::string e = LoadScene(path, &base); !e.empty()) return e;
+      if (std::string e = ParseScene(root, path, &base, /*file_alone=*/true); !e.empty()) return e;
       for (const auto& o : overrides)
         if (std::string e = ApplyOverride(root, o); !e.empty()) return e;
       Scene out;

@@ -121,6 +121,10 @@ TEST_F(InputLimits, FramesAreCappedByMaxFrames) {
   Write("two.csv", "0,80,60,0,0,0\n0,79,59,0,0,0\n");
   EXPECT_HAS(Error(Minimal("", "trajectory:\n  max_frames: 1\n  csv: two.csv\n")),
              "two.csv:2: trajectory.csv: expected at most 1 frames");
+  // --set raises the cap of a file that exceeds it on its own.
+  std::string many = "trajectory:\n  max_frames: 50\n  segments:\n" + Segment(70);
+  EXPECT_HAS(Error(Minimal("", many)), "expected at most 50 frames");
+  EXPECT_EQ(Error(Minimal("", many), {"trajectory.max_frames=71"}), "");
   EXPECT_HAS(Error(Minimal("", small), {"trajectory.max_frames=1e12"}),
              "trajectory.max_frames: expected an integer in [1, 10000000], got '1e12'");
 }
