@@ -149,6 +149,13 @@ TEST_F(InputLimits, StepThatOvershootsIsAnError) {
                     "25, 0, 0, 0], step: [0, -3000, -3000, 0, 0, 0]}\n")),
       "s.yaml:11:72: trajectory.segments[0].step[1]: expected a step no longer than the distance "
       "from `from` to `to` (35), got '-3000'");
+  // A factor of 1e7: within the old whole-number tolerance of 0 steps, it became one frame at `to`.
+  EXPECT_HAS(
+      Error(Minimal("",
+                    "trajectory:\n  segments:\n    - {from: [0, 80, 60, 0, 0, 0], to: [0, "
+                    "79.999, 60, 0, 0, 0], step: [0, -10000, 0, 0, 0, 0]}\n")),
+      "trajectory.segments[0].step[1]: expected a step no longer than the distance from `from` to "
+      "`to` (0.001");
 }
 
 // Item 10: every number has a physical range.
