@@ -51,6 +51,7 @@ const OptionSpec* FindSpec(const std::string& key) {
 // "" or "expected ..., got ..." for a value of the given key.
 std::string CheckValue(const OptionSpec& s, double value) {
   std::ostringstream e;
+  e.precision(15);  // integers print whole (3000000000, not 3e+09)
   const bool finite = std::isfinite(value);
   const bool integral_ok = !s.integral || (finite && value == std::floor(value) && value <= 1e9);
   const bool range_ok =

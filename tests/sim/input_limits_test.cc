@@ -336,6 +336,9 @@ TEST_F(InputLimits, MessagesCutAndEscapeWhatTheyEcho) {
              "s.yaml:13:3: estimator.bogus: unknown key (expected one of");
   EXPECT_HAS(Error(Minimal("detectors:\n  harris:\n    bogus: {a: 1}\n")),
              "s.yaml:14:5: detectors.harris.bogus: unknown key (expected one of");
+  EXPECT_HAS(Error(Minimal(), {"estimator.max_iterations=3000000000"}),
+             "estimator.max_iterations: expected an integer >= 1 for max_iterations, got "
+             "3000000000");
   EXPECT_EQ(ShownText(std::string(100, 'a'), 10), "aaaaaaaaaa...(100 bytes)");
   EXPECT_EQ(ShownText("\xc3\xa9\x1b\x7f\xff\\"), "\xc3\xa9\\x1b\\x7f\\xff\\\\");
 }
