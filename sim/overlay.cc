@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/format.h"
+
 namespace mvrp {
 namespace {
 
@@ -24,19 +26,17 @@ std::vector<std::string> OverlayText(const OverlayCaption& caption, const Pose& 
                                      const DetectorChain::Frame& frame) {
   int visible = 0;
   for (const auto& b : beacons) visible += b.visible;
-  char line1[256], line2[256];
-  std::snprintf(line1, sizeof line1,
-                "frame %d/%d  %s  %s  visible %d  points %zu  pairs %zu  rejected %zu%s%s",
-                caption.frame, caption.last_frame, caption.detector.c_str(),
-                ToString(frame.mvrp.status), visible, frame.extracted.size(),
-                frame.mvrp.pairs.size(), frame.mvrp.rejected.size(),
-                caption.note.empty() ? "" : "  ", caption.note.c_str());
+  const std::string line1 =
+      Format("frame %d/%d  %s  %s  visible %d  points %zu  pairs %zu  rejected %zu%s%s",
+             caption.frame, caption.last_frame, caption.detector.c_str(),
+             ToString(frame.mvrp.status), visible, frame.extracted.size(), frame.mvrp.pairs.size(),
+             frame.mvrp.rejected.size(), caption.note.empty() ? "" : "  ", caption.note.c_str());
   Eigen::Matrix<double, 6, 1> e = frame.mvrp.pose.Vector() - truth.Vector();
   for (int i = 3; i < 6; ++i) e[i] = WrapDegrees(e[i]);
   for (int i = 0; i < 6; ++i) e[i] = std::round(e[i] * 1e3) / 1e3 + 0.0;  // no "-0.000"
-  std::snprintf(line2, sizeof line2,
-                "error x %+.3f y %+.3f z %+.3f m  psi %+.2f theta %+.2f phi %+.2f deg", e[0], e[1],
-                e[2], e[3], e[4], e[5]);
+  const std::string line2 =
+      Format("error x %+.3f y %+.3f z %+.3f m  psi %+.2f theta %+.2f phi %+.2f deg", e[0], e[1],
+             e[2], e[3], e[4], e[5]);
   return {line1, line2};
 }
 
