@@ -43,6 +43,8 @@ std::string Intrinsics::Check() const {
     e << "focal lengths must be positive, got fx=" << fx << " fy=" << fy;
   else if (!std::isfinite(cx) || !std::isfinite(cy))
     e << "principal point must be finite";
+  else
+    return CheckDistortion(*this);
   return e.str();
 }
 
@@ -50,6 +52,76 @@ Eigen::Matrix3d Intrinsics::K() const {
   Eigen::Matrix3d k;
   k << fx, 0, cx, 0, fy, cy, 0, 0, 1;
   return k;
+}
+
+bool NormalizedFromPixel(const Intrinsics& K, const Eigen::Vector2d& uv, Eigen::Vector2d* xy) {
+  const Eigen::Vector2d target((uv.x() - K.cx) / K.fx, (uv.y() - K.cy) / K.fy);
+  if (K.distortion.IsZero()) {
+    *xy = target;
+    return true;
+  }
+  const Distortion& d = K.distortion;
+  Eigen::Vector2d x = target;
+  for (int it = 0; it < 50; ++it) {
+    double xd, yd;
+    Distort(d, x.x(), x.y(), &xd, &yd);
+    const Eigen::Vector2d f(xd - target.x(), yd - target.y());
+    if (f.norm() < 1e-14) {
+      *xy = x;
+      return true;
+    }
+    // Jacobian of Distort.
+    const double r2 = x.squaredNorm();
+    const double s = 1 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+    const double ds = d.k1 + r2 * (2 * d.k2 + 3 * d.k3 * r2);  // d s / d r²
+    Eigen::Matrix2d J;
+    J(0, 0) = s + 2 * ds * x.x() * x.x() + 2 * d.p1 * x.y() + 6 * d.p2 * x.x();
+    J(0, 1) = 2 * ds * x.x() * x.y() + 2 * d.p1 * x.x() + 2 * d.p2 * x.y();
+    J(1, 0) = J(0, 1);
+    J(1, 1) = s + 2 * ds * x.y() * x.y() + 6 * d.p1 * x.y() + 2 * d.p2 * x.x();
+    const double det = J.determinant();
+    if (!(std::abs(det) > 1e-12) || !x.allFinite()) return false;
+    x -= J.inverse() * f;
+  }
+  return false;
+}
+
+std::string CheckDistortion(const Intrinsics& K) {
+  if (K.distortion.IsZero()) return "";
+  const Distortion& d = K.distortion;
+  for (double c : {d.k1, d.k2, d.p1, d.p2, d.k3})
+    if (!std::isfinite(c)) return "distortion coefficients must be finite";
+  // The largest undistorted radius the image needs: its corners' distorted radius, undistorted
+  // radially, plus 20 %. Along that range the radial map r -> r s(r²) must increase.
+  double rd = 0;
+  for (double u : {-0.5, K.width - 0.5})
+    for (double v : {-0.5, K.height - 0.5})
+      rd = std::max(rd, std::hypot((u - K.cx) / K.fx, (v - K.cy) / K.fy));
+  const auto radial = [&](double r) {
+    const double r2 = r * r;
+    return r * (1 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3)));
+  };
+  double prev = 0;
+  for (int i = 1; i <= 4000; ++i) {
+    const double r = 3.0 * rd * i / 4000.0;
+    const double f = radial(r);
+    if (!(f > prev)) {
+      std::ostringstream e;
+      e << "the lens model (k1, k2, k3) folds over at normalised radius " << r
+        << ", inside the image (it reaches " << rd << " at the corners): not a physical lens";
+      return e.str();
+    }
+    if (f > 1.2 * rd) break;
+    prev = f;
+  }
+  for (double u : {-0.5, 0.5 * K.width, K.width - 0.5})
+    for (double v : {-0.5, 0.5 * K.height, K.height - 0.5}) {
+      Eigen::Vector2d xy;
+      if (!NormalizedFromPixel(K, Eigen::Vector2d(u, v), &xy))
+        return "the lens model cannot be inverted at pixel (" + std::to_string(u) + ", " +
+               std::to_string(v) + "): the tangential terms p1, p2 are too large";
+    }
+  return "";
 }
 
 Eigen::Matrix4d CameraFromUav(double pitch_deg) {
@@ -109,7 +181,7 @@ Projection Project(const Intrinsics& K, const Eigen::Matrix4d& camera_from_tanke
   p.depth = pc.z();
   p.in_front = pc.z() > 0;
   if (p.in_front) {
-    p.uv << K.fx * pc.x() / pc.z() + K.cx, K.fy * pc.y() / pc.z() + K.cy;
+    PixelFromCamera(K, pc.data(), p.uv.data());
     p.in_image = p.uv.x() >= -0.5 && p.uv.x() < K.width - 0.5 && p.uv.y() >= -0.5 &&
                  p.uv.y() < K.height - 0.5;
   }

@@ -16,7 +16,11 @@
 // A point at elevation alpha straight ahead lands on the optical axis.
 //
 // Pixels: OpenCV's convention. Integer coordinates are pixel centres, origin top-left, v down:
-//     u = fx x_C / z_C + cx,   v = fy y_C / z_C + cy.
+//     u = fx x_C / z_C + cx,   v = fy y_C / z_C + cy
+// for a pinhole; with lens distortion (Brown–Conrady, OpenCV's k1, k2, p1, p2, k3) the normalised
+// point (x, y) = (x_C / z_C, y_C / z_C) is distorted first (Distort below) and then scaled by K.
+// PixelFromCamera is the one projection every caller uses (truth, matching, the LM residual with
+// Ceres Jets, the covariance); NormalizedFromPixel inverts it.
 // A pixel (i, j) covers [i - 0.5, i + 0.5) x [j - 0.5, j + 0.5); "in the image" means inside that
 // area of some pixel. The renderer's GL projection (render/) is built from these K so that it draws
 // a point exactly where this model projects it.
@@ -47,10 +51,29 @@ struct Pose {
   static Pose FromParams(const Eigen::Matrix<double, 6, 1>& p);
 };
 
-// Pinhole intrinsics K of §4.1 with the image size.
+// Brown–Conrady lens distortion of a normalised image point (x, y), OpenCV's model:
+//     r² = x² + y²,  s = 1 + k1 r² + k2 r⁴ + k3 r⁶,
+//     x_d = x s + 2 p1 x y + p2 (r² + 2 x²),   y_d = y s + p1 (r² + 2 y²) + 2 p2 x y.
+struct Distortion {
+  double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;
+  bool IsZero() const { return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0 && k3 == 0; }
+};
+
+template <typename T>
+void Distort(const Distortion& d, const T& x, const T& y, T* xd, T* yd) {
+  const T r2 = x * x + y * y;
+  const T s = T(1) + r2 * (T(d.k1) + r2 * (T(d.k2) + r2 * T(d.k3)));
+  const T xo = x * s + T(2 * d.p1) * x * y + T(d.p2) * (r2 + T(2) * x * x);
+  const T yo = y * s + T(d.p1) * (r2 + T(2) * y * y) + T(2 * d.p2) * x * y;
+  *xd = xo;
+  *yd = yo;
+}
+
+// Pinhole intrinsics K of §4.1 with the image size, and the lens distortion.
 struct Intrinsics {
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
+  Distortion distortion;
 
   // Square pixels from a horizontal field of view; principal point (W/2, H/2) as in §5.1.
   static Intrinsics FromHorizontalFov(int width, int height, double hfov_deg);
@@ -96,6 +119,29 @@ void CameraFromTankerPoint(const T* params, double pitch_rad, const T* p_t, T* p
   p_c[1] = sa * yu - ca * zu;
   p_c[2] = ca * yu + sa * zu;
 }
+
+// The one projection: a camera-frame point with z_C > 0 to pixels (pinhole, then the lens).
+template <typename T>
+void PixelFromCamera(const Intrinsics& K, const T* p_c, T* uv) {
+  if (K.distortion.IsZero()) {
+    uv[0] = T(K.fx) * p_c[0] / p_c[2] + T(K.cx);
+    uv[1] = T(K.fy) * p_c[1] / p_c[2] + T(K.cy);
+    return;
+  }
+  T xd, yd;
+  Distort(K.distortion, T(p_c[0] / p_c[2]), T(p_c[1] / p_c[2]), &xd, &yd);
+  uv[0] = T(K.fx) * xd + T(K.cx);
+  uv[1] = T(K.fy) * yd + T(K.cy);
+}
+
+// The inverse: the undistorted normalised point (x_C / z_C, y_C / z_C) whose image is the pixel
+// uv (Newton's method on Distort, to 1e-14). False when it does not converge (a pixel outside the
+// region where the lens model is one-to-one).
+bool NormalizedFromPixel(const Intrinsics& K, const Eigen::Vector2d& uv, Eigen::Vector2d* xy);
+
+// Empty when the distortion is one-to-one over the image (the radial factor's derivative stays
+// positive out to the image corners' radius, with a margin), else what is wrong.
+std::string CheckDistortion(const Intrinsics& K);
 
 // The rigid transforms of the chain, as 4x4 matrices.
 Eigen::Matrix4d CameraFromUav(double pitch_deg);

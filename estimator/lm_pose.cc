@@ -13,11 +13,12 @@ namespace {
 // (metres, radians) and the beacon FP_T in the tanker frame,
 //     p_C = M(params) FP_T = M_e Rx(alpha)^T (t + Rz(psi) Rx(theta) Ry(phi) FP_T),
 //     r   = ( fx x_C / z_C + u0 - u_E ,  fy y_C / z_C + v0 - v_E ),
-// where (u_E, v_E) is the matched extracted point. Undefined (returns false) for z_C <= 0.
+// where (u_E, v_E) is the matched extracted point (with lens distortion, the normalised point is
+// distorted before K: PixelFromCamera). Undefined (returns false) for z_C <= 0.
 struct ReprojectionError {
   ReprojectionError(const Intrinsics& K, double pitch_rad, const Eigen::Vector3d& p_tanker,
                     const Eigen::Vector2d& observed)
-      : fx(K.fx), fy(K.fy), cx(K.cx), cy(K.cy), pitch_rad(pitch_rad), p_t(p_tanker), uv(observed) {}
+      : K(K), pitch_rad(pitch_rad), p_t(p_tanker), uv(observed) {}
 
   template <typename T>
   bool operator()(const T* const params, T* residuals) const {
@@ -25,8 +26,10 @@ struct ReprojectionError {
     T p_c[3];
     CameraFromTankerPoint(params, pitch_rad, point, p_c);
     if (!(p_c[2] > T(kMinDepth))) return false;
-    residuals[0] = T(fx) * p_c[0] / p_c[2] + T(cx) - T(uv.x());
-    residuals[1] = T(fy) * p_c[1] / p_c[2] + T(cy) - T(uv.y());
+    T px[2];
+    PixelFromCamera(K, p_c, px);
+    residuals[0] = px[0] - T(uv.x());
+    residuals[1] = px[1] - T(uv.y());
     return true;
   }
 
@@ -38,7 +41,8 @@ struct ReprojectionError {
   }
 
   static constexpr double kMinDepth = 1e-6;  // metres
-  double fx, fy, cx, cy, pitch_rad;
+  Intrinsics K;
+  double pitch_rad;
   Eigen::Vector3d p_t;
   Eigen::Vector2d uv;
 };

@@ -29,7 +29,10 @@ bool SolvePnpPose(const Intrinsics& K, double pitch_deg,
 
   bool ok = false;
   try {
-    ok = cv::solvePnP(object, image, camera_matrix, cv::noArray(), rvec, tvec,
+    const Distortion& d = K.distortion;
+    const cv::Mat dist = (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
+    ok = cv::solvePnP(object, image, camera_matrix,
+                      d.IsZero() ? cv::noArray() : cv::InputArray(dist), rvec, tvec,
                       /*useExtrinsicGuess=*/true, cv::SOLVEPNP_ITERATIVE);
   } catch (const cv::Exception&) {
     return false;
