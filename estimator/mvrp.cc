@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 
 #include "estimator/lm_pose.h"
@@ -19,63 +20,46 @@ double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// Option keys, one table: name, whether integral, and the valid range (inclusive lower bound when
-// lower_inclusive, else strict).
-struct OptionSpec {
-  const char* key;
-  bool integral;
-  double lower;
-  bool lower_inclusive;
-  double upper = 1e300;  // inclusive
-};
-constexpr OptionSpec kOptionSpecs[] = {
-    {"t1_px", false, 0.0, true},
-    {"t2_percent", false, 0.0, true},
-    {"max_iterations", true, 1.0, true},
-    {"tolerance", false, 0.0, false},
-    {"lm_max_iterations", true, 1.0, true},
-    {"diverged_rms_px", false, 0.0, false},
-    {"diverged_step_m", false, 0.0, false},
-    {"diverged_step_deg", false, 0.0, false},
-    {"gross_error_worst_only", true, 0.0, true, 1.0},
-    {"min_pairs", true, 3.0, true, 1000.0},
-};
-
-const OptionSpec* FindSpec(const std::string& key) {
-  for (const OptionSpec& s : kOptionSpecs) {
-    if (key == s.key) return &s;
-  }
-  return nullptr;
+// The option keys, listed once: v(key, field, lower, lower_inclusive, upper) for every scene key,
+// in declaration order (O is MvrpOptions or const MvrpOptions). Integral fields need whole
+// numbers; booleans are 0 or 1.
+template <class O, class V>
+void VisitOptions(O& o, V&& v) {
+  constexpr double kNoUpper = 1e300;
+  v("t1_px", o.t1_px, 0.0, true, kNoUpper);
+  v("t2_percent", o.t2_percent, 0.0, true, kNoUpper);
+  v("max_iterations", o.max_iterations, 1.0, true, kNoUpper);
+  v("tolerance", o.tolerance, 0.0, false, kNoUpper);
+  v("lm_max_iterations", o.lm_max_iterations, 1.0, true, kNoUpper);
+  v("diverged_rms_px", o.diverged_rms_px, 0.0, false, kNoUpper);
+  v("diverged_step_m", o.diverged_step_m, 0.0, false, kNoUpper);
+  v("diverged_step_deg", o.diverged_step_deg, 0.0, false, kNoUpper);
+  v("gross_error_worst_only", o.gross_error_worst_only, 0.0, true, 1.0);
+  v("min_pairs", o.min_pairs, 3.0, true, 1000.0);
+  v("integrity", o.integrity, 0.0, true, 1.0);
+  v("integrity_risk", o.integrity_risk, 0.0, false, 0.5);
+  v("false_alarm", o.false_alarm, 0.0, false, 0.5);
+  v("alert_limit_m", o.alert_limit_m, 0.0, false, kNoUpper);
+  v("alert_limit_deg", o.alert_limit_deg, 0.0, false, kNoUpper);
+  v("exclusion", o.exclusion, 0.0, true, 1.0);
 }
 
 // "" or "expected ..., got ..." for a value of the given key.
-std::string CheckValue(const OptionSpec& s, double value) {
+template <class T>
+std::string CheckValue(const char* key, double value, double lower, bool lower_inclusive,
+                       double upper) {
+  constexpr bool integral = !std::is_floating_point_v<T>;
   std::ostringstream e;
   const bool finite = std::isfinite(value);
-  const bool integral_ok = !s.integral || (finite && value == std::floor(value) && value <= 1e9);
+  const bool integral_ok = !integral || (finite && value == std::floor(value) && value <= 1e9);
   const bool range_ok =
-      finite && (s.lower_inclusive ? value >= s.lower : value > s.lower) && value <= s.upper;
+      finite && (lower_inclusive ? value >= lower : value > lower) && value <= upper;
   if (integral_ok && range_ok) return "";
-  e << "expected " << (s.integral ? "an integer " : "a finite number ")
-    << (s.lower_inclusive ? ">= " : "> ") << s.lower;
-  if (s.upper < 1e300) e << " and <= " << s.upper;
-  e << " for " << s.key << ", got " << value;
+  e << "expected " << (integral ? "an integer " : "a finite number ")
+    << (lower_inclusive ? ">= " : "> ") << lower;
+  if (upper < 1e300) e << " and <= " << upper;
+  e << " for " << key << ", got " << value;
   return e.str();
-}
-
-double* Field(MvrpOptions* o, const std::string& key, int** int_field) {
-  *int_field = nullptr;
-  if (key == "t1_px") return &o->t1_px;
-  if (key == "t2_percent") return &o->t2_percent;
-  if (key == "tolerance") return &o->tolerance;
-  if (key == "diverged_rms_px") return &o->diverged_rms_px;
-  if (key == "diverged_step_m") return &o->diverged_step_m;
-  if (key == "diverged_step_deg") return &o->diverged_step_deg;
-  if (key == "max_iterations") *int_field = &o->max_iterations;
-  if (key == "lm_max_iterations") *int_field = &o->lm_max_iterations;
-  if (key == "gross_error_worst_only") *int_field = &o->gross_error_worst_only;
-  if (key == "min_pairs") *int_field = &o->min_pairs;
-  return nullptr;
 }
 
 // Largest parameter change, metres and radians.
@@ -110,46 +94,86 @@ bool Diverged(const Pose& result, const Pose& initial, double rms, const MvrpOpt
   return false;
 }
 
+// The status of a solved frame (mvrp.h): the integrity check (with exclusion under the integrity
+// rule, re-solving with `solve`), then the divergence rules on the final solution.
+void Finish(const Intrinsics& K, double pitch_deg, const std::vector<Eigen::Vector3d>& beacons,
+            const std::vector<Eigen::Vector2d>& extracted, const Pose& initial,
+            const MvrpOptions& o, int frames_since_trusted, const SubsetSolver& solve,
+            FrameEstimate* out) {
+  out->integrity =
+      CheckIntegrity(K, pitch_deg, beacons, extracted, o.Integrity(), solve, &out->pairs, &out->pose);
+  out->pose = WrapAngles(out->pose);
+  out->reproj_rms_px = ReprojectionRms(K, pitch_deg, beacons, extracted, out->pairs, out->pose);
+  if (Diverged(out->pose, initial, out->reproj_rms_px, o, frames_since_trusted)) {
+    out->status = FrameStatus::kDiverged;
+  } else if (!o.integrity) {
+    out->status = FrameStatus::kOk;
+  } else {
+    switch (out->integrity.verdict) {
+      case IntegrityVerdict::kPassed:
+        out->status = FrameStatus::kOk;
+        break;
+      case IntegrityVerdict::kUnchecked:
+        out->status = FrameStatus::kUnchecked;
+        break;
+      case IntegrityVerdict::kInconsistent:
+        out->status = FrameStatus::kInconsistent;
+        break;
+      case IntegrityVerdict::kUnavailable:
+        out->status = FrameStatus::kUnavailable;
+        break;
+    }
+  }
+}
+
 }  // namespace
 
 std::string MvrpOptions::Check() const {
-  const std::map<std::string, double> values = MvrpOptionValues(*this);
-  for (const OptionSpec& s : kOptionSpecs) {
-    const std::string e = CheckValue(s, values.at(s.key));
-    if (!e.empty()) return e;
-  }
-  return "";
+  std::string e;
+  VisitOptions(*this, [&](const char* key, const auto& field, double lo, bool lo_in, double hi) {
+    using T = std::decay_t<decltype(field)>;
+    if (e.empty()) e = CheckValue<T>(key, static_cast<double>(field), lo, lo_in, hi);
+  });
+  if (e.empty() && !(std::isfinite(sigma_px) && sigma_px > 0))
+    e = "expected a finite number > 0 for sigma_px, got " + std::to_string(sigma_px);
+  return e;
+}
+
+IntegrityOptions MvrpOptions::Integrity() const {
+  IntegrityOptions o;
+  o.sigma_px = sigma_px;
+  o.integrity_risk = integrity_risk;
+  o.false_alarm = false_alarm;
+  o.alert_limit_m = alert_limit_m;
+  o.alert_limit_deg = alert_limit_deg;
+  o.exclusion = exclusion && integrity;
+  return o;
 }
 
 std::string SetMvrpOption(MvrpOptions* o, const std::string& key, double value) {
-  const OptionSpec* spec = FindSpec(key);
-  if (!spec) {
-    std::ostringstream e;
-    e << "expected one of";
-    for (const OptionSpec& s : kOptionSpecs) e << " " << s.key;
-    e << ", got '" << key << "'";
-    return e.str();
-  }
-  const std::string e = CheckValue(*spec, value);
-  if (!e.empty()) return e;
-  int* int_field = nullptr;
-  double* field = Field(o, key, &int_field);
-  if (field) *field = value;
-  if (int_field) *int_field = static_cast<int>(value);
-  return "";
+  bool found = false;
+  std::string e;
+  VisitOptions(*o, [&](const char* k, auto& field, double lo, bool lo_in, double hi) {
+    using T = std::decay_t<decltype(field)>;
+    if (found || key != k) return;
+    found = true;
+    e = CheckValue<T>(k, value, lo, lo_in, hi);
+    if (e.empty()) field = static_cast<T>(value);
+  });
+  if (found) return e;
+  std::ostringstream u;
+  u << "expected one of";
+  VisitOptions(*o, [&](const char* k, auto&, double, bool, double) { u << " " << k; });
+  u << ", got '" << key << "'";
+  return u.str();
 }
 
 std::map<std::string, double> MvrpOptionValues(const MvrpOptions& o) {
-  return {{"t1_px", o.t1_px},
-          {"t2_percent", o.t2_percent},
-          {"max_iterations", o.max_iterations},
-          {"tolerance", o.tolerance},
-          {"lm_max_iterations", o.lm_max_iterations},
-          {"diverged_rms_px", o.diverged_rms_px},
-          {"diverged_step_m", o.diverged_step_m},
-          {"diverged_step_deg", o.diverged_step_deg},
-          {"gross_error_worst_only", o.gross_error_worst_only},
-          {"min_pairs", o.min_pairs}};
+  std::map<std::string, double> values;
+  VisitOptions(o, [&](const char* k, const auto& field, double, bool, double) {
+    values[k] = static_cast<double>(field);
+  });
+  return values;
 }
 
 const char* ToString(FrameStatus s) {
@@ -160,8 +184,18 @@ const char* ToString(FrameStatus s) {
       return "lost";
     case FrameStatus::kDiverged:
       return "diverged";
+    case FrameStatus::kUnchecked:
+      return "unchecked";
+    case FrameStatus::kInconsistent:
+      return "inconsistent";
+    case FrameStatus::kUnavailable:
+      return "unavailable";
   }
   return "?";
+}
+
+bool UsableAsInitialValue(FrameStatus s) {
+  return s == FrameStatus::kOk || s == FrameStatus::kUnavailable || s == FrameStatus::kUnchecked;
 }
 
 MvrpEstimator::MvrpEstimator(const Intrinsics& K, double pitch_deg,
@@ -181,7 +215,6 @@ FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extrac
   std::vector<Eigen::Vector2d> projected(n);
   std::vector<bool> in_front(n);
   Pose current = initial;
-  bool solved = false;
   for (int pass = 0; pass < options_.max_iterations; ++pass) {
     out.iterations = pass + 1;
     // Steps 1-2: the imaging model at the current estimate and the beacons' images.
@@ -195,7 +228,7 @@ FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extrac
     // Step 4: matching and gross error elimination.
     std::vector<Match> pairs = MatchMutualNearest(projected, in_front, extracted);
     std::vector<Match> rejected;
-    EliminateGrossErrors(options_.t1_px, options_.t2_percent, options_.gross_error_worst_only != 0,
+    EliminateGrossErrors(options_.t1_px, options_.t2_percent, options_.gross_error_worst_only,
                          &pairs, &rejected);
     out.t_match_ms += MsSince(t_match);
     out.pairs = std::move(pairs);
@@ -219,18 +252,22 @@ FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extrac
       out.reproj_rms_px = ReprojectionRms(K_, pitch_deg_, beacons_, extracted, out.pairs, out.pose);
       return out;
     }
-    solved = true;
     const double change = PoseChange(next, current);
     current = next;
     if (change < options_.tolerance) break;
   }
 
+  // Here the loop ran at least once and every pass solved.
   out.pose = WrapAngles(current);
-  out.reproj_rms_px = ReprojectionRms(K_, pitch_deg_, beacons_, extracted, out.pairs, out.pose);
-  out.status =
-      solved && !Diverged(out.pose, initial, out.reproj_rms_px, options_, frames_since_trusted)
-          ? FrameStatus::kOk
-          : FrameStatus::kDiverged;
+  const auto t_fde = Clock::now();
+  const SubsetSolver solve = [&](const std::vector<Match>& subset, Pose* p) {
+    Pose next = *p;
+    if (!SolveLmPose(K_, pitch_deg_, beacons_, extracted, subset, *p, lm, &next)) return false;
+    *p = next;
+    return true;
+  };
+  Finish(K_, pitch_deg_, beacons_, extracted, initial, options_, frames_since_trusted, solve, &out);
+  out.t_lm_ms += MsSince(t_fde);
   return out;
 }
 
@@ -250,12 +287,18 @@ FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
   const auto t0 = Clock::now();
   Pose solved = initial;
   const bool ok = SolvePnpPose(K, pitch_deg, beacons, extracted, pairs, initial, &solved);
-  out.t_lm_ms = MsSince(t0);
   out.pose = WrapAngles(solved);
-  out.reproj_rms_px = ReprojectionRms(K, pitch_deg, beacons, extracted, pairs, out.pose);
-  out.status = ok && !Diverged(out.pose, initial, out.reproj_rms_px, o, frames_since_trusted)
-                   ? FrameStatus::kOk
-                   : FrameStatus::kDiverged;
+  if (!ok) {
+    out.reproj_rms_px = ReprojectionRms(K, pitch_deg, beacons, extracted, pairs, out.pose);
+    out.status = FrameStatus::kDiverged;
+    out.t_lm_ms = MsSince(t0);
+    return out;
+  }
+  const SubsetSolver solve = [&](const std::vector<Match>& subset, Pose* p) {
+    return SolvePnpPose(K, pitch_deg, beacons, extracted, subset, *p, p);
+  };
+  Finish(K, pitch_deg, beacons, extracted, initial, o, frames_since_trusted, solve, &out);
+  out.t_lm_ms = MsSince(t0);
   return out;
 }
 

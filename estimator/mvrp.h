@@ -8,14 +8,22 @@
 // parameters) or `max_iterations` passes. Step 3 (feature extraction) is the caller's: the
 // estimator takes the extracted pixels and never sees an image.
 //
-// Outcome (FrameEstimate::status):
+// Outcome (FrameEstimate::status), under the integrity rule (`integrity`, the default):
 //   lost      fewer than min_pairs (3: LM needs N_M >= 3) pairs survive elimination in some pass:
 //             the pose is `initial`, carried forward;
-//   diverged  the final reprojection RMS exceeds diverged_rms_px, or the position moved more than
-//             diverged_step_m (Euclidean) from `initial`, or any angle more than diverged_step_deg
-//             (wrapped), or the solver failed: the pose is the solver's (the caller decides what to
+//   diverged  the solver failed, or the final reprojection RMS exceeds diverged_rms_px, or the
+//             position moved more than diverged_step_m (Euclidean) from `initial`, or any angle more
+//             than diverged_step_deg (wrapped): the pose is the solver's (the caller decides what to
 //             chain);
-//   ok        otherwise.
+//   otherwise the integrity check of estimator/integrity.h at the solution, with exclusion, on the
+//   detector's nominal pixel noise sigma_px:
+//   ok            the residual test passes and both protection levels are within the alert limits;
+//   unchecked     2N - 6 = 0 (three pairs: the fit is exactly determined) or J^T J is singular;
+//   inconsistent  the test fails and exclusion found no passing subset;
+//   unavailable   the test passes but a protection level exceeds its alert limit.
+// The divergence rules apply to the final solution (after any exclusion). With integrity = 0 (the
+// paper's rule, for reproducing its Table 3) the status is ok, lost or diverged as above with the
+// integrity check skipped and no exclusion; the integrity fields are still filled (no exclusion).
 //
 // Capture range (tests/estimator/mvrp_test.cc): mutual nearest-neighbour matching needs the
 // initial projections within about half a beacon spacing of their images (beacons 2 and 3 are
@@ -40,6 +48,7 @@
 #include "estimator/covariance.h"
 #include "estimator/gross_error.h"
 #include "estimator/imaging_model.h"
+#include "estimator/integrity.h"
 #include "estimator/matching.h"
 
 namespace mvrp {
@@ -53,31 +62,51 @@ struct MvrpOptions {
   double diverged_rms_px = 3.0;    // final reprojection RMS above this -> diverged
   double diverged_step_m = 10.0;   // position change from the initial value above this -> diverged
   double diverged_step_deg = 6.0;  // any angle change above this -> diverged (see below)
-  // §4.2 step 3 removes every flagged pair, then re-tests (0, the paper). 1: remove only the
+  // §4.2 step 3 removes every flagged pair, then re-tests (false, the paper). true: remove only the
   // worst flagged pair per pass (see estimator/gross_error.h).
-  int gross_error_worst_only = 0;
+  bool gross_error_worst_only = false;
   // Fewer surviving pairs than this -> lost. 3 is the paper's N_M >= 3; with 3 the fit is exactly
   // determined and cannot be checked (RMS 0), so 4 trades availability for frames that can be.
   int min_pairs = 3;
+  // The status rule: true the integrity rule (above), false the paper's.
+  bool integrity = true;
+  double integrity_risk = 1e-3;  // estimator/integrity.h IntegrityOptions
+  double false_alarm = 1e-3;
+  double alert_limit_m = 2.0;
+  double alert_limit_deg = 3.0;
+  bool exclusion = true;
+  // The detector's nominal per-axis pixel noise. Not a scene key: the caller sets it from the
+  // detector (the detectors' `sigma_px` option, vision/detector.h).
+  double sigma_px = 1.0;
 
   // "" when valid, else the first problem ("expected ... for <key>, got ...").
   std::string Check() const;
+  // The integrity options these carry.
+  IntegrityOptions Integrity() const;
 };
 
-// Scene files set options by key (the field names above). Returns "" or
-// "expected ..., got ..."; *o is unchanged on error. Integer keys need an integral value.
+// Scene files set options by key (the field names above except sigma_px; booleans as 0/1).
+// Returns "" or "expected ..., got ..."; *o is unchanged on error. Integer keys need an integral
+// value.
 std::string SetMvrpOption(MvrpOptions* o, const std::string& key, double value);
 // Every resolved value by key.
 std::map<std::string, double> MvrpOptionValues(const MvrpOptions& o);
 
-enum class FrameStatus { kOk, kLost, kDiverged };
-const char* ToString(FrameStatus s);  // "ok", "lost", "diverged"
+enum class FrameStatus { kOk, kLost, kDiverged, kUnchecked, kInconsistent, kUnavailable };
+// "ok", "lost", "diverged", "unchecked", "inconsistent", "unavailable"
+const char* ToString(FrameStatus s);
+// Whether a solution may start the next frame (the chain's initial value): ok, unavailable and
+// unchecked (consistent or uncheckable solutions, as the paper's rule chained them), not lost,
+// diverged or inconsistent.
+bool UsableAsInitialValue(FrameStatus s);
 
 struct FrameEstimate {
   Pose pose;
   FrameStatus status = FrameStatus::kLost;
-  std::vector<Match> pairs;     // final surviving pairs (distance_px: at the last pass's matching)
+  std::vector<Match> pairs;     // final pairs (distance_px: at the last pass's matching), without
+                                // those exclusion removed (integrity.excluded)
   std::vector<Match> rejected;  // pairs removed as gross errors in the final pass
+  IntegrityResult integrity;    // at `pose` with `pairs` (excluded pairs listed there)
   int iterations = 0;           // outer passes run (== max_iterations: did not settle)
   double reproj_rms_px = 0;     // RMS of the pairs' 2-D reprojection distances at `pose`
   double t_match_ms = 0;        // steps 1-2 and 4 (projection, matching, elimination), all passes
@@ -107,7 +136,8 @@ class MvrpEstimator {
 
 // The same final correspondences solved by cv::solvePnP (SOLVEPNP_ITERATIVE, useExtrinsicGuess with
 // `initial`), converted back to the paper's (x,y,z,psi,theta,phi). Fills status (same rules as
-// Estimate), pairs, reproj_rms_px and t_lm_ms (the solvePnP call); iterations = 1, no rejections.
+// Estimate, exclusion re-solving by solvePnP), pairs, integrity, reproj_rms_px and t_lm_ms (the
+// solvePnP calls); iterations = 1, no rejections.
 FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
                                const std::vector<Eigen::Vector3d>& beacons,
                                const std::vector<Eigen::Vector2d>& extracted,

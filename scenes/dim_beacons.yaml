@@ -47,3 +47,14 @@ render:
     gamma: 2.2
     exposure: 0.8
     noise_sigma: 10
+
+# Nominal pixel noise for the integrity check (README, "Integrity"): the dim lights in 10 DN of
+# noise put the points much further off than on the other scenes; measured on this scene the way
+# the defaults are measured on the others (1.25 x the largest sigma any frame's true error called
+# for). shi-tomasi-cv locks onto wrong points at frame 0 and stays 8-12 m off: no sigma makes such
+# a chain trustworthy, and with this one it is never `ok`.
+detectors:
+  harris: {sigma_px: 1.55}
+  fast: {sigma_px: 3.1}
+  harris-cv: {sigma_px: 4.0}
+  shi-tomasi-cv: {sigma_px: 13}

@@ -24,6 +24,10 @@ double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(
 
 const char* kOracle = "oracle";
 const char* kOracleInt = "oracle-int";
+// The oracles' nominal pixel noise: exact projections (tiny, not zero: the test divides by it) and
+// whole-pixel rounding (uniform on a pixel: 1/sqrt(12) px per axis).
+constexpr double kOracleSigmaPx = 0.01;
+const double kOracleIntSigmaPx = 1.0 / std::sqrt(12.0);
 
 }  // namespace
 
@@ -47,6 +51,8 @@ struct DetectorChain::Impl {
 
 DetectorChain::~DetectorChain() = default;
 
+double DetectorChain::sigma_px() const { return impl_->options.sigma_px; }
+
 std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const std::string& name,
                                                      const Pose& prior, std::string* error) {
   std::unique_ptr<DetectorChain> c(new DetectorChain);
@@ -55,8 +61,7 @@ std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const s
   Impl& m = *c->impl_;
   m.scene = &scene;
   m.options = EstimatorOptions(scene);
-  m.estimator =
-      std::make_unique<MvrpEstimator>(scene.intrinsics, scene.pitch_deg, scene.beacons, m.options);
+  m.options.sigma_px = name == kOracle ? kOracleSigmaPx : kOracleIntSigmaPx;
   m.next_initial = prior;
   if (name != kOracle && name != kOracleInt) {
     std::string err, bad_key;
@@ -65,7 +70,10 @@ std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const s
       *error = "detector " + name + ": " + (bad_key.empty() ? "" : bad_key + ": ") + err;
       return nullptr;
     }
+    m.options.sigma_px = m.detector->nominal_sigma_px();
   }
+  m.estimator =
+      std::make_unique<MvrpEstimator>(scene.intrinsics, scene.pitch_deg, scene.beacons, m.options);
   return c;
 }
 
@@ -104,7 +112,7 @@ const DetectorChain::Frame& DetectorChain::Step(const cv::Mat& v,
   f.mvrp = m.estimator->Estimate(f.extracted, f.initial, m.frames_since_trusted);
   f.pnp = SolvePnpEstimate(m.scene->intrinsics, m.scene->pitch_deg, m.scene->beacons, f.extracted,
                            f.mvrp.pairs, f.initial, m.options, m.frames_since_trusted);
-  if (f.mvrp.status == FrameStatus::kOk) {
+  if (UsableAsInitialValue(f.mvrp.status)) {
     m.next_initial = f.mvrp.pose;
     m.frames_since_trusted = 1;
   } else {
@@ -185,6 +193,42 @@ std::string ParseFrameRange(const std::string& text, int n, std::vector<int>* fr
   return "";
 }
 
+namespace {
+
+// Error vector (m, deg; angles wrapped), estimate - truth.
+Eigen::Matrix<double, 6, 1> Error(const Pose& estimate, const Pose& truth) {
+  Eigen::Matrix<double, 6, 1> e = estimate.Vector() - truth.Vector();
+  for (int i = 3; i < 6; ++i) e[i] = WrapDegrees(e[i]);
+  return e;
+}
+
+// The integrity columns of a row and their scoring against its truth (sweep.h FrameRow).
+void ScoreIntegrity(const FrameEstimate& e, const MvrpOptions& o, FrameRow* r) {
+  const IntegrityResult& in = e.integrity;
+  r->sigma_px = o.sigma_px;
+  r->has_covariance = in.has_covariance;
+  r->sigma = in.sigma;
+  r->chi2 = in.chi2;
+  r->chi2_threshold = in.chi2_threshold;
+  r->chi2_dof = in.dof;
+  r->pl_pos_m = in.pl_pos_m;
+  r->pl_att_deg = in.pl_att_deg;
+  r->excluded.clear();
+  for (const Match& m : in.excluded)
+    r->excluded += (r->excluded.empty() ? "" : ";") + std::to_string(m.beacon);
+  const Eigen::Matrix<double, 6, 1> err = Error(r->estimate, r->truth);
+  r->pos_error_m = err.head<3>().norm();
+  r->att_error_deg = err.tail<3>().norm();
+  r->nees = 0;
+  if (in.has_covariance) r->nees = err.dot(in.cov.ldlt().solve(err));
+  const bool ok = e.status == FrameStatus::kOk;
+  r->hmi = ok && in.has_covariance &&
+           (r->pos_error_m > in.pl_pos_m || r->att_error_deg > in.pl_att_deg);
+  r->misleading = ok && (r->pos_error_m > o.alert_limit_m || r->att_error_deg > o.alert_limit_deg);
+}
+
+}  // namespace
+
 std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult* result) {
   const int n_frames = static_cast<int>(scene.trajectory.size());
   std::vector<int> frames = config.frames;
@@ -192,7 +236,8 @@ std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult*
     for (int f = 0; f < n_frames; ++f) frames.push_back(f);
 
   const Pose prior = PriorPose(scene, scene.trajectory[frames.front()]);
-  const double t1 = EstimatorOptions(scene).t1_px;
+  const MvrpOptions base_options = EstimatorOptions(scene);
+  const double t1 = base_options.t1_px;
   std::string err;
   std::vector<std::unique_ptr<DetectorChain>> chains;
   for (const auto& name : config.detectors) {
@@ -228,6 +273,8 @@ std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult*
 
     for (auto& chain : chains) {
       const DetectorChain::Frame& cf = chain->Step(v, truth);
+      MvrpOptions options = base_options;
+      options.sigma_px = chain->sigma_px();
       // The detector's pixel error: inlier pairs (within T1 of their beacon's truth projection).
       double err_sq = 0;
       int err_n = 0;
@@ -260,6 +307,7 @@ std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult*
         r.pixel_err_sq_sum = err_sq;
         r.pixel_err_count = err_n;
         r.crb_unit_sigma = crb;
+        ScoreIntegrity(*e, options, &r);
         result->rows.push_back(std::move(r));
       }
     }
@@ -287,7 +335,9 @@ Eigen::Matrix<double, 6, 1> AbsError(const FrameRow& r) {
 std::string FramesCsv(const std::vector<FrameRow>& rows) {
   std::string out =
       "frame,detector,estimator,x,y,z,psi,theta,phi,x_est,y_est,z_est,psi_est,theta_est,phi_est,"
-      "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,t_fe_ms,"
+      "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,sigma_px,"
+      "sigma_x,sigma_y,sigma_z,sigma_psi,sigma_theta,sigma_phi,chi2,chi2_dof,chi2_threshold,"
+      "pl_pos_m,pl_att_deg,excluded,pos_error_m,att_error_deg,nees,hmi,misleading,t_fe_ms,"
       "t_match_ms,t_lm_ms\n";
   char line[640];
   // Rounded to the printed precision (+ 0.0 turns -0 into 0) so that "-0.000000" never appears.
@@ -300,11 +350,38 @@ std::string FramesCsv(const std::vector<FrameRow>& rows) {
     std::snprintf(
         line, sizeof line,
         "%d,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d,%d,"
-        "%.4f,%d,%s,%.4f,%.4f,%.4f\n",
+        "%.4f,%d,%s,",
         r.frame, r.detector.c_str(), r.estimator.c_str(), t[0], t[1], t[2], t[3], t[4], t[5], e[0],
         e[1], e[2], e[3], e[4], e[5], r.n_visible, r.n_extracted, r.n_miss, r.n_matched,
-        r.n_rejected, r.reproj_rms_px, r.iterations, r.status.c_str(), r.t_fe_ms, r.t_match_ms,
-        r.t_lm_ms);
+        r.n_rejected, r.reproj_rms_px, r.iterations, r.status.c_str());
+    out += line;
+    // Integrity; the covariance's cells are empty without one.
+    const auto sd = clean(r.sigma, 1e6);
+    std::snprintf(line, sizeof line, "%.4f,", r.sigma_px);
+    out += line;
+    if (r.has_covariance)
+      std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", sd[0], sd[1], sd[2], sd[3],
+                    sd[4], sd[5]);
+    else
+      std::snprintf(line, sizeof line, ",,,,,,");
+    out += line;
+    std::snprintf(line, sizeof line, "%.4f,%d,%.4f,", r.chi2, r.chi2_dof, r.chi2_threshold);
+    out += line;
+    if (r.has_covariance)
+      std::snprintf(line, sizeof line, "%.6f,%.6f,", r.pl_pos_m, r.pl_att_deg);
+    else
+      std::snprintf(line, sizeof line, ",,");
+    out += line;
+    out += r.excluded;
+    std::snprintf(line, sizeof line, ",%.6f,%.6f,", r.pos_error_m + 0.0, r.att_error_deg + 0.0);
+    out += line;
+    if (r.has_covariance) {
+      std::snprintf(line, sizeof line, "%.4f", r.nees);
+      out += line;
+    }
+    // Timings last (measurements, not results).
+    std::snprintf(line, sizeof line, ",%d,%d,%.4f,%.4f,%.4f\n", r.hmi ? 1 : 0, r.misleading ? 1 : 0,
+                  r.t_fe_ms, r.t_match_ms, r.t_lm_ms);
     out += line;
   }
   return out;
@@ -314,6 +391,7 @@ std::vector<SummaryRow> Summarize(const std::vector<FrameRow>& rows) {
   std::vector<SummaryRow> out;
   std::map<std::pair<std::string, std::string>, size_t> index;
   std::vector<double> err_sq, err_n;
+  std::vector<int> pl_n;  // rows with a covariance
   for (const auto& r : rows) {
     const auto key = std::make_pair(r.detector, r.estimator);
     auto it = index.find(key);
@@ -322,6 +400,7 @@ std::vector<SummaryRow> Summarize(const std::vector<FrameRow>& rows) {
       out.push_back(SummaryRow{r.detector, r.estimator});
       err_sq.push_back(0);
       err_n.push_back(0);
+      pl_n.push_back(0);
     }
     SummaryRow& s = out[it->second];
     ++s.frames;
@@ -333,6 +412,20 @@ std::vector<SummaryRow> Summarize(const std::vector<FrameRow>& rows) {
     s.share_ok += r.status == "ok";
     s.share_lost += r.status == "lost";
     s.share_diverged += r.status == "diverged";
+    s.share_unchecked += r.status == "unchecked";
+    s.share_inconsistent += r.status == "inconsistent";
+    s.share_unavailable += r.status == "unavailable";
+    s.ok += r.status == "ok";
+    s.hmi += r.hmi;
+    s.misleading += r.misleading;
+    s.excluded += !r.excluded.empty();
+    if (r.status == "ok" && r.has_covariance) s.mean_nees_ok += r.nees;
+    if (r.has_covariance) {
+      s.mean_pl_pos_m += r.pl_pos_m;
+      s.mean_pl_att_deg += r.pl_att_deg;
+      ++pl_n[it->second];
+    }
+    s.sigma_px = r.sigma_px;
     err_sq[it->second] += r.pixel_err_sq_sum;
     err_n[it->second] += r.pixel_err_count;
   }
@@ -347,6 +440,14 @@ std::vector<SummaryRow> Summarize(const std::vector<FrameRow>& rows) {
     s.share_ok /= n;
     s.share_lost /= n;
     s.share_diverged /= n;
+    s.share_unchecked /= n;
+    s.share_inconsistent /= n;
+    s.share_unavailable /= n;
+    s.hmi_share = s.ok > 0 ? static_cast<double>(s.hmi) / s.ok : 0.0;
+    s.misleading_share = s.ok > 0 ? static_cast<double>(s.misleading) / s.ok : 0.0;
+    s.mean_nees_ok /= std::max(1, s.ok);
+    s.mean_pl_pos_m /= std::max(1, pl_n[i]);
+    s.mean_pl_att_deg /= std::max(1, pl_n[i]);
     // 2-D distances: E[d^2] = 2 sigma^2 for an isotropic per-axis sigma.
     s.pixel_sigma = err_n[i] > 0 ? std::sqrt(err_sq[i] / (2.0 * err_n[i])) : 0.0;
   }
@@ -378,7 +479,8 @@ std::string SummaryCsv(const Scene& scene, const std::vector<FrameRow>& rows) {
   std::string out =
       "detector,estimator,frames,t_fe_ms,t_match_ms,t_lm_ms,n_miss,e_x,e_y,e_z,e_psi,e_theta,e_phi,"
       "share_ok,share_lost,share_diverged,pixel_sigma,crb_x,crb_y,crb_z,crb_psi,crb_theta,crb_"
-      "phi\n";
+      "phi,share_unchecked,share_inconsistent,share_unavailable,sigma_px,ok,hmi,hmi_share,"
+      "misleading,misleading_share,mean_pl_pos_m,mean_pl_att_deg,mean_nees_ok,excluded_frames\n";
   char line[640];
   for (const auto& s : Summarize(rows)) {
     const auto& e = s.mean_abs_error;
@@ -391,11 +493,17 @@ std::string SummaryCsv(const Scene& scene, const std::vector<FrameRow>& rows) {
         s.n_miss, e[0], e[1], e[2], e[3], e[4], e[5], s.share_ok, s.share_lost, s.share_diverged,
         s.pixel_sigma, c[0], c[1], c[2], c[3], c[4], c[5]);
     out += line;
+    out.back() = ',';
+    std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%.4f,%d,%d,%.5f,%d,%.5f,%.5f,%.5f,%.4f,%d\n",
+                  s.share_unchecked, s.share_inconsistent, s.share_unavailable, s.sigma_px, s.ok,
+                  s.hmi, s.hmi_share, s.misleading, s.misleading_share, s.mean_pl_pos_m,
+                  s.mean_pl_att_deg, s.mean_nees_ok, s.excluded);
+    out += line;
   }
   if (IsPaperScene(scene))
     for (const auto& p : kPaperRows) {
       std::snprintf(line, sizeof line,
-                    "%s,paper,71,%.4f,,,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,,,,,,,,,,\n", p.detector,
+                    "%s,paper,71,%.4f,,,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,,,,,,,,,,,,,,,,,,,,,,,\n", p.detector,
                     p.t_fe_ms, p.n_miss, p.e[0], p.e[1], p.e[2], p.e[3], p.e[4], p.e[5]);
       out += line;
     }
@@ -434,6 +542,24 @@ std::string SummaryMarkdown(const Scene& scene, const std::vector<FrameRow>& row
       for (int i = 0; i < 6; ++i) md << " | " << Fmt("%.2f", p.e[i]);
       md << " | | | |\n";
     }
+  md << "\n## Integrity (estimator/integrity.h; scored against the truth)\n\n"
+        "Availability is the share of `ok` frames. HMI: `ok` with the true error beyond its "
+        "protection level; misleading: `ok` with the true error beyond the alert limit (shares of "
+        "the `ok` frames). Mean PL over the frames with a covariance; NEES over the `ok` frames "
+        "(6 when the covariance is right).\n\n"
+        "| detector | estimator | σ_px | ok | unchecked | inconsistent | unavailable | lost | "
+        "diverged | HMI | misleading | PL pos (m) | PL att (°) | NEES | excl. |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : summary) {
+    md << "| " << s.detector << " | " << s.estimator << " | " << Fmt("%.2f", s.sigma_px);
+    for (double share : {s.share_ok, s.share_unchecked, s.share_inconsistent, s.share_unavailable,
+                         s.share_lost, s.share_diverged})
+      md << " | " << Fmt("%.0f%%", 100 * share);
+    md << " | " << s.hmi << " (" << Fmt("%.2f%%", 100 * s.hmi_share) << ") | " << s.misleading
+       << " (" << Fmt("%.1f%%", 100 * s.misleading_share) << ") | "
+       << Fmt("%.3f", s.mean_pl_pos_m) << " | " << Fmt("%.3f", s.mean_pl_att_deg) << " | "
+       << Fmt("%.1f", s.mean_nees_ok) << " | " << s.excluded << " |\n";
+  }
   md << "\n## Cramér–Rao bound at each detector's measured pixel error\n\n"
         "Mean over frames of sqrt(2/pi)·sigma_i, the expected |e| of an efficient estimator, where "
         "sigma_i comes from (JᵀJ)⁻¹σ² at the truth with the visible beacons and σ is the "

@@ -48,6 +48,20 @@ struct FrameRow {
   // Cramér–Rao standard deviations (m, deg) of the six components at the truth with the visible
   // beacons, for a pixel sigma of 1 px (scale by the measured sigma); 0 when singular.
   Eigen::Matrix<double, 6, 1> crb_unit_sigma = Eigen::Matrix<double, 6, 1>::Zero();
+  // Integrity at the estimate (estimator/integrity.h), with the detector's nominal sigma_px.
+  double sigma_px = 0;
+  bool has_covariance = false;  // sigma, PLs and NEES exist (else written as empty cells)
+  Eigen::Matrix<double, 6, 1> sigma = Eigen::Matrix<double, 6, 1>::Zero();  // m, deg
+  double chi2 = 0, chi2_threshold = 0;
+  int chi2_dof = 0;
+  double pl_pos_m = 0, pl_att_deg = 0;
+  std::string excluded;  // beacon indices (0-based, as truth.csv) removed by exclusion, ';'-separated
+  // Scoring against the truth (the sweep's only, never the estimator's): the Euclidean position
+  // error and the Euclidean norm of the wrapped angle errors; NEES = e^T P^-1 e over the six
+  // components (chi2(6) when the covariance is right); hmi: `ok` with an error beyond its
+  // protection level; misleading: `ok` with an error beyond its alert limit.
+  double pos_error_m = 0, att_error_deg = 0, nees = 0;
+  bool hmi = false, misleading = false;
 };
 
 struct SweepResult {
@@ -61,8 +75,11 @@ Pose PriorPose(const Scene& scene, const Pose& truth);
 
 // One detector's pipeline along the trajectory: feature extraction on the V channel (step 3), then
 // the MVRP estimator (steps 1-2, 4, 5) from the chain's initial value, and solvePnP on the same
-// final correspondences. The chain continues from a trusted (`ok`) estimate only; a lost or
-// diverged frame carries its initial value forward. Used by the sweep and the viewer.
+// final correspondences. The chain continues from an estimate UsableAsInitialValue (estimator/mvrp.h:
+// ok, unavailable, unchecked); a lost, diverged or inconsistent frame carries its initial value
+// forward. Under the paper's rule (estimator.integrity: 0) that is `ok`, as before. The estimator
+// gets the detector's nominal sigma_px (vision/detector.h; oracle 0.01 px, oracle-int 1/sqrt(12)
+// px, the rounding's). Used by the sweep and the viewer.
 class DetectorChain {
  public:
   struct Frame {
@@ -81,6 +98,8 @@ class DetectorChain {
   // N_miss).
   const Frame& Step(const cv::Mat& v, const std::vector<BeaconTruth>& truth);
   const std::string& name() const { return name_; }
+  // The nominal pixel noise the chain's estimator uses.
+  double sigma_px() const;
 
  private:
   struct Impl;
@@ -118,6 +137,14 @@ struct SummaryRow {
   double share_ok = 0, share_lost = 0, share_diverged = 0;
   double pixel_sigma = 0;  // measured per-axis pixel error of the detector's inlier points
   Eigen::Matrix<double, 6, 1> crb_mean_abs = Eigen::Matrix<double, 6, 1>::Zero();
+  // Integrity: shares of the other statuses, HMI and misleading counts (and their share of the
+  // `ok` frames, 0 without any), the mean protection levels over the frames with a covariance, the
+  // mean NEES over the `ok` frames, and the frames with an exclusion.
+  double share_unchecked = 0, share_inconsistent = 0, share_unavailable = 0;
+  int ok = 0, hmi = 0, misleading = 0, excluded = 0;
+  double hmi_share = 0, misleading_share = 0;
+  double mean_pl_pos_m = 0, mean_pl_att_deg = 0, mean_nees_ok = 0;
+  double sigma_px = 0;
 };
 std::vector<SummaryRow> Summarize(const std::vector<FrameRow>& rows);
 

@@ -1,5 +1,7 @@
 #include "vision/detector.h"
 
+#include <cmath>
+
 #include "vision/fast.h"
 #include "vision/harris.h"
 #include "vision/opencv_baselines.h"
@@ -49,7 +51,33 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+constexpr const char kSigmaPxKey[] = "sigma_px";
+
+// Default sigma_px by name (README, "Integrity"): 1.25 x the largest pixel noise that any frame's
+// true error called for (the sigma at which its error reaches its protection level) on the
+// paper, noisy_sensor, maneuver and turbulent_flight scenes, rounded up to 0.05 px.
+struct SigmaEntry {
+  const char* name;
+  double sigma_px;
+};
+const SigmaEntry kDefaultSigmaPx[] = {
+    {"harris", 0.7},           {"harris+subpix", 0.5},        {"susan", 1.6},
+    {"susan+subpix", 1.4},     {"fast", 1.05},                {"fast+subpix", 1.05},
+    {"fast9-cv", 2.55},        {"fast9-cv+subpix", 2.9},      {"harris-cv", 0.75},
+    {"harris-cv+subpix", 0.75}, {"shi-tomasi-cv", 0.6},       {"shi-tomasi-cv+subpix", 0.6},
+};
+
 }  // namespace
+
+double DefaultSigmaPx(const std::string& name) {
+  for (std::string n = name;;) {
+    for (const SigmaEntry& e : kDefaultSigmaPx)
+      if (n == e.name) return e.sigma_px;
+    const size_t plus = n.rfind('+');
+    if (plus == std::string::npos || plus == 0) return 1.0;
+    n.resize(plus);
+  }
+}
 
 std::vector<std::string> DetectorNames() {
   std::vector<std::string> names;
@@ -60,7 +88,7 @@ std::vector<std::string> DetectorNames() {
   return names;
 }
 
-std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params,
+std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params_in,
                                          std::string* error, std::string* bad_key) {
   std::string error_local, bad_key_local;
   if (!error) error = &error_local;
@@ -77,10 +105,24 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
     return nullptr;
   }
 
+  // sigma_px is every detector's, handled here.
+  DetectorParams params = params_in;
+  double sigma_px = DefaultSigmaPx(name);
+  if (const auto it = params.find(kSigmaPxKey); it != params.end()) {
+    sigma_px = it->second;
+    params.erase(it);
+    if (!(std::isfinite(sigma_px) && sigma_px > 0)) {
+      *bad_key = kSigmaPxKey;
+      *error = "expected a finite number > 0, got " + FormatNumber(sigma_px);
+      return nullptr;
+    }
+  }
+
   // Unknown keys first, against the resolved defaults, so the message lists every valid key.
   std::string ignored_error, ignored_key;
   std::unique_ptr<Detector> defaults = base->make({}, &ignored_error, &ignored_key);
   DetectorParams known = defaults->Params();
+  known[kSigmaPxKey] = sigma_px;
   if (subpix)
     for (const auto& [key, value] : ToParams(SubpixelOptions(), kSubpixPrefix)) known[key] = value;
   for (const auto& [key, value] : params) {
@@ -97,11 +139,14 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
     (subpix && key.rfind(kSubpixPrefix, 0) == 0 ? subpix_params : base_params)[key] = value;
   std::unique_ptr<Detector> detector = base->make(base_params, error, bad_key);
   if (!detector) return nullptr;
-  if (!subpix) return detector;
-  SubpixelOptions options;
-  *error = ApplyParams(subpix_params, &options, bad_key, kSubpixPrefix);
-  if (!error->empty()) return nullptr;
-  return std::make_unique<SubpixelDetector>(std::move(detector), options);
+  if (subpix) {
+    SubpixelOptions options;
+    *error = ApplyParams(subpix_params, &options, bad_key, kSubpixPrefix);
+    if (!error->empty()) return nullptr;
+    detector = std::make_unique<SubpixelDetector>(std::move(detector), options);
+  }
+  detector->set_nominal_sigma_px(sigma_px);
+  return detector;
 }
 
 }  // namespace mvrp

@@ -39,7 +39,19 @@ class Detector {
   virtual void Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) = 0;
   // Every resolved option value (for printing the resolved scene).
   virtual DetectorParams Params() const = 0;
+  // Nominal per-axis pixel noise of the points (px) for the estimator's integrity check: the
+  // `sigma_px` option every detector accepts, by default DefaultSigmaPx(name()).
+  double nominal_sigma_px() const { return nominal_sigma_px_; }
+  void set_nominal_sigma_px(double sigma_px) { nominal_sigma_px_ = sigma_px; }
+
+ private:
+  double nominal_sigma_px_ = 1.0;
 };
+
+// The default `sigma_px` of a registered name, from a table by name (measured on the paper scene;
+// README, "Integrity"); a name not in it falls back to the name without its last "+stage" suffix
+// (e.g. "harris+fit" to "harris"), then to 1 px.
+double DefaultSigmaPx(const std::string& name);
 
 // All registered names, including the +subpix variants.
 std::vector<std::string> DetectorNames();
@@ -47,7 +59,7 @@ std::vector<std::string> DetectorNames();
 // Creates a registered detector; params override its defaults. On failure returns nullptr, sets
 // *error to "expected ..., got ..." text and *bad_key to the offending parameter key (empty when
 // the name itself is unknown; then *error lists the known names). Unknown parameter keys are
-// errors. error and bad_key may be null.
+// errors; `sigma_px` (> 0) is every detector's. error and bad_key may be null.
 std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params,
                                          std::string* error, std::string* bad_key);
 

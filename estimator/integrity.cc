@@ -1,0 +1,277 @@
+#include "estimator/integrity.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "estimator/covariance.h"
+
+namespace mvrp {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// log Gamma(a) for a > 0 (Lanczos, g = 7, 9 terms; ~1e-15 relative), thread-safe unlike lgamma.
+double LogGamma(double a) {
+  static const double c[9] = {0.99999999999980993,     676.5203681218851,   -1259.1392167224028,
+                              771.32342877765313,      -176.61502916214059, 12.507343278686905,
+                              -0.13857109526572012,    9.9843695780195716e-6,
+                              1.5056327351493116e-7};
+  if (a < 0.5) return std::log(M_PI / std::abs(std::sin(M_PI * a))) - LogGamma(1.0 - a);
+  a -= 1.0;
+  double s = c[0];
+  const double t = a + 7.5;
+  for (int i = 1; i < 9; ++i) s += c[i] / (a + i);
+  return 0.5 * std::log(2 * M_PI) + (a + 0.5) * std::log(t) - t + std::log(s);
+}
+
+// P(a, x) by its series (x < a + 1).
+double GammaPSeries(double a, double x) {
+  double ap = a, del = 1.0 / a, sum = del;
+  for (int n = 0; n < 10000; ++n) {
+    ap += 1.0;
+    del *= x / ap;
+    sum += del;
+    if (std::abs(del) < std::abs(sum) * 1e-16) break;
+  }
+  return sum * std::exp(-x + a * std::log(x) - LogGamma(a));
+}
+
+// Q(a, x) = 1 - P(a, x) by its continued fraction (x >= a + 1), modified Lentz.
+double GammaQFraction(double a, double x) {
+  constexpr double kTiny = 1e-300;
+  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
+  for (int i = 1; i < 10000; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::abs(del - 1.0) < 1e-16) break;
+  }
+  return std::exp(-x + a * std::log(x) - LogGamma(a)) * h;
+}
+
+double GammaQ(double a, double x) {
+  if (x <= 0) return 1.0;
+  return x < a + 1.0 ? 1.0 - GammaPSeries(a, x) : GammaQFraction(a, x);
+}
+
+double ChiSquarePdf(double x, int dof) {
+  if (x <= 0) return 0;
+  const double k = 0.5 * dof;
+  return std::exp((k - 1.0) * std::log(x) - 0.5 * x - k * std::log(2.0) - LogGamma(k));
+}
+
+// Rough standard normal quantile (Abramowitz & Stegun 26.2.23, |error| < 4.5e-4): a start only.
+double RoughNormalQuantile(double p) {
+  const double q = p < 0.5 ? p : 1.0 - p;
+  const double t = std::sqrt(-2.0 * std::log(q));
+  const double z =
+      t - (2.515517 + 0.802853 * t + 0.010328 * t * t) /
+              (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
+  return p < 0.5 ? -z : z;
+}
+
+double LargestEigenvalue(const Eigen::Matrix3d& m) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m, Eigen::EigenvaluesOnly);
+  return eig.eigenvalues()[2];
+}
+
+std::string CheckPositive(const char* key, double v) {
+  if (std::isfinite(v) && v > 0) return "";
+  std::ostringstream e;
+  e << "expected a finite number > 0 for " << key << ", got " << v;
+  return e.str();
+}
+
+std::string CheckProbability(const char* key, double v) {
+  if (std::isfinite(v) && v > 0 && v < 1) return "";
+  std::ostringstream e;
+  e << "expected a probability > 0 and < 1 for " << key << ", got " << v;
+  return e.str();
+}
+
+}  // namespace
+
+double RegularizedGammaP(double a, double x) {
+  if (!(a > 0) || std::isnan(x)) return std::numeric_limits<double>::quiet_NaN();
+  if (x <= 0) return 0.0;
+  if (x == kInf) return 1.0;
+  return x < a + 1.0 ? GammaPSeries(a, x) : 1.0 - GammaQFraction(a, x);
+}
+
+double ChiSquareCdf(double x, int dof) { return RegularizedGammaP(0.5 * dof, 0.5 * x); }
+
+double ChiSquareQuantile(double p, int dof) {
+  if (dof < 1 || !(p > 0) || !(p < 1)) return std::numeric_limits<double>::quiet_NaN();
+  const double a = 0.5 * dof;
+  // g(x) increases with x and is zero at the quantile; the upper tail is used above the median
+  // so that 1 - p keeps its digits.
+  const bool upper = p > 0.5;
+  const double q = 1.0 - p;
+  auto g = [&](double x) {
+    return upper ? q - GammaQ(a, 0.5 * x) : RegularizedGammaP(a, 0.5 * x) - p;
+  };
+  // Wilson–Hilferty start.
+  const double h = 2.0 / (9.0 * dof);
+  double x = dof * std::pow(std::max(1e-3, 1.0 - h + RoughNormalQuantile(p) * std::sqrt(h)), 3);
+  double lo = 0, hi = std::max(2 * x, 1.0);
+  while (g(hi) < 0) hi *= 2;
+  x = std::clamp(x, lo, hi);
+  for (int i = 0; i < 200; ++i) {
+    const double gx = g(x);
+    if (gx == 0) return x;
+    (gx < 0 ? lo : hi) = x;
+    const double pdf = ChiSquarePdf(x, dof);
+    double next = pdf > 0 ? x - gx / pdf : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - x) <= 1e-13 * std::max(1.0, x)) return next;
+    x = next;
+  }
+  return x;
+}
+
+std::string IntegrityOptions::Check() const {
+  std::string e = CheckPositive("sigma_px", sigma_px);
+  if (e.empty()) e = CheckProbability("integrity_risk", integrity_risk);
+  if (e.empty()) e = CheckProbability("false_alarm", false_alarm);
+  if (e.empty()) e = CheckPositive("alert_limit_m", alert_limit_m);
+  if (e.empty()) e = CheckPositive("alert_limit_deg", alert_limit_deg);
+  return e;
+}
+
+const char* ToString(IntegrityVerdict v) {
+  switch (v) {
+    case IntegrityVerdict::kPassed:
+      return "passed";
+    case IntegrityVerdict::kUnchecked:
+      return "unchecked";
+    case IntegrityVerdict::kInconsistent:
+      return "inconsistent";
+    case IntegrityVerdict::kUnavailable:
+      return "unavailable";
+  }
+  return "?";
+}
+
+IntegrityResult EvaluateIntegrity(const Intrinsics& K, double pitch_deg,
+                                  const std::vector<Eigen::Vector3d>& beacons_tanker,
+                                  const std::vector<Eigen::Vector2d>& extracted,
+                                  const std::vector<Match>& pairs, const Pose& pose,
+                                  const IntegrityOptions& options) {
+  IntegrityResult r;
+  const int n = static_cast<int>(pairs.size());
+  if (n < 3) return r;  // unchecked, no covariance
+  r.dof = 2 * n - 6;
+  // The statistic: squared reprojection residuals in units of sigma_px.
+  const Eigen::Matrix4d camera_from_tanker = CameraFromTanker(pose, pitch_deg);
+  std::vector<Eigen::Vector3d> used;
+  double sum = 0;
+  for (const Match& m : pairs) {
+    const Projection p = Project(K, camera_from_tanker, beacons_tanker.at(m.beacon));
+    sum += p.in_front ? (p.uv - extracted.at(m.point)).squaredNorm() : kInf;
+    used.push_back(beacons_tanker.at(m.beacon));
+  }
+  r.chi2 = sum / (options.sigma_px * options.sigma_px);
+  if (r.dof > 0) {
+    r.chi2_threshold = ChiSquareQuantile(1.0 - options.false_alarm, r.dof);
+    r.passed = r.chi2 <= r.chi2_threshold;
+  }
+  r.has_covariance = PoseCovariance(K, pitch_deg, used, pose, options.sigma_px, &r.cov);
+  if (r.has_covariance) {
+    r.sigma = r.cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+    // Half the risk each to position and attitude (see the header).
+    const double k2 = ChiSquareQuantile(1.0 - 0.5 * options.integrity_risk, 3);
+    r.pl_pos_m = std::sqrt(k2 * std::max(0.0, LargestEigenvalue(r.cov.block<3, 3>(0, 0))));
+    r.pl_att_deg = std::sqrt(k2 * std::max(0.0, LargestEigenvalue(r.cov.block<3, 3>(3, 3))));
+  } else {
+    r.cov.setZero();
+  }
+  if (!r.has_covariance || r.dof == 0)
+    r.verdict = IntegrityVerdict::kUnchecked;
+  else if (!r.passed)
+    r.verdict = IntegrityVerdict::kInconsistent;
+  else if (r.pl_pos_m > options.alert_limit_m || r.pl_att_deg > options.alert_limit_deg)
+    r.verdict = IntegrityVerdict::kUnavailable;
+  else
+    r.verdict = IntegrityVerdict::kPassed;
+  return r;
+}
+
+std::vector<std::pair<int, int>> MirrorPairs(const std::vector<Eigen::Vector3d>& beacons_tanker) {
+  std::vector<std::pair<int, int>> out;
+  const int n = static_cast<int>(beacons_tanker.size());
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d& b = beacons_tanker[i];
+    if (std::abs(b.x()) < 0.01) continue;
+    const Eigen::Vector3d mirrored(-b.x(), b.y(), b.z());
+    for (int j = i + 1; j < n; ++j)
+      if ((beacons_tanker[j] - mirrored).norm() < 0.01) out.emplace_back(i, j);
+  }
+  return out;
+}
+
+IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
+                               const std::vector<Eigen::Vector3d>& beacons_tanker,
+                               const std::vector<Eigen::Vector2d>& extracted,
+                               const IntegrityOptions& options, const SubsetSolver& solve,
+                               std::vector<Match>* pairs, Pose* pose) {
+  IntegrityResult first =
+      EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, *pairs, *pose, options);
+  const int n = static_cast<int>(pairs->size());
+  if (first.verdict != IntegrityVerdict::kInconsistent || !options.exclusion || n < 5)
+    return first;
+
+  int tried = 0;
+  bool found = false;
+  IntegrityResult best;
+  std::vector<Match> best_pairs;
+  Pose best_pose;
+  // Re-solves without the pairs at the given indices; keeps the passing subset with the lowest T.
+  auto try_without = [&](std::initializer_list<int> drop) {
+    std::vector<Match> subset, removed;
+    for (int i = 0; i < n; ++i)
+      (std::find(drop.begin(), drop.end(), i) != drop.end() ? removed : subset)
+          .push_back((*pairs)[i]);
+    Pose p = *pose;
+    ++tried;
+    if (!solve(subset, &p)) return;
+    IntegrityResult r =
+        EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, subset, p, options);
+    if (!r.passed || (found && r.chi2 >= best.chi2)) return;
+    found = true;
+    best = std::move(r);
+    best.excluded = std::move(removed);
+    best_pairs = std::move(subset);
+    best_pose = p;
+  };
+  for (int i = 0; i < n; ++i) try_without({i});
+  if (!found && n >= 6) {
+    for (const auto& [bi, bj] : MirrorPairs(beacons_tanker)) {
+      int ii = -1, jj = -1;
+      for (int k = 0; k < n; ++k) {
+        if ((*pairs)[k].beacon == bi) ii = k;
+        if ((*pairs)[k].beacon == bj) jj = k;
+      }
+      if (ii >= 0 && jj >= 0) try_without({ii, jj});
+    }
+  }
+  if (!found) {
+    first.subsets_tried = tried;
+    return first;
+  }
+  best.subsets_tried = tried;
+  *pairs = std::move(best_pairs);
+  *pose = best_pose;
+  return best;
+}
+
+}  // namespace mvrp

@@ -1,0 +1,103 @@
+// Integrity of one pose estimate (after GNSS RAIM): how far off the estimate may be, from the
+// estimate itself, with no truth to compare with.
+//
+// At the least-squares solution X with N pairs and the detector's nominal per-axis pixel noise
+// sigma_px (i.i.d. Gaussian on u and v):
+//   covariance   P = sigma_px^2 (J^T J)^-1   (estimator/covariance.h; metres and degrees)
+//   residual test  T = sum_i ||e_i - pi(X, FP_i)||^2 / sigma_px^2 ~ chi2(2N - 6) without a fault;
+//                the test passes when T <= chi2inv_{2N-6}(1 - false_alarm). With 2N - 6 = 0
+//                (three pairs) the fit is exactly determined and nothing can be checked.
+//   protection levels  the risk is split equally between position and attitude; for a Gaussian
+//                error e ~ N(0, P_b) of a 3x3 block b, ||e||^2 <= lambda_max(P_b) e^T P_b^-1 e and
+//                e^T P_b^-1 e ~ chi2(3), so
+//                    PL_b = sqrt(chi2inv_3(1 - risk/2) lambda_max(P_b))
+//                bounds the Euclidean error of the block (position in metres; the three angle
+//                errors, wrapped, in degrees) with probability at least 1 - risk/2.
+//   exclusion    (fault detection and exclusion) when the test fails and N >= 5: every subset
+//                without one pair is re-solved and tested; when none passes and N >= 6, every
+//                subset without a mirror pair of beacons (x -> -x, the symmetric layout's faults
+//                come in pairs) is. The passing subset with the lowest T wins; the remaining
+//                subset keeps at least 4 pairs (2 degrees of freedom).
+// Assumptions: the pixel errors are zero-mean Gaussian with sigma_px (a biased detector needs a
+// sigma_px that covers its bias), and a fault is a wrong pair (or a mirror pair of them) large
+// enough for the test to see; the protection levels hold for the fault-free case only.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "estimator/imaging_model.h"
+#include "estimator/matching.h"
+
+namespace mvrp {
+
+// Regularized lower incomplete gamma function P(a, x) = gamma(a, x) / Gamma(a), a > 0, x >= 0
+// (series below a + 1, Lentz continued fraction above).
+double RegularizedGammaP(double a, double x);
+// Chi-square distribution with dof >= 1 degrees of freedom: P(X <= x).
+double ChiSquareCdf(double x, int dof);
+// Its quantile: x with P(X <= x) = p, 0 < p < 1 (Wilson–Hilferty start, then Newton and
+// bisection on the CDF to 1e-12 relative).
+double ChiSquareQuantile(double p, int dof);
+
+struct IntegrityOptions {
+  double sigma_px = 1.0;         // nominal per-axis pixel noise (the detector's; > 0)
+  double integrity_risk = 1e-3;  // P(error beyond the protection level), position + attitude
+  double false_alarm = 1e-3;     // P(test fails | no fault)
+  double alert_limit_m = 2.0;    // position protection level above this: unavailable
+  double alert_limit_deg = 3.0;  // attitude protection level above this: unavailable
+  bool exclusion = true;         // fault detection and exclusion (above)
+
+  // "" when valid, else the first problem ("expected ..., got ...").
+  std::string Check() const;
+};
+
+// Why a solution is or is not usable (the estimator maps it to its frame status).
+enum class IntegrityVerdict {
+  kPassed,        // test passed, both protection levels within the alert limits
+  kUnchecked,     // 2N - 6 = 0 or J^T J singular: no test possible
+  kInconsistent,  // test failed and exclusion did not recover a passing subset
+  kUnavailable,   // test passed, a protection level beyond its alert limit
+};
+const char* ToString(IntegrityVerdict v);  // "passed", "unchecked", "inconsistent", "unavailable"
+
+struct IntegrityResult {
+  IntegrityVerdict verdict = IntegrityVerdict::kUnchecked;
+  bool has_covariance = false;  // J^T J regular at the estimate (cov, sigma, PLs are set)
+  int dof = 0;                  // 2N - 6 of the final pairs
+  double chi2 = 0;              // T of the final pairs (px^2 / sigma_px^2)
+  double chi2_threshold = 0;    // chi2inv_dof(1 - false_alarm); 0 when dof = 0
+  bool passed = false;          // dof > 0 and chi2 <= chi2_threshold
+  Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();  // m, deg
+  Eigen::Matrix<double, 6, 1> sigma = Eigen::Matrix<double, 6, 1>::Zero();
+  double pl_pos_m = 0, pl_att_deg = 0;  // 0 without a covariance
+  std::vector<Match> excluded;          // pairs removed by exclusion (empty: none)
+  int subsets_tried = 0;                // exclusion: subsets re-solved
+};
+
+// The test and protection levels of `pairs` at `pose` (no exclusion).
+IntegrityResult EvaluateIntegrity(const Intrinsics& K, double pitch_deg,
+                                  const std::vector<Eigen::Vector3d>& beacons_tanker,
+                                  const std::vector<Eigen::Vector2d>& extracted,
+                                  const std::vector<Match>& pairs, const Pose& pose,
+                                  const IntegrityOptions& options);
+
+// Re-solves the pose from a subset of pairs (returns false when the solver fails).
+using SubsetSolver = std::function<bool(const std::vector<Match>& pairs, Pose* pose)>;
+
+// EvaluateIntegrity, then exclusion (when enabled and the test fails): on success *pairs and
+// *pose are replaced by the chosen subset and its solution, and `excluded` lists the removed
+// pairs. The verdict is the final subset's.
+IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
+                               const std::vector<Eigen::Vector3d>& beacons_tanker,
+                               const std::vector<Eigen::Vector2d>& extracted,
+                               const IntegrityOptions& options, const SubsetSolver& solve,
+                               std::vector<Match>* pairs, Pose* pose);
+
+// Mirror pairs of the layout: beacons (i, j), i < j, with b_j = (-x_i, y_i, z_i) within 1 cm and
+// x_i != 0.
+std::vector<std::pair<int, int>> MirrorPairs(const std::vector<Eigen::Vector3d>& beacons_tanker);
+
+}  // namespace mvrp

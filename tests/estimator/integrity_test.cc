@@ -1,0 +1,280 @@
+// Integrity (estimator/integrity.h): chi-square quantiles, the residual test and protection levels
+// on fault-free noise, and synthetic faults: a wrong correspondence, a biased point, a symmetric
+// pair of wrong points, three pairs (exactly determined), collinear beacons; exclusion recovering
+// the right pose.
+#include "estimator/integrity.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "estimator/lm_pose.h"
+#include "estimator/mvrp.h"
+#include "paper_scene.h"
+
+namespace mvrp {
+namespace {
+
+using testing::Contact;
+using testing::kPaperPitchDeg;
+using testing::PaperBeacons;
+using testing::PaperCamera;
+using testing::PreContact;
+using testing::ProjectBeacons;
+
+std::vector<Match> AllPairs(int n) {
+  std::vector<Match> pairs;
+  for (int i = 0; i < n; ++i) pairs.push_back(Match{i, i, 0.0});
+  return pairs;
+}
+
+// The LM re-solve the estimator uses for exclusion.
+SubsetSolver LmSolver(const std::vector<Eigen::Vector2d>& uv) {
+  return [uv](const std::vector<Match>& subset, Pose* p) {
+    Pose next = *p;
+    if (!SolveLmPose(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, subset, *p, {}, &next))
+      return false;
+    *p = next;
+    return true;
+  };
+}
+
+double PositionError(const Pose& a, const Pose& b) {
+  return Eigen::Vector3d(a.x - b.x, a.y - b.y, a.z - b.z).norm();
+}
+
+TEST(ChiSquare, QuantilesMatchReferenceValues) {
+  // scipy.stats.chi2.ppf(p, k).
+  const struct {
+    double p;
+    int k;
+    double x;
+  } ref[] = {{0.95, 1, 3.841458820694124},   {0.999, 1, 10.827566170662733},
+             {0.95, 2, 5.991464547107979},   {0.999, 3, 16.26623619623813},
+             {0.9995, 3, 17.72999622894616}, {0.99, 10, 23.209251158954356},
+             {0.5, 4, 3.3566939800333224},   {0.001, 2, 0.002001000667167068},
+             {0.999, 8, 26.12448155837614},  {1 - 1e-9, 5, 50.69219376151919},
+             {0.3, 1, 0.14847186183254538}};
+  for (const auto& r : ref) {
+    EXPECT_NEAR(ChiSquareQuantile(r.p, r.k), r.x, 1e-9 * r.x) << r.p << " " << r.k;
+    EXPECT_NEAR(ChiSquareCdf(r.x, r.k), r.p, 1e-12) << r.p << " " << r.k;
+  }
+  for (double x : {0.1, 1.0, 3.0, 10.0}) EXPECT_NEAR(RegularizedGammaP(1.0, x), 1 - std::exp(-x), 1e-14);
+  EXPECT_TRUE(std::isnan(ChiSquareQuantile(1.0, 3)));
+  EXPECT_TRUE(std::isnan(ChiSquareQuantile(0.5, 0)));
+}
+
+TEST(Integrity, OptionsCheck) {
+  IntegrityOptions o;
+  EXPECT_EQ(o.Check(), "");
+  o.sigma_px = 0;
+  EXPECT_NE(o.Check().find("sigma_px"), std::string::npos);
+  o = IntegrityOptions{};
+  o.integrity_risk = 1;
+  EXPECT_NE(o.Check().find("integrity_risk"), std::string::npos);
+}
+
+TEST(Integrity, MirrorPairsOfThePaperLayout) {
+  EXPECT_EQ(MirrorPairs(PaperBeacons()),
+            (std::vector<std::pair<int, int>>{{1, 2}, {3, 6}, {4, 5}}));
+}
+
+// Fault-free Gaussian pixel noise at the nominal sigma: the test's false alarms and the
+// protection levels' exceedances stay near their probabilities (1e-3 each; 2000 trials, so about
+// 2 expected; 8 or more would have probability < 1e-3).
+TEST(Integrity, FaultFreeNoiseRarelyFailsAndStaysWithinTheProtectionLevels) {
+  const double sigma = 0.5;
+  IntegrityOptions o;
+  o.sigma_px = sigma;
+  std::mt19937 rng(11);
+  int false_alarms = 0, beyond_pl = 0, trials = 0;
+  double chi2_sum = 0;
+  for (const Pose& truth : {PreContact(), Contact()}) {
+    for (int t = 0; t < 1000; ++t, ++trials) {
+      const auto uv = testing::AddNoise(ProjectBeacons(truth, PaperBeacons()), sigma, &rng);
+      Pose est = truth;
+      ASSERT_TRUE(LmSolver(uv)(AllPairs(7), &est));
+      const IntegrityResult r = EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(),
+                                                  uv, AllPairs(7), est, o);
+      ASSERT_TRUE(r.has_covariance);
+      EXPECT_EQ(r.dof, 8);
+      chi2_sum += r.chi2;
+      false_alarms += !r.passed;
+      Eigen::Matrix<double, 6, 1> e = est.Vector() - truth.Vector();
+      beyond_pl += e.head<3>().norm() > r.pl_pos_m || e.tail<3>().norm() > r.pl_att_deg;
+    }
+  }
+  EXPECT_LT(false_alarms, 8);
+  EXPECT_LT(beyond_pl, 8);
+  EXPECT_NEAR(chi2_sum / trials, 8.0, 0.5);  // E[chi2(8)] = 8
+}
+
+// One wrong correspondence: beacon 3's point belongs elsewhere (12 px off). The test fails, the
+// exclusion removes exactly that pair, and the re-solved pose is the truth's.
+TEST(Integrity, WrongCorrespondenceIsDetectedAndExcluded) {
+  IntegrityOptions o;
+  o.sigma_px = 0.3;
+  auto uv = ProjectBeacons(Contact(), PaperBeacons());
+  uv[3] += Eigen::Vector2d(12, -5);
+  std::vector<Match> pairs = AllPairs(7);
+  Pose est = Contact();
+  ASSERT_TRUE(LmSolver(uv)(pairs, &est));
+  EXPECT_GT(PositionError(est, Contact()), 0.1) << "the fault moves the fit";
+  const IntegrityResult before =
+      EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, pairs, est, o);
+  EXPECT_FALSE(before.passed);
+  EXPECT_EQ(before.verdict, IntegrityVerdict::kInconsistent);
+  const IntegrityResult r = CheckIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, o,
+                                           LmSolver(uv), &pairs, &est);
+  EXPECT_EQ(r.verdict, IntegrityVerdict::kPassed);
+  ASSERT_EQ(r.excluded.size(), 1u);
+  EXPECT_EQ(r.excluded[0].beacon, 3);
+  EXPECT_EQ(pairs.size(), 6u);
+  EXPECT_EQ(r.dof, 6);
+  EXPECT_LT(testing::MaxError(est, Contact()), 1e-6);
+}
+
+// A biased point that survives the §4.2 elimination (4 px off, inside T1 = 5 px): through the
+// whole estimator, the frame is ok after excluding it; with the paper's rule it is ok with the
+// bias in the pose; with exclusion off it is inconsistent.
+TEST(Integrity, BiasedPointThroughTheEstimator) {
+  auto uv = ProjectBeacons(Contact(), PaperBeacons());
+  uv[5] += Eigen::Vector2d(4, 0);
+  MvrpOptions o;
+  o.sigma_px = 0.3;
+  const auto estimate = [&](const MvrpOptions& opts) {
+    return MvrpEstimator(PaperCamera(), kPaperPitchDeg, PaperBeacons(), opts)
+        .Estimate(uv, testing::Offset(Contact(), 0.2, 0.3, -0.2, 0.3, -0.3, 0.2));
+  };
+  const FrameEstimate f = estimate(o);
+  EXPECT_EQ(f.status, FrameStatus::kOk);
+  ASSERT_EQ(f.integrity.excluded.size(), 1u);
+  EXPECT_EQ(f.integrity.excluded[0].beacon, 5);
+  EXPECT_EQ(f.pairs.size(), 6u);
+  EXPECT_LT(testing::MaxError(f.pose, Contact()), 1e-6);
+
+  MvrpOptions paper = o;
+  paper.integrity = false;
+  const FrameEstimate g = estimate(paper);
+  EXPECT_EQ(g.status, FrameStatus::kOk);
+  EXPECT_TRUE(g.integrity.excluded.empty());
+  EXPECT_FALSE(g.integrity.passed) << "the columns still say what the test would";
+  EXPECT_GT(testing::MaxError(g.pose, Contact()), 0.01);
+
+  MvrpOptions no_exclusion = o;
+  no_exclusion.exclusion = false;
+  EXPECT_EQ(estimate(no_exclusion).status, FrameStatus::kInconsistent);
+
+  // The same through solvePnP on given pairs.
+  const FrameEstimate p = SolvePnpEstimate(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv,
+                                           AllPairs(7), Contact(), o);
+  EXPECT_EQ(p.status, FrameStatus::kOk);
+  ASSERT_EQ(p.integrity.excluded.size(), 1u);
+  EXPECT_EQ(p.integrity.excluded[0].beacon, 5);
+  EXPECT_LT(testing::MaxError(p.pose, Contact()), 1e-4);
+}
+
+// A symmetric pair of wrong points: the mirror beacons 4 and 5 both 3 px outward (as a rim
+// detection on both sides would be). Leaving out one pair cannot pass; leaving out the mirror
+// pair recovers the truth.
+TEST(Integrity, SymmetricPairOfWrongPointsIsExcludedTogether) {
+  IntegrityOptions o;
+  o.sigma_px = 0.3;
+  auto uv = ProjectBeacons(Contact(), PaperBeacons());
+  const double du = uv[4].x() > uv[5].x() ? 3 : -3;
+  uv[4].x() += du;
+  uv[5].x() -= du;
+  std::vector<Match> pairs = AllPairs(7);
+  Pose est = Contact();
+  ASSERT_TRUE(LmSolver(uv)(pairs, &est));
+  const IntegrityResult r = CheckIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, o,
+                                           LmSolver(uv), &pairs, &est);
+  EXPECT_EQ(r.verdict, IntegrityVerdict::kPassed);
+  ASSERT_EQ(r.excluded.size(), 2u);
+  EXPECT_EQ(r.excluded[0].beacon, 4);
+  EXPECT_EQ(r.excluded[1].beacon, 5);
+  EXPECT_EQ(r.subsets_tried, 7 + 3) << "every single, then the three mirror pairs";
+  EXPECT_LT(testing::MaxError(est, Contact()), 1e-6);
+}
+
+// Three pairs: 2N - 6 = 0, nothing can be checked, never ok, however wrong (the paper's rule
+// calls it ok).
+TEST(Integrity, ThreePairsAreUnchecked) {
+  const auto all = ProjectBeacons(Contact(), PaperBeacons());
+  std::vector<Eigen::Vector2d> three = {all[0], all[4], all[5]};
+  three[0] += Eigen::Vector2d(0, 3);  // a wrong point the exact fit absorbs
+  const std::vector<Eigen::Vector3d> beacons = PaperBeacons();
+  MvrpOptions o;
+  o.sigma_px = 0.5;
+  const std::vector<Eigen::Vector3d> used = {beacons[0], beacons[4], beacons[5]};
+  const FrameEstimate f =
+      MvrpEstimator(PaperCamera(), kPaperPitchDeg, used, o).Estimate(three, Contact());
+  EXPECT_EQ(f.status, FrameStatus::kUnchecked);
+  EXPECT_EQ(f.integrity.dof, 0);
+  EXPECT_LT(f.reproj_rms_px, 1e-6) << "exactly determined: fits anything";
+  o.integrity = false;
+  EXPECT_EQ(MvrpEstimator(PaperCamera(), kPaperPitchDeg, used, o).Estimate(three, Contact()).status,
+            FrameStatus::kOk);
+}
+
+// Collinear beacons: four beacons on one line leave the roll about it undetermined (J^T J is
+// singular): no covariance, unchecked, never ok; nearly collinear ones give a protection level
+// beyond the alert limit: unavailable.
+TEST(Integrity, CollinearBeaconsAreNeverOk) {
+  IntegrityOptions o;
+  o.sigma_px = 0.5;
+  for (const double offset : {0.0, 0.05}) {
+    const std::vector<Eigen::Vector3d> line = {
+        {0, 12, 0}, {offset, 4, 0}, {-offset, -4, 0}, {0, -12, 0}};
+    const auto uv = ProjectBeacons(Contact(), line);
+    const IntegrityResult r = EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, line, uv,
+                                                AllPairs(4), Contact(), o);
+    EXPECT_NE(r.verdict, IntegrityVerdict::kPassed) << offset;
+    if (offset == 0) {
+      EXPECT_FALSE(r.has_covariance);
+      EXPECT_EQ(r.verdict, IntegrityVerdict::kUnchecked);
+    } else {
+      EXPECT_EQ(r.verdict, IntegrityVerdict::kUnavailable);
+      EXPECT_GT(r.pl_att_deg, o.alert_limit_deg);
+    }
+  }
+}
+
+// A passing test with a large nominal noise: the protection level exceeds the alert limit.
+TEST(Integrity, LargeNoiseIsUnavailable) {
+  IntegrityOptions o;
+  o.sigma_px = 5;
+  const auto uv = ProjectBeacons(PreContact(), PaperBeacons());
+  const IntegrityResult r = EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv,
+                                              AllPairs(7), PreContact(), o);
+  EXPECT_TRUE(r.passed);
+  EXPECT_EQ(r.verdict, IntegrityVerdict::kUnavailable);
+  EXPECT_GT(r.pl_pos_m, o.alert_limit_m);
+  // PL scales with sigma.
+  o.sigma_px = 2.5;
+  EXPECT_NEAR(EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, AllPairs(7),
+                                PreContact(), o)
+                      .pl_pos_m *
+                  2,
+              r.pl_pos_m, 1e-9);
+}
+
+// Four pairs, one biased: the test fails and exclusion needs N >= 5: inconsistent.
+TEST(Integrity, FourPairsWithAFaultAreInconsistent) {
+  IntegrityOptions o;
+  o.sigma_px = 0.3;
+  auto uv = ProjectBeacons(Contact(), PaperBeacons());
+  uv[1] += Eigen::Vector2d(0, 4);
+  std::vector<Match> pairs = {{0, 0, 0}, {1, 1, 0}, {3, 3, 0}, {6, 6, 0}};
+  Pose est = Contact();
+  ASSERT_TRUE(LmSolver(uv)(pairs, &est));
+  const IntegrityResult r = CheckIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, o,
+                                           LmSolver(uv), &pairs, &est);
+  EXPECT_EQ(r.verdict, IntegrityVerdict::kInconsistent);
+  EXPECT_EQ(r.subsets_tried, 0);
+  EXPECT_EQ(pairs.size(), 4u);
+}
+
+}  // namespace
+}  // namespace mvrp
