@@ -16,10 +16,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // log Gamma(a) for a > 0 (Lanczos, g = 7, 9 terms; ~1e-15 relative), thread-safe unlike lgamma.
 double LogGamma(double a) {
-  static const double c[9] = {0.99999999999980993,     676.5203681218851,   -1259.1392167224028,
-                              771.32342877765313,      -176.61502916214059, 12.507343278686905,
-                              -0.13857109526572012,    9.9843695780195716e-6,
-                              1.5056327351493116e-7};
+  static const double c[9] = {0.99999999999980993,  676.5203681218851,     -1259.1392167224028,
+                              771.32342877765313,   -176.61502916214059,   12.507343278686905,
+                              -0.13857109526572012, 9.9843695780195716e-6, 1.5056327351493116e-7};
   if (a < 0.5) return std::log(M_PI / std::abs(std::sin(M_PI * a))) - LogGamma(1.0 - a);
   a -= 1.0;
   double s = c[0];
@@ -74,9 +73,8 @@ double ChiSquarePdf(double x, int dof) {
 double RoughNormalQuantile(double p) {
   const double q = p < 0.5 ? p : 1.0 - p;
   const double t = std::sqrt(-2.0 * std::log(q));
-  const double z =
-      t - (2.515517 + 0.802853 * t + 0.010328 * t * t) /
-              (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
+  const double z = t - (2.515517 + 0.802853 * t + 0.010328 * t * t) /
+                           (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
   return p < 0.5 ? -z : z;
 }
 
@@ -227,8 +225,7 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
   IntegrityResult first =
       EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, *pairs, *pose, options);
   const int n = static_cast<int>(pairs->size());
-  if (first.verdict != IntegrityVerdict::kInconsistent || !options.exclusion || n < 5)
-    return first;
+  if (first.verdict != IntegrityVerdict::kInconsistent || !options.exclusion || n < 5) return first;
 
   int tried = 0;
   bool found = false;

@@ -100,8 +100,8 @@ void Finish(const Intrinsics& K, double pitch_deg, const std::vector<Eigen::Vect
             const std::vector<Eigen::Vector2d>& extracted, const Pose& initial,
             const MvrpOptions& o, int frames_since_trusted, const SubsetSolver& solve,
             FrameEstimate* out) {
-  out->integrity =
-      CheckIntegrity(K, pitch_deg, beacons, extracted, o.Integrity(), solve, &out->pairs, &out->pose);
+  out->integrity = CheckIntegrity(K, pitch_deg, beacons, extracted, o.Integrity(), solve,
+                                  &out->pairs, &out->pose);
   out->pose = WrapAngles(out->pose);
   out->reproj_rms_px = ReprojectionRms(K, pitch_deg, beacons, extracted, out->pairs, out->pose);
   if (Diverged(out->pose, initial, out->reproj_rms_px, o, frames_since_trusted)) {

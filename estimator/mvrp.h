@@ -12,9 +12,9 @@
 //   lost      fewer than min_pairs (3: LM needs N_M >= 3) pairs survive elimination in some pass:
 //             the pose is `initial`, carried forward;
 //   diverged  the solver failed, or the final reprojection RMS exceeds diverged_rms_px, or the
-//             position moved more than diverged_step_m (Euclidean) from `initial`, or any angle more
-//             than diverged_step_deg (wrapped): the pose is the solver's (the caller decides what to
-//             chain);
+//             position moved more than diverged_step_m (Euclidean) from `initial`, or any angle
+//             more than diverged_step_deg (wrapped): the pose is the solver's (the caller decides
+//             what to chain);
 //   otherwise the integrity check of estimator/integrity.h at the solution, with exclusion, on the
 //   detector's nominal pixel noise sigma_px:
 //   ok            the residual test passes and both protection levels are within the alert limits;

@@ -222,8 +222,8 @@ void ScoreIntegrity(const FrameEstimate& e, const MvrpOptions& o, FrameRow* r) {
   r->nees = 0;
   if (in.has_covariance) r->nees = err.dot(in.cov.ldlt().solve(err));
   const bool ok = e.status == FrameStatus::kOk;
-  r->hmi = ok && in.has_covariance &&
-           (r->pos_error_m > in.pl_pos_m || r->att_error_deg > in.pl_att_deg);
+  r->hmi =
+      ok && in.has_covariance && (r->pos_error_m > in.pl_pos_m || r->att_error_deg > in.pl_att_deg);
   r->misleading = ok && (r->pos_error_m > o.alert_limit_m || r->att_error_deg > o.alert_limit_deg);
 }
 
@@ -502,9 +502,10 @@ std::string SummaryCsv(const Scene& scene, const std::vector<FrameRow>& rows) {
   }
   if (IsPaperScene(scene))
     for (const auto& p : kPaperRows) {
-      std::snprintf(line, sizeof line,
-                    "%s,paper,71,%.4f,,,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,,,,,,,,,,,,,,,,,,,,,,,\n", p.detector,
-                    p.t_fe_ms, p.n_miss, p.e[0], p.e[1], p.e[2], p.e[3], p.e[4], p.e[5]);
+      std::snprintf(
+          line, sizeof line,
+          "%s,paper,71,%.4f,,,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,,,,,,,,,,,,,,,,,,,,,,,\n",
+          p.detector, p.t_fe_ms, p.n_miss, p.e[0], p.e[1], p.e[2], p.e[3], p.e[4], p.e[5]);
       out += line;
     }
   return out;
@@ -556,9 +557,9 @@ std::string SummaryMarkdown(const Scene& scene, const std::vector<FrameRow>& row
                          s.share_lost, s.share_diverged})
       md << " | " << Fmt("%.0f%%", 100 * share);
     md << " | " << s.hmi << " (" << Fmt("%.2f%%", 100 * s.hmi_share) << ") | " << s.misleading
-       << " (" << Fmt("%.1f%%", 100 * s.misleading_share) << ") | "
-       << Fmt("%.3f", s.mean_pl_pos_m) << " | " << Fmt("%.3f", s.mean_pl_att_deg) << " | "
-       << Fmt("%.1f", s.mean_nees_ok) << " | " << s.excluded << " |\n";
+       << " (" << Fmt("%.1f%%", 100 * s.misleading_share) << ") | " << Fmt("%.3f", s.mean_pl_pos_m)
+       << " | " << Fmt("%.3f", s.mean_pl_att_deg) << " | " << Fmt("%.1f", s.mean_nees_ok) << " | "
+       << s.excluded << " |\n";
   }
   md << "\n## Cramér–Rao bound at each detector's measured pixel error\n\n"
         "Mean over frames of sqrt(2/pi)·sigma_i, the expected |e| of an efficient estimator, where "

@@ -55,7 +55,8 @@ struct FrameRow {
   double chi2 = 0, chi2_threshold = 0;
   int chi2_dof = 0;
   double pl_pos_m = 0, pl_att_deg = 0;
-  std::string excluded;  // beacon indices (0-based, as truth.csv) removed by exclusion, ';'-separated
+  std::string
+      excluded;  // beacon indices (0-based, as truth.csv) removed by exclusion, ';'-separated
   // Scoring against the truth (the sweep's only, never the estimator's): the Euclidean position
   // error and the Euclidean norm of the wrapped angle errors; NEES = e^T P^-1 e over the six
   // components (chi2(6) when the covariance is right); hmi: `ok` with an error beyond its
@@ -75,11 +76,11 @@ Pose PriorPose(const Scene& scene, const Pose& truth);
 
 // One detector's pipeline along the trajectory: feature extraction on the V channel (step 3), then
 // the MVRP estimator (steps 1-2, 4, 5) from the chain's initial value, and solvePnP on the same
-// final correspondences. The chain continues from an estimate UsableAsInitialValue (estimator/mvrp.h:
-// ok, unavailable, unchecked); a lost, diverged or inconsistent frame carries its initial value
-// forward. Under the paper's rule (estimator.integrity: 0) that is `ok`, as before. The estimator
-// gets the detector's nominal sigma_px (vision/detector.h; oracle 0.01 px, oracle-int 1/sqrt(12)
-// px, the rounding's). Used by the sweep and the viewer.
+// final correspondences. The chain continues from an estimate UsableAsInitialValue
+// (estimator/mvrp.h: ok, unavailable, unchecked); a lost, diverged or inconsistent frame carries
+// its initial value forward. Under the paper's rule (estimator.integrity: 0) that is `ok`, as
+// before. The estimator gets the detector's nominal sigma_px (vision/detector.h; oracle 0.01 px,
+// oracle-int 1/sqrt(12) px, the rounding's). Used by the sweep and the viewer.
 class DetectorChain {
  public:
   struct Frame {

@@ -61,10 +61,12 @@ struct SigmaEntry {
   double sigma_px;
 };
 const SigmaEntry kDefaultSigmaPx[] = {
-    {"harris", 0.7},           {"harris+subpix", 0.5},        {"susan", 1.6},
-    {"susan+subpix", 1.4},     {"fast", 1.05},                {"fast+subpix", 1.05},
-    {"fast9-cv", 2.55},        {"fast9-cv+subpix", 2.9},      {"harris-cv", 0.75},
-    {"harris-cv+subpix", 0.75}, {"shi-tomasi-cv", 0.6},       {"shi-tomasi-cv+subpix", 0.6},
+    {"harris", 0.7},        {"harris+subpix", 0.5},
+    {"susan", 1.6},         {"susan+subpix", 1.4},
+    {"fast", 1.05},         {"fast+subpix", 1.05},
+    {"fast9-cv", 2.55},     {"fast9-cv+subpix", 2.9},
+    {"harris-cv", 0.75},    {"harris-cv+subpix", 0.75},
+    {"shi-tomasi-cv", 0.6}, {"shi-tomasi-cv+subpix", 0.6},
 };
 
 }  // namespace

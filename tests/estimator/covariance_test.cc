@@ -29,7 +29,9 @@ void CheckMonteCarlo(const Pose& truth) {
   const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(crb);
   ASSERT_EQ(llt.info(), Eigen::Success);
 
-  const MvrpEstimator est(PaperCamera(), kPaperPitchDeg, beacons, MvrpOptions{});
+  MvrpOptions paper_rule;  // the statuses of the paper: this checks the covariance, not them
+  paper_rule.integrity = false;
+  const MvrpEstimator est(PaperCamera(), kPaperPitchDeg, beacons, paper_rule);
   const auto exact = testing::ProjectBeacons(truth, beacons);
   double sum_d2 = 0;
   Eigen::Matrix<double, 6, 1> sum_sq = Eigen::Matrix<double, 6, 1>::Zero();

@@ -60,7 +60,8 @@ TEST(ChiSquare, QuantilesMatchReferenceValues) {
     EXPECT_NEAR(ChiSquareQuantile(r.p, r.k), r.x, 1e-9 * r.x) << r.p << " " << r.k;
     EXPECT_NEAR(ChiSquareCdf(r.x, r.k), r.p, 1e-12) << r.p << " " << r.k;
   }
-  for (double x : {0.1, 1.0, 3.0, 10.0}) EXPECT_NEAR(RegularizedGammaP(1.0, x), 1 - std::exp(-x), 1e-14);
+  for (double x : {0.1, 1.0, 3.0, 10.0})
+    EXPECT_NEAR(RegularizedGammaP(1.0, x), 1 - std::exp(-x), 1e-14);
   EXPECT_TRUE(std::isnan(ChiSquareQuantile(1.0, 3)));
   EXPECT_TRUE(std::isnan(ChiSquareQuantile(0.5, 0)));
 }
@@ -95,8 +96,8 @@ TEST(Integrity, FaultFreeNoiseRarelyFailsAndStaysWithinTheProtectionLevels) {
       const auto uv = testing::AddNoise(ProjectBeacons(truth, PaperBeacons()), sigma, &rng);
       Pose est = truth;
       ASSERT_TRUE(LmSolver(uv)(AllPairs(7), &est));
-      const IntegrityResult r = EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(),
-                                                  uv, AllPairs(7), est, o);
+      const IntegrityResult r =
+          EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, AllPairs(7), est, o);
       ASSERT_TRUE(r.has_covariance);
       EXPECT_EQ(r.dof, 8);
       chi2_sum += r.chi2;
@@ -228,8 +229,8 @@ TEST(Integrity, CollinearBeaconsAreNeverOk) {
     const std::vector<Eigen::Vector3d> line = {
         {0, 12, 0}, {offset, 4, 0}, {-offset, -4, 0}, {0, -12, 0}};
     const auto uv = ProjectBeacons(Contact(), line);
-    const IntegrityResult r = EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, line, uv,
-                                                AllPairs(4), Contact(), o);
+    const IntegrityResult r =
+        EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, line, uv, AllPairs(4), Contact(), o);
     EXPECT_NE(r.verdict, IntegrityVerdict::kPassed) << offset;
     if (offset == 0) {
       EXPECT_FALSE(r.has_covariance);

@@ -19,7 +19,15 @@ using testing::PaperBeacons;
 using testing::PaperCamera;
 using testing::PreContact;
 
-MvrpEstimator PaperEstimator(const MvrpOptions& o = MvrpOptions{}) {
+// These tests check the §4 method with the paper's status rule (ok, lost, diverged);
+// integrity_test.cc checks the integrity rule.
+MvrpOptions PaperRule() {
+  MvrpOptions o;
+  o.integrity = false;
+  return o;
+}
+
+MvrpEstimator PaperEstimator(const MvrpOptions& o = PaperRule()) {
   return MvrpEstimator(PaperCamera(), kPaperPitchDeg, PaperBeacons(), o);
 }
 
@@ -75,11 +83,19 @@ TEST(MvrpEstimator, WrongPairFromMissingBeaconIsEliminated) {
   EXPECT_NEAR(f.rejected[0].distance_px, 12.0, 1e-3);
 
   // Without elimination (T1 out of reach) the wrong pair stays and biases the pose.
-  MvrpOptions no_elimination;
+  MvrpOptions no_elimination = PaperRule();
   no_elimination.t1_px = 1e6;
   const FrameEstimate g = PaperEstimator(no_elimination).Estimate(extracted, start);
   EXPECT_EQ(g.pairs.size(), 7u);
   EXPECT_GT(MaxError(g.pose, truth), 1e-2);
+  // The integrity rule's exclusion removes it instead.
+  no_elimination.integrity = true;
+  no_elimination.sigma_px = 0.3;  // exact points; 1 px would put the PL beyond the limit here
+  const FrameEstimate h = PaperEstimator(no_elimination).Estimate(extracted, start);
+  EXPECT_EQ(h.status, FrameStatus::kOk);
+  ASSERT_EQ(h.integrity.excluded.size(), 1u);
+  EXPECT_EQ(h.integrity.excluded[0].beacon, 4);
+  EXPECT_LT(MaxError(h.pose, truth), 1e-6);
 }
 
 TEST(MvrpEstimator, TwoSurvivingPairsIsLostAndCarriesInitialForward) {
@@ -208,7 +224,7 @@ TEST(MvrpEstimator, FarStartIsNeverOkWithAWrongPoseWhenOverdetermined) {
 TEST(MvrpEstimator, RmsBoundAppliesWithOpenStepBounds) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> unit(-1, 1);
-  MvrpOptions o;
+  MvrpOptions o = PaperRule();
   o.diverged_step_m = 1e3;
   o.diverged_step_deg = 180;
   const auto est = PaperEstimator(o);
@@ -235,7 +251,7 @@ TEST(MvrpEstimator, DivergedReportsTheSolversPose) {
   // pose is still the solver's (here the truth), not the initial value.
   const Pose truth = Contact();
   const auto uv = testing::ProjectBeacons(truth, PaperBeacons());
-  MvrpOptions o;
+  MvrpOptions o = PaperRule();
   o.diverged_step_m = 0.5;
   const Pose start = Offset(truth, 0.6, 0, 0, 0, 0, 0);
   const FrameEstimate f = PaperEstimator(o).Estimate(uv, start);
@@ -341,8 +357,10 @@ TEST(MvrpOptions, ValuesListEveryKeyAndRoundTrip) {
   o.diverged_step_deg = 15;
   o.gross_error_worst_only = 1;
   o.min_pairs = 4;
+  o.integrity = false;
+  o.alert_limit_m = 0.75;
   const auto values = MvrpOptionValues(o);
-  EXPECT_EQ(values.size(), 10u);
+  EXPECT_EQ(values.size(), 16u);
   MvrpOptions copy;
   for (const auto& [key, value] : values) EXPECT_EQ(SetMvrpOption(&copy, key, value), "") << key;
   EXPECT_EQ(MvrpOptionValues(copy), values);
@@ -352,6 +370,15 @@ TEST(MvrpOptions, ValuesListEveryKeyAndRoundTrip) {
   EXPECT_NE(SetMvrpOption(&copy, "gross_error_worst_only", 2), "");
   EXPECT_NE(SetMvrpOption(&copy, "min_pairs", 2), "") << "LM needs at least 3";
   EXPECT_EQ(values.at("min_pairs"), 4);
+  EXPECT_EQ(values.at("integrity"), 0);
+  EXPECT_EQ(values.at("alert_limit_m"), 0.75);
+  EXPECT_EQ(values.count("sigma_px"), 0u) << "the detector's, not a scene key";
+  EXPECT_NE(SetMvrpOption(&copy, "integrity", 0.5), "");
+  EXPECT_NE(SetMvrpOption(&copy, "integrity_risk", 0), "");
+  EXPECT_NE(SetMvrpOption(&copy, "false_alarm", 1), "");
+  EXPECT_NE(SetMvrpOption(&copy, "alert_limit_deg", 0), "");
+  EXPECT_EQ(SetMvrpOption(&copy, "exclusion", 0), "");
+  EXPECT_FALSE(copy.exclusion);
 }
 
 // min_pairs = 4: an exactly determined 3-pair fit (which cannot be checked) is lost, not ok.
@@ -363,7 +390,7 @@ TEST(MvrpEstimator, MinPairsFourRefusesExactlyDeterminedFits) {
   const Pose start = Offset(truth, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1);
   EXPECT_EQ(PaperEstimator().Estimate(three, start).status, FrameStatus::kOk)
       << "the paper's N_M >= 3";
-  MvrpOptions o;
+  MvrpOptions o = PaperRule();
   o.min_pairs = 4;
   const FrameEstimate f = PaperEstimator(o).Estimate(three, start);
   EXPECT_EQ(f.status, FrameStatus::kLost);
@@ -374,7 +401,7 @@ TEST(MvrpEstimator, MinPairsFourRefusesExactlyDeterminedFits) {
 // After frames whose estimate was not trusted, the initial value is that many frames old: the
 // step bounds scale with it, so a correct solution is not flagged for the truth having moved on.
 TEST(MvrpEstimator, StepBoundsScaleWithFramesSinceTheInitialValueWasTrusted) {
-  MvrpOptions o;
+  MvrpOptions o = PaperRule();
   o.diverged_step_m = 1.0;
   const MvrpEstimator est = PaperEstimator(o);
   const Pose truth = PreContact();

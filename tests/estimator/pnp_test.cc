@@ -16,14 +16,16 @@ using testing::PaperCamera;
 
 TEST(SolvePnpEstimate, AgreesWithCeresOnExactPoints) {
   const auto beacons = PaperBeacons();
-  const MvrpEstimator est(PaperCamera(), kPaperPitchDeg, beacons, MvrpOptions{});
+  MvrpOptions o;
+  o.sigma_px = 0.05;  // exact points: ok under the integrity rule too
+  const MvrpEstimator est(PaperCamera(), kPaperPitchDeg, beacons, o);
   for (const Pose& truth : {testing::PreContact(), testing::Contact(), Pose{1, 60, 40, 3, -2, 4}}) {
     const auto uv = testing::ProjectBeacons(truth, beacons);
     const Pose start = Offset(truth, 1, -1, 1, 1, -1, 1);
     const FrameEstimate ceres = est.Estimate(uv, start);
     ASSERT_EQ(ceres.status, FrameStatus::kOk);
-    const FrameEstimate cv = SolvePnpEstimate(PaperCamera(), kPaperPitchDeg, beacons, uv,
-                                              ceres.pairs, start, MvrpOptions{});
+    const FrameEstimate cv =
+        SolvePnpEstimate(PaperCamera(), kPaperPitchDeg, beacons, uv, ceres.pairs, start, o);
     ASSERT_EQ(cv.status, FrameStatus::kOk);
     EXPECT_EQ(cv.pairs.size(), ceres.pairs.size());
     EXPECT_LT(MaxError(cv.pose, ceres.pose), 1e-6);
