@@ -34,9 +34,15 @@ std::vector<std::string> OverlayText(const OverlayCaption& caption, const Pose& 
   Eigen::Matrix<double, 6, 1> e = frame.mvrp.pose.Vector() - truth.Vector();
   for (int i = 3; i < 6; ++i) e[i] = WrapDegrees(e[i]);
   for (int i = 0; i < 6; ++i) e[i] = std::round(e[i] * 1e3) / 1e3 + 0.0;  // no "-0.000"
+  // The protection levels (estimator/integrity.h), "-" without a covariance.
+  const IntegrityResult& in = frame.mvrp.integrity;
+  char pl[64] = "PL -";
+  if (in.has_covariance)
+    std::snprintf(pl, sizeof pl, "PL %.2f m %.2f deg%s", in.pl_pos_m, in.pl_att_deg,
+                  in.excluded.empty() ? "" : "  excluded");
   std::snprintf(line2, sizeof line2,
-                "error x %+.3f y %+.3f z %+.3f m  psi %+.2f theta %+.2f phi %+.2f deg", e[0], e[1],
-                e[2], e[3], e[4], e[5]);
+                "error x %+.3f y %+.3f z %+.3f m  psi %+.2f theta %+.2f phi %+.2f deg  %s", e[0],
+                e[1], e[2], e[3], e[4], e[5], pl);
   return {line1, line2};
 }
 

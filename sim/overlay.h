@@ -2,7 +2,8 @@
 // each visible beacon's truth projection (a ring), the detector's extracted points (dots), the
 // final matched pairs (a line from the beacon's truth projection to its matched point), the pairs
 // removed as gross errors (a cross on the point), and a dark bar at the top with the frame,
-// detector, status, counts and the pose error (estimate - truth; m and deg, angles wrapped).
+// detector, status, counts, the pose error (estimate - truth; m and deg, angles wrapped) and the
+// protection levels (estimator/integrity.h).
 //
 // Shapes are drawn without anti-aliasing, so their pixels have exactly the style's colours (the
 // tests look for them); only the text is anti-aliased. Colours are B, G, R (OpenCV's order).
@@ -37,7 +38,7 @@ struct OverlayCaption {
   std::string note;  // e.g. "paused"; may be empty
 };
 
-// The first and second text lines (frame, detector, status, counts; pose error).
+// The first and second text lines (frame, detector, status, counts; pose error, protection levels).
 std::vector<std::string> OverlayText(const OverlayCaption& caption, const Pose& truth,
                                      const std::vector<BeaconTruth>& beacons,
                                      const DetectorChain::Frame& frame);

@@ -59,6 +59,14 @@ TEST(Overlay, TextNamesFrameDetectorStatusAndError) {
   EXPECT_NE(t[1].find("x +0.250"), std::string::npos) << t[1];
   EXPECT_NE(t[1].find("psi -0.50"), std::string::npos) << t[1];
   EXPECT_EQ(t[1].find("-0.000"), std::string::npos) << t[1];
+  EXPECT_NE(t[1].find("PL -"), std::string::npos) << "no covariance: " << t[1];
+  f.mvrp.status = FrameStatus::kUnavailable;
+  f.mvrp.integrity.has_covariance = true;
+  f.mvrp.integrity.pl_pos_m = 2.5;
+  f.mvrp.integrity.pl_att_deg = 1.25;
+  const auto u = OverlayText(c, truth, {}, f);
+  EXPECT_NE(u[0].find("fast  unavailable"), std::string::npos) << u[0];
+  EXPECT_NE(u[1].find("PL 2.50 m 1.25 deg"), std::string::npos) << u[1];
 }
 
 }  // namespace

@@ -3,9 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+
+#include "vision/detector.h"
 
 namespace mvrp {
 namespace {
@@ -19,7 +24,7 @@ Scene Paper() {
   return s;
 }
 
-// frames.csv without the three timing columns (measurements, not results).
+// frames.csv without the three timing columns (measurements, not results; the last three).
 std::string WithoutTimings(const std::string& csv) {
   std::stringstream in(csv), out;
   std::string line;
@@ -82,8 +87,101 @@ TEST(Sweep, OracleRecoversTheTruthAndRowsAreComplete) {
   EXPECT_EQ(
       csv.substr(0, csv.find('\n')),
       "frame,detector,estimator,x,y,z,psi,theta,phi,x_est,y_est,z_est,psi_est,theta_est,phi_est,"
-      "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,t_fe_ms,"
+      "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,sigma_px,"
+      "sigma_x,sigma_y,sigma_z,sigma_psi,sigma_theta,sigma_phi,chi2,chi2_dof,chi2_threshold,"
+      "pl_pos_m,pl_att_deg,excluded,pos_error_m,att_error_deg,nees,hmi,misleading,t_fe_ms,"
       "t_match_ms,t_lm_ms");
+}
+
+// The integrity columns: each chain's nominal sigma_px, the test with 2N - 6 degrees of freedom,
+// protection levels that grow with the noise, and the scoring against the truth.
+TEST(Sweep, IntegrityColumnsAndScoring) {
+  Scene scene = Paper();
+  scene.detectors["harris"]["sigma_px"] = 0.9;
+  SweepConfig c;
+  c.detectors = {"oracle", "oracle-int", "harris", "fast"};
+  c.frames = {0, 1, 2};
+  SweepResult r;
+  ASSERT_EQ(RunSweep(scene, c, &r), "");
+  for (const auto& row : r.rows) {
+    if (row.status == "lost") continue;
+    EXPECT_TRUE(row.has_covariance) << row.detector << " " << row.frame;
+    EXPECT_EQ(row.chi2_dof, 2 * row.n_matched - 6);
+    EXPECT_GT(row.pl_pos_m, 2 * row.sigma.head<3>().maxCoeff()) << "PL beyond the sigmas";
+    const double e = (row.estimate.Vector() - row.truth.Vector()).head<3>().norm();
+    EXPECT_NEAR(row.pos_error_m, e, 1e-9);
+    EXPECT_EQ(row.hmi, row.status == "ok" &&
+                           (row.pos_error_m > row.pl_pos_m || row.att_error_deg > row.pl_att_deg));
+    if (row.detector == "oracle") {
+      EXPECT_EQ(row.sigma_px, 0.01);
+      EXPECT_EQ(row.status, "ok");
+      EXPECT_FALSE(row.hmi);
+    }
+    if (row.detector == "oracle-int") {
+      EXPECT_NEAR(row.sigma_px, 1 / std::sqrt(12.0), 1e-12);
+    }
+    if (row.detector == "harris") {
+      EXPECT_EQ(row.sigma_px, 0.9) << "the scene's detector option";
+    }
+    if (row.detector == "fast") {
+      EXPECT_EQ(row.sigma_px, DefaultSigmaPx("fast"));
+    }
+  }
+  // The same frame, a noisier detector: a proportionally larger protection level.
+  const auto at = [&](const std::string& d) {
+    for (const auto& row : r.rows)
+      if (row.detector == d && row.frame == 0 && row.estimator == "mvrp") return row;
+    ADD_FAILURE() << d;
+    return FrameRow{};
+  };
+  EXPECT_NEAR(at("oracle-int").pl_pos_m / at("oracle").pl_pos_m, 28.87, 0.5);
+  const auto summary = Summarize(r.rows);
+  for (const auto& s : summary) {
+    EXPECT_NEAR(s.share_ok + s.share_lost + s.share_diverged + s.share_unchecked +
+                    s.share_inconsistent + s.share_unavailable,
+                1.0, 1e-12)
+        << s.detector;
+    if (s.detector == "oracle") {
+      EXPECT_EQ(s.ok, 3);
+      EXPECT_GT(s.mean_pl_pos_m, 0);
+    }
+  }
+  const std::string md = SummaryMarkdown(scene, r.rows);
+  EXPECT_NE(md.find("## Integrity"), std::string::npos);
+  EXPECT_NE(SummaryCsv(scene, r.rows).find(",mean_pl_pos_m,"), std::string::npos);
+}
+
+// With estimator.integrity: 0 (the paper's rule) the statuses are the paper's three, and the poses
+// are the integrity rule's as long as that chain has excluded nothing and chained the same values.
+TEST(Sweep, PaperRuleGivesThePapersStatuses) {
+  Scene scene = Paper();
+  SweepConfig c;
+  c.detectors = {"harris", "fast"};
+  ASSERT_EQ(ParseFrameRange("60:70", static_cast<int>(scene.trajectory.size()), &c.frames), "");
+  SweepResult paper, integrity;
+  ASSERT_EQ(RunSweep(scene, c, &integrity), "");
+  scene.estimator["integrity"] = 0;
+  ASSERT_EQ(RunSweep(scene, c, &paper), "");
+  ASSERT_EQ(paper.rows.size(), integrity.rows.size());
+  int unchecked = 0;
+  std::map<std::string, bool> same_chain = {{"harris", true}, {"fast", true}};
+  for (size_t i = 0; i < paper.rows.size(); ++i) {
+    const auto& p = paper.rows[i];
+    const auto& q = integrity.rows[i];
+    EXPECT_TRUE(p.status == "ok" || p.status == "lost" || p.status == "diverged") << p.status;
+    EXPECT_TRUE(p.excluded.empty());
+    if (q.estimator == "mvrp" && (!q.excluded.empty() || q.status == "inconsistent"))
+      same_chain[q.detector] = false;
+    if (same_chain[q.detector] && q.excluded.empty()) {
+      EXPECT_LT((p.estimate.Vector() - q.estimate.Vector()).norm(), 1e-9)
+          << p.detector << " " << p.frame;
+    }
+    unchecked += q.status == "unchecked";
+    if (q.status == "unchecked") {
+      EXPECT_EQ(p.status, "ok") << "the paper's rule trusts 3 pairs";
+    }
+  }
+  EXPECT_GT(unchecked, 0) << "fast's three nearly collinear pairs at frame 68";
 }
 
 TEST(Sweep, SameSceneAndSeedSameResults) {
