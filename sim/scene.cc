@@ -665,7 +665,9 @@ std::string SceneToJson(const Scene& s) {
   for (const auto& name : DetectorNames()) {
     auto d = CreateDetector(name, DetectorParamsFor(s, name), nullptr, nullptr);
     if (!d) continue;
-    j << (first ? "\n    " : ",\n    ") << Quote(name) << ": " << Params(d->Params());
+    DetectorParams p = d->Params();
+    p["sigma_px"] = d->nominal_sigma_px();  // every detector's (vision/detector.h)
+    j << (first ? "\n    " : ",\n    ") << Quote(name) << ": " << Params(p);
     first = false;
   }
   j << "\n  ";

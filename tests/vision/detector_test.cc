@@ -73,6 +73,34 @@ TEST(DetectorRegistry, ParamsOverrideDefaults) {
   EXPECT_EQ(s->Params().at("t"), 30);
 }
 
+// Every detector takes `sigma_px` (its nominal pixel noise for the integrity check); the default
+// comes from a table by name that falls back through "+stage" suffixes (a future "harris+fit"
+// gets harris's).
+TEST(DetectorRegistry, SigmaPxIsEveryDetectorsOptionWithADefaultByName) {
+  for (const std::string& name : DetectorNames()) {
+    std::string error, bad_key;
+    auto d = CreateDetector(name, {}, &error, &bad_key);
+    ASSERT_TRUE(d) << error;
+    EXPECT_EQ(d->nominal_sigma_px(), DefaultSigmaPx(name)) << name;
+    EXPECT_GT(d->nominal_sigma_px(), 0.0) << name;
+    EXPECT_EQ(d->Params().count("sigma_px"), 0u) << "not the detector's own option";
+    auto e = CreateDetector(name, {{"sigma_px", 0.42}}, &error, &bad_key);
+    ASSERT_TRUE(e) << name << ": " << error;
+    EXPECT_EQ(e->nominal_sigma_px(), 0.42) << name;
+    EXPECT_EQ(e->Params(), d->Params()) << "sigma_px changes nothing in the detection";
+    EXPECT_EQ(CreateDetector(name, {{"sigma_px", 0}}, &error, &bad_key), nullptr);
+    EXPECT_EQ(bad_key, "sigma_px");
+    EXPECT_THAT(error, ::testing::HasSubstr("expected a finite number > 0, got 0"));
+  }
+  EXPECT_EQ(DefaultSigmaPx("harris+fit"), DefaultSigmaPx("harris"));
+  EXPECT_EQ(DefaultSigmaPx("harris+subpix+fit"), DefaultSigmaPx("harris+subpix"));
+  EXPECT_EQ(DefaultSigmaPx("no-such-detector"), 1.0);
+  EXPECT_GT(DefaultSigmaPx("susan"), DefaultSigmaPx("harris")) << "SUSAN's rim bias";
+  std::string error, bad_key;
+  EXPECT_EQ(CreateDetector("fast", {{"sigma", 1}}, &error, &bad_key), nullptr);
+  EXPECT_THAT(error, ::testing::HasSubstr("sigma_px")) << "listed among the valid keys";
+}
+
 TEST(DetectorRegistry, UnknownNameListsKnownNames) {
   std::string error, bad_key = "x";
   EXPECT_EQ(CreateDetector("sift", {}, &error, &bad_key), nullptr);
