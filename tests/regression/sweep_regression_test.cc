@@ -1,7 +1,9 @@
 // Accuracy regression of the whole pipeline: a reduced sweep of the paper scene (every 5th frame,
 // the paper's three detectors and the oracle) against committed tolerances. A change that makes
-// N_miss or any mean |e| worse than its tolerance fails CI. Tolerances (tolerances.csv) were set
-// from measured values with a stated margin; see that file's header.
+// N_miss or any mean |e| worse than its tolerance fails CI, and so does one that lowers the share
+// of `ok` frames, raises the mean protection levels, or lets an `ok` frame be HMI or misleading.
+// Tolerances (tolerances.csv) were set from measured values with a stated margin; see that file's
+// header.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -16,6 +18,7 @@ namespace {
 struct Tolerance {
   double n_miss;
   double e[6];
+  double min_share_ok, max_hmi, max_misleading, max_pl_pos_m, max_pl_att_deg;
 };
 
 std::map<std::string, Tolerance> ReadTolerances(const std::string& path) {
@@ -34,6 +37,11 @@ std::map<std::string, Tolerance> ReadTolerances(const std::string& path) {
     for (double& e : tol.e) {
       std::getline(ss, cell, ',');
       e = std::stod(cell);
+    }
+    for (double* v : {&tol.min_share_ok, &tol.max_hmi, &tol.max_misleading, &tol.max_pl_pos_m,
+                      &tol.max_pl_att_deg}) {
+      std::getline(ss, cell, ',');
+      *v = std::stod(cell);
     }
     t[name] = tol;
   }
@@ -64,6 +72,15 @@ TEST(SweepRegression, PaperEvery5thFrameWithinCommittedTolerances) {
     EXPECT_LE(s.n_miss, it->second.n_miss) << measured.str();
     for (int i = 0; i < 6; ++i)
       EXPECT_LE(s.mean_abs_error[i], it->second.e[i]) << names[i] << ": " << measured.str();
+    std::ostringstream integrity;
+    integrity << s.detector << " measured: share_ok " << s.share_ok << ", hmi " << s.hmi
+              << ", misleading " << s.misleading << ", mean PL " << s.mean_pl_pos_m << " m "
+              << s.mean_pl_att_deg << " deg";
+    EXPECT_GE(s.share_ok, it->second.min_share_ok) << integrity.str();
+    EXPECT_LE(s.hmi, it->second.max_hmi) << integrity.str();
+    EXPECT_LE(s.misleading, it->second.max_misleading) << integrity.str();
+    EXPECT_LE(s.mean_pl_pos_m, it->second.max_pl_pos_m) << integrity.str();
+    EXPECT_LE(s.mean_pl_att_deg, it->second.max_pl_att_deg) << integrity.str();
     ++checked;
   }
   EXPECT_EQ(checked, 4);
