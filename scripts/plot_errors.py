@@ -5,9 +5,15 @@
 
 Reads DIR/frames.csv and writes DIR/errors_{x,y,z,psi,theta,phi}.png (one line per detector) and
 DIR/errors.png (all six). Angle errors are wrapped to (-180, 180] degrees.
+
+Also the Stanford diagrams of the integrity check (estimator/integrity.h): true position error
+against the position protection level, log-log, one point per frame with a covariance, coloured by
+status, with the alert limit (DIR/scene.json's estimator.alert_limit_m, else 2 m) as lines and the
+count in each region: DIR/stanford_<detector>.png and DIR/stanford.png (every detector).
 """
 import argparse
 import csv
+import json
 import os
 import sys
 
@@ -36,6 +42,97 @@ def read(path, estimator):
                 e = float(row[c + "_est"]) - float(row[c])
                 s[c].append(wrap(e) if c in ("psi", "theta", "phi") else e)
     return series
+
+
+STATUS_COLORS = {"ok": "tab:green", "unavailable": "tab:blue", "unchecked": "tab:orange",
+                 "inconsistent": "tab:red", "diverged": "tab:purple"}
+
+
+def read_stanford(path, estimator):
+    """Per detector: (PL, true error, status) of the rows with a protection level."""
+    points = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            if row["estimator"] != estimator or not row.get("pl_pos_m"):
+                continue
+            points.setdefault(row["detector"], []).append(
+                (float(row["pl_pos_m"]), float(row["pos_error_m"]), row["status"]))
+    return points
+
+
+def alert_limit(directory):
+    try:
+        with open(os.path.join(directory, "scene.json")) as f:
+            return float(json.load(f)["estimator"]["alert_limit_m"])
+    except (OSError, KeyError, ValueError, TypeError):
+        return 2.0
+
+
+def stanford(ax, pts, al, by_detector=None):
+    """One Stanford diagram; by_detector: {name: pts} to colour by detector instead of status."""
+    floor = 1e-4  # log axes: errors and PLs below this are drawn at it
+    allpts = pts if by_detector is None else [p for v in by_detector.values() for p in v]
+    hi = max([al * 3] + [max(p[0], p[1]) * 2 for p in allpts])
+    lo = min([al / 30] + [max(min(p[0], p[1]), floor) / 2 for p in allpts])
+    if by_detector is None:
+        for status, color in STATUS_COLORS.items():
+            xs = [max(p[0], floor) for p in pts if p[2] == status]
+            ys = [max(p[1], floor) for p in pts if p[2] == status]
+            if xs:
+                ax.scatter(xs, ys, s=8, color=color, label=f"{status} ({len(xs)})", alpha=0.7)
+    else:
+        cmap = plt.get_cmap("tab20")
+        for i, (name, v) in enumerate(by_detector.items()):
+            ax.scatter([max(p[0], floor) for p in v], [max(p[1], floor) for p in v], s=5,
+                       color=cmap(i % cmap.N), label=name, alpha=0.6)
+    ax.plot([lo, hi], [lo, hi], color="0.3", linewidth=0.8)
+    ax.axvline(al, color="k", linestyle="--", linewidth=0.8)
+    ax.axhline(al, color="k", linestyle="--", linewidth=0.8)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(lo, hi)
+    ax.set_ylim(lo, hi)
+    ax.set_xlabel("position protection level (m)")
+    ax.set_ylabel("true position error (m)")
+    ax.grid(alpha=0.3, which="both")
+    # Region counts (every point; the HMI and misleading counts of the sweep are its `ok` ones).
+    normal = sum(1 for p in allpts if p[1] <= p[0] <= al)
+    beyond_pl = sum(1 for p in allpts if p[0] <= al and p[0] < p[1] <= al)
+    beyond_al = sum(1 for p in allpts if p[0] <= al < p[1])
+    unavail = sum(1 for p in allpts if p[0] > al and p[1] <= p[0])
+    unavail_beyond = sum(1 for p in allpts if p[0] > al and p[1] > p[0])
+    ok_hmi = sum(1 for p in allpts if p[2] == "ok" and p[1] > p[0])
+    kw = dict(fontsize=7, bbox=dict(facecolor="white", alpha=0.8, lw=0))
+    ax.text(al / 1.3, lo * 1.5, f"error <= PL <= AL\n{normal}", ha="right", **kw)
+    ax.text(lo * 1.5, al / 1.5, f"PL < error <= AL\n{beyond_pl}", va="top", **kw)
+    ax.text(lo * 1.5, al * 1.3, f"PL <= AL < error\n{beyond_al}", **kw)
+    ax.text(al * 1.3, lo * 1.5, f"PL > AL\nerror <= PL\n{unavail}", **kw)
+    ax.text(al * 1.3, hi / 1.5, f"PL > AL\nerror > PL\n{unavail_beyond}", va="top", **kw)
+    return ok_hmi
+
+
+def draw_stanford(directory, path, estimator):
+    points = read_stanford(path, estimator)
+    if not points:
+        return
+    al = alert_limit(directory)
+    for name, pts in points.items():
+        f, ax = plt.subplots(figsize=(6, 5))
+        hmi = stanford(ax, pts, al)
+        ok = sum(1 for p in pts if p[2] == "ok")
+        ax.set_title(f"Stanford diagram: {name} ({estimator}); ok {ok}, HMI {hmi}", fontsize=9)
+        ax.legend(fontsize=7, loc="center left")
+        f.tight_layout()
+        f.savefig(os.path.join(directory, f"stanford_{name}.png"), dpi=100)
+        plt.close(f)
+    f, ax = plt.subplots(figsize=(8, 6.5))
+    hmi = stanford(ax, None, al, by_detector=points)
+    ax.set_title(f"Stanford diagram, every detector ({estimator}); HMI among ok: {hmi}",
+                 fontsize=9)
+    ax.legend(fontsize=6, ncol=2, loc="center left")
+    f.tight_layout()
+    f.savefig(os.path.join(directory, "stanford.png"), dpi=100)
+    plt.close(f)
 
 
 def draw(ax, series, comp, unit):
@@ -81,6 +178,7 @@ def main():
     f.tight_layout()
     f.savefig(os.path.join(args.dir, "errors.png"), dpi=100)
     plt.close(f)
+    draw_stanford(args.dir, path, args.estimator)
 
 
 if __name__ == "__main__":

@@ -148,6 +148,10 @@ class Tools(unittest.TestCase):
             with open(p, "rb") as f:
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n", p)
         self.assertGreater(os.path.getsize(os.path.join(out, "errors.png")), 10000)
+        for name in ["stanford_harris.png", "stanford_oracle.png", "stanford.png"]:
+            p = os.path.join(out, name)
+            with open(p, "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n", p)
 
     def test_plots_of_a_missing_directory_fail_with_one_line(self):
         r = subprocess.run([PY, os.path.join(ROOT, "scripts", "plot_errors.py"),
