@@ -30,9 +30,10 @@
 // 5.4 m apart, ~50 px at contact). Exact points converge from 3 m / 3 deg in any direction at
 // pre-contact and 1 m / 1 deg at contact; 5 m along the line of sight with 5 deg converges, 5 m
 // across it does not (lost). Limitation: with exactly 3 surviving pairs the fit is exactly
-// determined, its RMS is 0 whatever the correspondences, and a wrong-correspondence solution
-// within the step bounds is reported "ok"; with 4 or more pairs, wrong minima can still fit a
-// near-symmetric layout to 1-3 px, under the default RMS bound, when the step bounds are opened.
+// determined, its RMS is 0 whatever the correspondences: `unchecked` (the paper's rule reports a
+// wrong-correspondence solution within the step bounds "ok"); with 4 or more pairs, wrong minima
+// can still fit a near-symmetric layout to 1-3 px, which the residual test passes at the
+// detector's sigma_px: only a protection level beyond the alert limit keeps such a fit from `ok`.
 //
 // Default attitude bound, 6 deg: the relative attitude of tanker and receiver changes by far less
 // between two frames of a refuelling approach (and the GPS/INS prior is good to ~1 deg), while the

@@ -1,5 +1,6 @@
 // One frame of the MVRP estimator (paper §4): 7 beacons (Table 1) at the pre-contact pose with
-// 0.5 px noise plus 20 seeded distractor points, start perturbed slightly from the truth.
+// 0.5 px noise plus 20 seeded distractor points, start perturbed slightly from the truth; with the
+// integrity check (estimator/integrity.h) at sigma_px = 0.5.
 // Target: under 1 ms on one core.
 #include <benchmark/benchmark.h>
 
@@ -33,7 +34,9 @@ void BM_Estimate(benchmark::State& state) {
   }
   for (int i = 0; i < 20; ++i) extracted.emplace_back(u(rng), v(rng));
 
-  const mvrp::MvrpEstimator estimator(K, pitch_deg, beacons, mvrp::MvrpOptions{});
+  mvrp::MvrpOptions options;
+  options.sigma_px = 0.5;  // the noise added above (the integrity check's nominal sigma)
+  const mvrp::MvrpEstimator estimator(K, pitch_deg, beacons, options);
   int iterations = 0, pairs = 0, ok = 0;
   for (auto _ : state) {
     const mvrp::FrameEstimate f = estimator.Estimate(extracted, start);
