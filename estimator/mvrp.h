@@ -111,7 +111,7 @@ struct FrameEstimate {
   int iterations = 0;           // outer passes run (== max_iterations: did not settle)
   double reproj_rms_px = 0;     // RMS of the pairs' 2-D reprojection distances at `pose`
   double t_match_ms = 0;        // steps 1-2 and 4 (projection, matching, elimination), all passes
-  double t_lm_ms = 0;           // step 5, all passes
+  double t_lm_ms = 0;           // step 5, all passes, and the integrity check with exclusion
 };
 
 class MvrpEstimator {

@@ -242,6 +242,24 @@ TEST(Integrity, CollinearBeaconsAreNeverOk) {
   }
 }
 
+// Three collinear pairs (fast's frame 68 has three nearly collinear fuselage beacons): no degrees
+// of freedom and a singular J^T J: unchecked, without a covariance.
+TEST(Integrity, ThreeCollinearPairsAreUnchecked) {
+  IntegrityOptions o;
+  o.sigma_px = 0.5;
+  const std::vector<Eigen::Vector3d> line = {{0, 12, 0}, {0, 2, 0}, {0, -9, 0}};
+  const auto uv = ProjectBeacons(Contact(), line);
+  std::vector<Match> pairs = AllPairs(3);
+  Pose est = Contact();
+  const IntegrityResult r =
+      CheckIntegrity(PaperCamera(), kPaperPitchDeg, line, uv, o, LmSolver(uv), &pairs, &est);
+  EXPECT_EQ(r.dof, 0);
+  EXPECT_FALSE(r.passed);
+  EXPECT_FALSE(r.has_covariance);
+  EXPECT_EQ(r.verdict, IntegrityVerdict::kUnchecked);
+  EXPECT_EQ(r.subsets_tried, 0);
+}
+
 // A passing test with a large nominal noise: the protection level exceeds the alert limit.
 TEST(Integrity, LargeNoiseIsUnavailable) {
   IntegrityOptions o;
