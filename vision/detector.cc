@@ -90,8 +90,9 @@ std::vector<std::string> DetectorNames() {
   return names;
 }
 
-std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params_in,
-                                         std::string* error, std::string* bad_key) {
+// The detector and its stages (CreateDetector without sigma_px).
+static std::unique_ptr<Detector> CreateStages(const std::string& name, const DetectorParams& params,
+                                              std::string* error, std::string* bad_key) {
   std::string error_local, bad_key_local;
   if (!error) error = &error_local;
   if (!bad_key) bad_key = &bad_key_local;
@@ -107,24 +108,10 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
     return nullptr;
   }
 
-  // sigma_px is every detector's, handled here.
-  DetectorParams params = params_in;
-  double sigma_px = DefaultSigmaPx(name);
-  if (const auto it = params.find(kSigmaPxKey); it != params.end()) {
-    sigma_px = it->second;
-    params.erase(it);
-    if (!(std::isfinite(sigma_px) && sigma_px > 0)) {
-      *bad_key = kSigmaPxKey;
-      *error = "expected a finite number > 0, got " + FormatNumber(sigma_px);
-      return nullptr;
-    }
-  }
-
   // Unknown keys first, against the resolved defaults, so the message lists every valid key.
   std::string ignored_error, ignored_key;
   std::unique_ptr<Detector> defaults = base->make({}, &ignored_error, &ignored_key);
   DetectorParams known = defaults->Params();
-  known[kSigmaPxKey] = sigma_px;
   if (subpix)
     for (const auto& [key, value] : ToParams(SubpixelOptions(), kSubpixPrefix)) known[key] = value;
   for (const auto& [key, value] : params) {
@@ -141,11 +128,36 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
     (subpix && key.rfind(kSubpixPrefix, 0) == 0 ? subpix_params : base_params)[key] = value;
   std::unique_ptr<Detector> detector = base->make(base_params, error, bad_key);
   if (!detector) return nullptr;
-  if (subpix) {
-    SubpixelOptions options;
-    *error = ApplyParams(subpix_params, &options, bad_key, kSubpixPrefix);
-    if (!error->empty()) return nullptr;
-    detector = std::make_unique<SubpixelDetector>(std::move(detector), options);
+  if (!subpix) return detector;
+  SubpixelOptions options;
+  *error = ApplyParams(subpix_params, &options, bad_key, kSubpixPrefix);
+  if (!error->empty()) return nullptr;
+  return std::make_unique<SubpixelDetector>(std::move(detector), options);
+}
+
+// sigma_px is every detector's: taken out here, the rest goes to the detector and its stages.
+std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params,
+                                         std::string* error, std::string* bad_key) {
+  std::string error_local, bad_key_local;
+  if (!error) error = &error_local;
+  if (!bad_key) bad_key = &bad_key_local;
+  DetectorParams rest = params;
+  double sigma_px = DefaultSigmaPx(name);
+  if (const auto it = rest.find(kSigmaPxKey); it != rest.end()) {
+    sigma_px = it->second;
+    rest.erase(it);
+  }
+  std::unique_ptr<Detector> detector = CreateStages(name, rest, error, bad_key);
+  if (!detector) {
+    const std::string unknown = "expected one of ";
+    if (error->rfind(unknown, 0) == 0)  // list sigma_px among the valid keys
+      error->insert(unknown.size(), std::string(kSigmaPxKey) + ", ");
+    return nullptr;
+  }
+  if (!(std::isfinite(sigma_px) && sigma_px > 0)) {
+    *bad_key = kSigmaPxKey;
+    *error = "expected a finite number > 0, got " + FormatNumber(sigma_px);
+    return nullptr;
   }
   detector->set_nominal_sigma_px(sigma_px);
   return detector;
