@@ -56,5 +56,5 @@ render:
 detectors:
   harris: {sigma_px: 1.55}
   fast: {sigma_px: 3.1}
-  harris-cv: {sigma_px: 4.0}
-  shi-tomasi-cv: {sigma_px: 13}
+  harris-cv: {sigma_px: 4.05}
+  shi-tomasi-cv: {sigma_px: 13.15}
