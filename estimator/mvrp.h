@@ -8,23 +8,32 @@
 // parameters) or `max_iterations` passes. Step 3 (feature extraction) is the caller's: the
 // estimator takes the extracted pixels and never sees an image.
 //
-// Outcome (FrameEstimate::status):
+// Outcome (FrameEstimate::status), under the integrity rule (`integrity`, the default):
 //   lost      fewer than min_pairs (3: LM needs N_M >= 3) pairs survive elimination in some pass:
 //             the pose is `initial`, carried forward;
-//   diverged  the final reprojection RMS exceeds diverged_rms_px, or the position moved more than
-//             diverged_step_m (Euclidean) from `initial`, or any angle more than diverged_step_deg
-//             (wrapped), or the solver failed: the pose is the solver's (the caller decides what to
-//             chain);
-//   ok        otherwise.
+//   diverged  the solver failed, or the final reprojection RMS exceeds diverged_rms_px, or the
+//             position moved more than diverged_step_m (Euclidean) from `initial`, or any angle
+//             more than diverged_step_deg (wrapped): the pose is the solver's (the caller decides
+//             what to chain);
+//   otherwise the integrity check of estimator/integrity.h at the solution, with exclusion, on the
+//   detector's nominal pixel noise sigma_px:
+//   ok            the residual test passes and both protection levels are within the alert limits;
+//   unchecked     2N - 6 = 0 (three pairs: the fit is exactly determined) or J^T J is singular;
+//   inconsistent  the test fails and exclusion found no passing subset;
+//   unavailable   the test passes but a protection level exceeds its alert limit.
+// The divergence rules apply to the final solution (after any exclusion). With integrity = 0 (the
+// paper's rule, for reproducing its Table 3) the status is ok, lost or diverged as above with the
+// integrity check skipped and no exclusion; the integrity fields are still filled (no exclusion).
 //
 // Capture range (tests/estimator/mvrp_test.cc): mutual nearest-neighbour matching needs the
 // initial projections within about half a beacon spacing of their images (beacons 2 and 3 are
 // 5.4 m apart, ~50 px at contact). Exact points converge from 3 m / 3 deg in any direction at
 // pre-contact and 1 m / 1 deg at contact; 5 m along the line of sight with 5 deg converges, 5 m
 // across it does not (lost). Limitation: with exactly 3 surviving pairs the fit is exactly
-// determined, its RMS is 0 whatever the correspondences, and a wrong-correspondence solution
-// within the step bounds is reported "ok"; with 4 or more pairs, wrong minima can still fit a
-// near-symmetric layout to 1-3 px, under the default RMS bound, when the step bounds are opened.
+// determined, its RMS is 0 whatever the correspondences: `unchecked` (the paper's rule reports a
+// wrong-correspondence solution within the step bounds "ok"); with 4 or more pairs, wrong minima
+// can still fit a near-symmetric layout to 1-3 px, which the residual test passes at the
+// detector's sigma_px: only a protection level beyond the alert limit keeps such a fit from `ok`.
 //
 // Default attitude bound, 6 deg: the relative attitude of tanker and receiver changes by far less
 // between two frames of a refuelling approach (and the GPS/INS prior is good to ~1 deg), while the
@@ -40,6 +49,7 @@
 #include "estimator/covariance.h"
 #include "estimator/gross_error.h"
 #include "estimator/imaging_model.h"
+#include "estimator/integrity.h"
 #include "estimator/matching.h"
 
 namespace mvrp {
@@ -53,35 +63,55 @@ struct MvrpOptions {
   double diverged_rms_px = 3.0;    // final reprojection RMS above this -> diverged
   double diverged_step_m = 10.0;   // position change from the initial value above this -> diverged
   double diverged_step_deg = 6.0;  // any angle change above this -> diverged (see below)
-  // §4.2 step 3 removes every flagged pair, then re-tests (0, the paper). 1: remove only the
+  // §4.2 step 3 removes every flagged pair, then re-tests (false, the paper). true: remove only the
   // worst flagged pair per pass (see estimator/gross_error.h).
-  int gross_error_worst_only = 0;
+  bool gross_error_worst_only = false;
   // Fewer surviving pairs than this -> lost. 3 is the paper's N_M >= 3; with 3 the fit is exactly
   // determined and cannot be checked (RMS 0), so 4 trades availability for frames that can be.
   int min_pairs = 3;
+  // The status rule: true the integrity rule (above), false the paper's.
+  bool integrity = true;
+  double integrity_risk = 1e-3;  // estimator/integrity.h IntegrityOptions
+  double false_alarm = 1e-3;
+  double alert_limit_m = 2.0;
+  double alert_limit_deg = 3.0;
+  bool exclusion = true;
+  // The detector's nominal per-axis pixel noise. Not a scene key: the caller sets it from the
+  // detector (the detectors' `sigma_px` option, vision/detector.h).
+  double sigma_px = 1.0;
 
   // "" when valid, else the first problem ("expected ... for <key>, got ...").
   std::string Check() const;
+  // The integrity options these carry.
+  IntegrityOptions Integrity() const;
 };
 
-// Scene files set options by key (the field names above). Returns "" or
-// "expected ..., got ..."; *o is unchanged on error. Integer keys need an integral value.
+// Scene files set options by key (the field names above except sigma_px; booleans as 0/1).
+// Returns "" or "expected ..., got ..."; *o is unchanged on error. Integer keys need an integral
+// value.
 std::string SetMvrpOption(MvrpOptions* o, const std::string& key, double value);
 // Every resolved value by key.
 std::map<std::string, double> MvrpOptionValues(const MvrpOptions& o);
 
-enum class FrameStatus { kOk, kLost, kDiverged };
-const char* ToString(FrameStatus s);  // "ok", "lost", "diverged"
+enum class FrameStatus { kOk, kLost, kDiverged, kUnchecked, kInconsistent, kUnavailable };
+// "ok", "lost", "diverged", "unchecked", "inconsistent", "unavailable"
+const char* ToString(FrameStatus s);
+// Whether a solution may start the next frame (the chain's initial value): ok, unavailable and
+// unchecked (consistent or uncheckable solutions, as the paper's rule chained them), not lost,
+// diverged or inconsistent.
+bool UsableAsInitialValue(FrameStatus s);
 
 struct FrameEstimate {
   Pose pose;
   FrameStatus status = FrameStatus::kLost;
-  std::vector<Match> pairs;     // final surviving pairs (distance_px: at the last pass's matching)
+  std::vector<Match> pairs;     // final pairs (distance_px: at the last pass's matching), without
+                                // those exclusion removed (integrity.excluded)
   std::vector<Match> rejected;  // pairs removed as gross errors in the final pass
+  IntegrityResult integrity;    // at `pose` with `pairs` (excluded pairs listed there)
   int iterations = 0;           // outer passes run (== max_iterations: did not settle)
   double reproj_rms_px = 0;     // RMS of the pairs' 2-D reprojection distances at `pose`
   double t_match_ms = 0;        // steps 1-2 and 4 (projection, matching, elimination), all passes
-  double t_lm_ms = 0;           // step 5, all passes
+  double t_lm_ms = 0;           // step 5, all passes, and the integrity check with exclusion
 };
 
 class MvrpEstimator {
@@ -107,7 +137,8 @@ class MvrpEstimator {
 
 // The same final correspondences solved by cv::solvePnP (SOLVEPNP_ITERATIVE, useExtrinsicGuess with
 // `initial`), converted back to the paper's (x,y,z,psi,theta,phi). Fills status (same rules as
-// Estimate), pairs, reproj_rms_px and t_lm_ms (the solvePnP call); iterations = 1, no rejections.
+// Estimate, exclusion re-solving by solvePnP), pairs, integrity, reproj_rms_px and t_lm_ms (the
+// solvePnP calls); iterations = 1, no rejections.
 FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
                                const std::vector<Eigen::Vector3d>& beacons,
                                const std::vector<Eigen::Vector2d>& extracted,

@@ -686,6 +686,7 @@ void ReadParamSections(MapReader& root, Scene* s) {
       std::set<std::string> known_keys;
       if (auto defaults = CreateDetector(name, {}, nullptr, nullptr))
         for (const auto& kv : defaults->Params()) known_keys.insert(kv.first);
+      known_keys.insert("sigma_px");  // every detector's (vision/detector.h)
       s->detectors[name] = one.Params(known_keys);
       std::string err, bad_key;
       if (!CreateDetector(name, DetectorParamsFor(*s, name), &err, &bad_key)) {
@@ -1032,7 +1033,9 @@ std::string SceneToJson(const Scene& s) {
   for (const auto& name : DetectorNames()) {
     auto d = CreateDetector(name, DetectorParamsFor(s, name), nullptr, nullptr);
     if (!d) continue;
-    j << (first ? "\n    " : ",\n    ") << Quote(name) << ": " << Params(d->Params());
+    DetectorParams p = d->Params();
+    p["sigma_px"] = d->nominal_sigma_px();  // every detector's (vision/detector.h)
+    j << (first ? "\n    " : ",\n    ") << Quote(name) << ": " << Params(p);
     first = false;
   }
   j << "\n  ";

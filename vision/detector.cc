@@ -1,5 +1,7 @@
 #include "vision/detector.h"
 
+#include <cmath>
+
 #include "vision/fast.h"
 #include "vision/harris.h"
 #include "vision/opencv_baselines.h"
@@ -49,7 +51,35 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+constexpr const char kSigmaPxKey[] = "sigma_px";
+
+// Default sigma_px by name (README, "Integrity"): 1.25 x the largest pixel noise that any frame's
+// true error called for (the sigma at which its error reaches its protection level) on the
+// paper, noisy_sensor, maneuver and turbulent_flight scenes, rounded up to 0.05 px.
+struct SigmaEntry {
+  const char* name;
+  double sigma_px;
+};
+const SigmaEntry kDefaultSigmaPx[] = {
+    {"harris", 0.7},        {"harris+subpix", 0.5},
+    {"susan", 1.6},         {"susan+subpix", 1.4},
+    {"fast", 1.05},         {"fast+subpix", 1.05},
+    {"fast9-cv", 2.55},     {"fast9-cv+subpix", 2.9},
+    {"harris-cv", 0.75},    {"harris-cv+subpix", 0.75},
+    {"shi-tomasi-cv", 0.6}, {"shi-tomasi-cv+subpix", 0.6},
+};
+
 }  // namespace
+
+double DefaultSigmaPx(const std::string& name) {
+  for (std::string n = name;;) {
+    for (const SigmaEntry& e : kDefaultSigmaPx)
+      if (n == e.name) return e.sigma_px;
+    const size_t plus = n.rfind('+');
+    if (plus == std::string::npos || plus == 0) return 1.0;
+    n.resize(plus);
+  }
+}
 
 std::vector<std::string> DetectorNames() {
   std::vector<std::string> names;
@@ -60,8 +90,9 @@ std::vector<std::string> DetectorNames() {
   return names;
 }
 
-std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params,
-                                         std::string* error, std::string* bad_key) {
+// The detector and its stages (CreateDetector without sigma_px).
+static std::unique_ptr<Detector> CreateStages(const std::string& name, const DetectorParams& params,
+                                              std::string* error, std::string* bad_key) {
   std::string error_local, bad_key_local;
   if (!error) error = &error_local;
   if (!bad_key) bad_key = &bad_key_local;
@@ -102,6 +133,34 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
   *error = ApplyParams(subpix_params, &options, bad_key, kSubpixPrefix);
   if (!error->empty()) return nullptr;
   return std::make_unique<SubpixelDetector>(std::move(detector), options);
+}
+
+// sigma_px is every detector's: taken out here, the rest goes to the detector and its stages.
+std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params,
+                                         std::string* error, std::string* bad_key) {
+  std::string error_local, bad_key_local;
+  if (!error) error = &error_local;
+  if (!bad_key) bad_key = &bad_key_local;
+  DetectorParams rest = params;
+  double sigma_px = DefaultSigmaPx(name);
+  if (const auto it = rest.find(kSigmaPxKey); it != rest.end()) {
+    sigma_px = it->second;
+    rest.erase(it);
+  }
+  std::unique_ptr<Detector> detector = CreateStages(name, rest, error, bad_key);
+  if (!detector) {
+    const std::string unknown = "expected one of ";
+    if (error->rfind(unknown, 0) == 0)  // list sigma_px among the valid keys
+      error->insert(unknown.size(), std::string(kSigmaPxKey) + ", ");
+    return nullptr;
+  }
+  if (!(std::isfinite(sigma_px) && sigma_px > 0)) {
+    *bad_key = kSigmaPxKey;
+    *error = "expected a finite number > 0, got " + FormatNumber(sigma_px);
+    return nullptr;
+  }
+  detector->set_nominal_sigma_px(sigma_px);
+  return detector;
 }
 
 }  // namespace mvrp

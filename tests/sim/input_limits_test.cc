@@ -206,7 +206,9 @@ TEST(Writers, LongLinesAreWrittenWhole) {
   EXPECT_EQ(n, 8) << line;
   const std::string csv = FramesCsv({r});
   const std::string row = csv.substr(csv.find('\n') + 1);
-  EXPECT_EQ(std::count(row.begin(), row.end(), ','), 25) << row;
+  EXPECT_EQ(std::count(row.begin(), row.end(), ','),
+            std::count(csv.begin(), csv.begin() + csv.find('\n'), ','))
+      << row;
   EXPECT_EQ(row.back(), '\n');
   BeaconTruth t;
   t.uv = Eigen::Vector2d(1e300, 1e300);
