@@ -1,5 +1,6 @@
 #include "vision/detector.h"
 
+#include "vision/beacon_fit.h"
 #include "vision/fast.h"
 #include "vision/harris.h"
 #include "vision/opencv_baselines.h"
@@ -10,8 +11,34 @@
 namespace mvrp {
 namespace {
 
-constexpr const char kSubpixSuffix[] = "+subpix";
-constexpr const char kSubpixPrefix[] = "subpix_";
+// A refinement stage after a base detector: `<base><suffix>`, its options keyed `<prefix><key>`.
+struct Stage {
+  const char* suffix;
+  const char* prefix;
+  DetectorParams (*defaults)();
+  // Builds the stage around the base from its own (prefixed) parameters; "" or an error.
+  std::string (*make)(const DetectorParams&, std::unique_ptr<Detector>*, std::string* bad_key);
+};
+
+template <class Options, class Impl>
+std::string MakeStage(const DetectorParams& params, std::unique_ptr<Detector>* detector,
+                      std::string* bad_key, const char* prefix) {
+  Options options;
+  std::string error = ApplyParams(params, &options, bad_key, prefix);
+  if (error.empty()) *detector = std::make_unique<Impl>(std::move(*detector), options);
+  return error;
+}
+
+const Stage kStages[] = {
+    {"+subpix", "subpix_", [] { return ToParams(SubpixelOptions(), "subpix_"); },
+     [](const DetectorParams& p, std::unique_ptr<Detector>* d, std::string* k) {
+       return MakeStage<SubpixelOptions, SubpixelDetector>(p, d, k, "subpix_");
+     }},
+    {"+fit", "fit_", [] { return ToParams(BeaconFitOptions(), "fit_"); },
+     [](const DetectorParams& p, std::unique_ptr<Detector>* d, std::string* k) {
+       return MakeStage<BeaconFitOptions, BeaconFitDetector>(p, d, k, "fit_");
+     }},
+};
 
 using Factory = std::unique_ptr<Detector> (*)(const DetectorParams&, std::string*, std::string*);
 
@@ -55,7 +82,7 @@ std::vector<std::string> DetectorNames() {
   std::vector<std::string> names;
   for (const Entry& e : kBases) {
     names.push_back(e.name);
-    names.push_back(std::string(e.name) + kSubpixSuffix);
+    for (const Stage& stage : kStages) names.push_back(std::string(e.name) + stage.suffix);
   }
   return names;
 }
@@ -68,8 +95,11 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
   error->clear();
   bad_key->clear();
 
-  const bool subpix = EndsWith(name, kSubpixSuffix);
-  const Entry* base = FindBase(subpix ? name.substr(0, name.size() - 7) : name);
+  const Stage* stage = nullptr;
+  for (const Stage& st : kStages)
+    if (EndsWith(name, st.suffix)) stage = &st;
+  const Entry* base =
+      FindBase(stage ? name.substr(0, name.size() - std::string(stage->suffix).size()) : name);
   if (!base) {
     std::string known;
     for (const std::string& n : DetectorNames()) known += (known.empty() ? "" : ", ") + n;
@@ -81,8 +111,8 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
   std::string ignored_error, ignored_key;
   std::unique_ptr<Detector> defaults = base->make({}, &ignored_error, &ignored_key);
   DetectorParams known = defaults->Params();
-  if (subpix)
-    for (const auto& [key, value] : ToParams(SubpixelOptions(), kSubpixPrefix)) known[key] = value;
+  if (stage)
+    for (const auto& [key, value] : stage->defaults()) known[key] = value;
   for (const auto& [key, value] : params) {
     if (known.count(key)) continue;
     std::string keys;
@@ -92,16 +122,14 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
     return nullptr;
   }
 
-  DetectorParams base_params, subpix_params;
+  DetectorParams base_params, stage_params;
   for (const auto& [key, value] : params)
-    (subpix && key.rfind(kSubpixPrefix, 0) == 0 ? subpix_params : base_params)[key] = value;
+    (stage && key.rfind(stage->prefix, 0) == 0 ? stage_params : base_params)[key] = value;
   std::unique_ptr<Detector> detector = base->make(base_params, error, bad_key);
-  if (!detector) return nullptr;
-  if (!subpix) return detector;
-  SubpixelOptions options;
-  *error = ApplyParams(subpix_params, &options, bad_key, kSubpixPrefix);
+  if (!detector || !stage) return detector;
+  *error = stage->make(stage_params, &detector, bad_key);
   if (!error->empty()) return nullptr;
-  return std::make_unique<SubpixelDetector>(std::move(detector), options);
+  return detector;
 }
 
 }  // namespace mvrp

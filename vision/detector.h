@@ -4,8 +4,8 @@
 // candidates; which detector produces them is chosen by name in the scene file (`detectors:`) or on
 // the command line. Registered names: the paper's `harris` (§3.1), `susan` (§3.2) and `fast`
 // (§3.3, FAST-12), the OpenCV baselines `fast9-cv`, `harris-cv` and `shi-tomasi-cv`, and for each
-// of them `<name>+subpix`, the same detector followed by the sub-pixel refinement of
-// vision/subpixel.h.
+// of them `<name>+subpix`, the same detector followed by the centroid refinement of
+// vision/subpixel.h, and `<name>+fit`, followed by the model fit of a light of vision/beacon_fit.h.
 //
 // Pixel convention: OpenCV's, as stated in estimator/imaging_model.h (integer = pixel centre).
 #pragma once
@@ -41,7 +41,7 @@ class Detector {
   virtual DetectorParams Params() const = 0;
 };
 
-// All registered names, including the +subpix variants.
+// All registered names, including the +subpix and +fit variants.
 std::vector<std::string> DetectorNames();
 
 // Creates a registered detector; params override its defaults. On failure returns nullptr, sets

@@ -1,0 +1,371 @@
+#include "vision/beacon_fit.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "vision/params.h"
+
+namespace mvrp {
+
+std::string BeaconFitOptions::Check() const {
+  std::string e;
+  if (!(e = CheckRange("radius", radius, 3, 12)).empty()) return e;
+  if (!(e = CheckRange("max_iterations", max_iterations, 1, 100)).empty()) return e;
+  if (!(e = CheckRange("saturation", saturation, 1, 255)).empty()) return e;
+  if (!(e = CheckRange("min_contrast", min_contrast, 0, 255)).empty()) return e;
+  if (!(e = CheckRange("min_step", min_step, 0, 255)).empty()) return e;
+  if (!(e = CheckOpenRange("robust_scale", robust_scale, 0, 1000)).empty()) return e;
+  if (!(e = CheckRange("max_shift", max_shift, 0, 100)).empty()) return e;
+  return CheckOpenRange("max_rms", max_rms, 0, 1000);
+}
+
+namespace {
+
+constexpr int kMaxSide = 2 * 12 + 1;
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr double kInvSqrtPi = 0.5641895835477563;
+constexpr double kInvSqrt2Pi = 0.3989422804014327;
+constexpr double kLightPixelDn = 5;  // a pixel belongs to the light where A·L >= this
+
+// Parameter indices: the light, then the background (the step's four only with a step).
+enum { kU0, kV0, kA, kR, kS, kB0, kBu, kBv, kH, kPhi, kC, kW };
+
+// The window: pixel values relative to its centre pixel (cx, cy), raster order.
+struct Window {
+  int cx = 0, cy = 0, r = 0, side = 0;
+  std::array<float, kMaxSide * kMaxSide> value;
+  float at(int x, int y) const { return value[(y + r) * side + (x + r)]; }
+};
+
+bool Extract(const cv::Mat& v, int cx, int cy, int r, Window* w) {
+  if (cx - r < 0 || cy - r < 0 || cx + r >= v.cols || cy + r >= v.rows) return false;
+  w->cx = cx, w->cy = cy, w->r = r, w->side = 2 * r + 1;
+  for (int y = -r; y <= r; ++y) {
+    const uchar* row = v.ptr<uchar>(cy + y);
+    for (int x = -r; x <= r; ++x) w->value[(y + r) * w->side + (x + r)] = row[cx + x];
+  }
+  return true;
+}
+
+// What the data say before the fit: perimeter levels, the peak, the light's bright pixels and the
+// dominant edge of the background.
+struct Start {
+  double lo = 0, hi = 0, median = 0, peak = 0;
+  double u0 = 0, v0 = 0, disc_radius = 1;  // centroid and size of the bright pixels
+  bool step = false;
+  double phi = 0, c = 0;  // the step's normal angle (toward the bright side) and offset
+  double step_base = 0, step_height = 0;
+};
+
+Start Analyse(const Window& w, const BeaconFitOptions& o) {
+  Start s;
+  const int r = w.r, n = 8 * r;
+  std::array<float, 8 * 12> levels;
+  int k = 0;
+  for (int i = -r; i < r; ++i) {
+    levels[k++] = w.at(i, -r), levels[k++] = w.at(r, i);
+    levels[k++] = w.at(-i, r), levels[k++] = w.at(-r, -i);
+  }
+  std::sort(levels.begin(), levels.begin() + n);
+  s.lo = levels[n / 10], s.hi = levels[(9 * n) / 10], s.median = levels[n / 2];
+  s.peak = *std::max_element(w.value.begin(), w.value.begin() + w.side * w.side);
+  // The light: pixels brighter than halfway from the bright background to the peak.
+  const double level = 0.5 * (s.peak + s.hi);
+  double sx = 0, sy = 0;
+  int count = 0;
+  for (int y = -r; y <= r; ++y)
+    for (int x = -r; x <= r; ++x)
+      if (w.at(x, y) >= level) ++count, sx += x, sy += y;
+  if (count) s.u0 = sx / count, s.v0 = sy / count;
+  s.disc_radius = std::max(0.5, std::sqrt(count / CV_PI));
+  // The step: of 16 orientations, the one along which the pixels away from the light split best
+  // into a dark and a bright side (1-px bins of the distance along the normal; the split that
+  // explains the most variance), and the place of that split.
+  const double keep_out = s.disc_radius + 1.5;
+  constexpr int kAngles = 16, kMaxBins = 40;
+  const int bins = static_cast<int>(std::ceil(2 * kSqrt2 * r)) + 2;
+  double best = 0;
+  for (int a = 0; a < kAngles; ++a) {
+    const double phi = CV_PI * a / kAngles, nx = std::cos(phi), ny = std::sin(phi);
+    std::array<double, kMaxBins> sum{}, num{};
+    double total = 0, all = 0;
+    for (int y = -r; y <= r; ++y)
+      for (int x = -r; x <= r; ++x) {
+        const double value = w.at(x, y);
+        if (value >= level || std::hypot(x - s.u0, y - s.v0) < keep_out) continue;
+        const int b = static_cast<int>(std::floor(nx * x + ny * y + kSqrt2 * r + 0.5));
+        sum[b] += value, num[b] += 1, total += value, all += 1;
+      }
+    double left = 0, nleft = 0;
+    for (int b = 0; b + 1 < bins; ++b) {
+      left += sum[b], nleft += num[b];
+      const double nright = all - nleft;
+      if (nleft < 3 || nright < 3) continue;
+      const double mean_left = left / nleft, mean_right = (total - left) / nright;
+      const double explained =
+          nleft * nright / all * (mean_left - mean_right) * (mean_left - mean_right);
+      if (explained <= best || std::abs(mean_left - mean_right) < o.min_step) continue;
+      best = explained;
+      const double split = b + 0.5 - kSqrt2 * r;  // along (nx, ny), between bins b and b + 1
+      s.step = true;
+      s.step_height = std::abs(mean_right - mean_left);
+      s.step_base = std::min(mean_left, mean_right);
+      s.phi = mean_right > mean_left ? phi : phi + CV_PI;
+      s.c = mean_right > mean_left ? split : -split;
+    }
+  }
+  return s;
+}
+
+// erfc(x) with its derivative's exp(−x²) (Abramowitz and Stegun 7.1.26, |error| < 1.5e-7).
+inline double Erfc(double x, double* exp_mx2) {
+  const double e = std::exp(-x * x);
+  *exp_mx2 = e;
+  const double ax = std::abs(x), t = 1 / (1 + 0.3275911 * ax);
+  const double y = t *
+                   (0.254829592 +
+                    t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429)))) *
+                   e;
+  return x >= 0 ? y : 2 - y;
+}
+
+template <int NP>
+using Vec = Eigen::Matrix<double, NP, 1>;
+
+// Robust cost of the residuals and, when H is not null, the weighted normal equations H = Σ w·j·jᵀ
+// (lower triangle), g = Σ w·r·j, w = 1 / (1 + r²/σ²) (Cauchy's loss, iteratively reweighted).
+template <int NP>
+double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
+                Eigen::Matrix<double, NP, NP>* H, Vec<NP>* g) {
+  const double u0 = p[kU0], v0 = p[kV0], A = p[kA], R = p[kR], s = p[kS];
+  const double inv_s = 1 / (kSqrt2 * s);
+  double cphi = 1, sphi = 0, iw = 1, h = 0, c = 0;
+  if constexpr (NP == 12)
+    cphi = std::cos(p[kPhi]), sphi = std::sin(p[kPhi]), iw = 1 / p[kW], h = p[kH], c = p[kC];
+  const double inv_sigma2 = 1 / (o.robust_scale * o.robust_scale);
+  std::array<double, NP * NP> acc{};
+  std::array<double, NP> grad{};
+  double cost = 0;
+  std::array<double, NP> j;
+  for (int y = -w.r; y <= w.r; ++y)
+    for (int x = -w.r; x <= w.r; ++x) {
+      const double value = w.at(x, y);
+      // The light.
+      const double dx = x - u0, dy = y - v0, d = std::sqrt(dx * dx + dy * dy);
+      const double t = (d - R) * inv_s;
+      double L = 0, dL_dt = 0;
+      if (t < 6) {
+        double e;
+        L = 0.5 * Erfc(t, &e);
+        dL_dt = -kInvSqrtPi * e;
+      }
+      // The background.
+      double model = p[kB0] + p[kBu] * x + p[kBv] * y + A * L;
+      double Phi = 0, phi_z = 0, z = 0;
+      if constexpr (NP == 12) {
+        z = (cphi * x + sphi * y - c) * iw;
+        double e;
+        Phi = 0.5 * Erfc(-z / kSqrt2, &e);
+        phi_z = kInvSqrt2Pi * e;
+        model += h * Phi;
+      }
+      const bool censored = value >= o.saturation;
+      if (censored && model >= o.saturation) continue;  // residual 0, no gradient
+      const double res = censored ? model - o.saturation : model - value;
+      const double q = res * res * inv_sigma2;
+      cost += std::log1p(q);
+      if (!H) continue;
+      const double weight = 1 / (1 + q);
+      const double dL_dd = dL_dt * inv_s, inv_d = d > 1e-12 ? 1 / d : 0;
+      j[kU0] = -A * dL_dd * dx * inv_d;
+      j[kV0] = -A * dL_dd * dy * inv_d;
+      j[kA] = L;
+      j[kR] = -A * dL_dd;
+      j[kS] = -A * dL_dt * t / s;
+      j[kB0] = 1, j[kBu] = x, j[kBv] = y;
+      if constexpr (NP == 12) {
+        j[kH] = Phi;
+        j[kPhi] = h * phi_z * (-sphi * x + cphi * y) * iw;
+        j[kC] = -h * phi_z * iw;
+        j[kW] = -h * phi_z * z * iw;
+      }
+      for (int a = 0; a < NP; ++a) {
+        const double wa = weight * j[a];
+        grad[a] += wa * res;
+        for (int b = 0; b <= a; ++b) acc[a * NP + b] += wa * j[b];
+      }
+    }
+  if (H) {
+    for (int a = 0; a < NP; ++a) {
+      (*g)[a] = grad[a];
+      for (int b = 0; b <= a; ++b) (*H)(a, b) = (*H)(b, a) = acc[a * NP + b];
+    }
+  }
+  return 0.5 * o.robust_scale * o.robust_scale * cost;
+}
+
+// Keeps the parameters where the model means something.
+template <int NP>
+void Clamp(int r, Vec<NP>* p) {
+  (*p)[kR] = std::clamp((*p)[kR], 0.0, static_cast<double>(r));
+  (*p)[kS] = std::clamp((*p)[kS], 0.25, 0.5 * r);
+  (*p)[kU0] = std::clamp((*p)[kU0], -1.0 * r, 1.0 * r);
+  (*p)[kV0] = std::clamp((*p)[kV0], -1.0 * r, 1.0 * r);
+  if constexpr (NP == 12) (*p)[kW] = std::clamp((*p)[kW], 0.2, static_cast<double>(r));
+}
+
+template <int NP>
+bool Solve(const Window& w, const BeaconFitOptions& o, Vec<NP>* p, int* iterations) {
+  Eigen::Matrix<double, NP, NP> H, Hd;
+  Vec<NP> g, trial;
+  double cost = Evaluate<NP>(w, *p, o, &H, &g), lambda = 1e-3;
+  bool converged = false;
+  int it = 0;
+  for (; it < o.max_iterations && !converged; ++it) {
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      Hd = H;
+      Hd.diagonal() += lambda * (H.diagonal().array() + 1e-9).matrix();
+      const Vec<NP> delta = Hd.ldlt().solve(-g);
+      if (!delta.allFinite()) return false;
+      trial = *p + delta;
+      Clamp<NP>(w.r, &trial);
+      Eigen::Matrix<double, NP, NP> H2;
+      Vec<NP> g2;
+      const double c2 = Evaluate<NP>(w, trial, o, &H2, &g2);
+      if (c2 <= cost) {
+        // Converged when the light's centre stops moving.
+        converged = std::hypot(trial[kU0] - (*p)[kU0], trial[kV0] - (*p)[kV0]) < 1e-3;
+        *p = trial, H = H2, g = g2, cost = c2;
+        lambda = std::max(1e-7, lambda / 10);
+        break;
+      }
+      lambda *= 10;
+      if (attempt == 7) converged = true;  // no descent left: at a minimum to working precision
+    }
+  }
+  *iterations = it;
+  return p->allFinite();
+}
+
+// RMS of the residuals over the light's pixels (A·L >= kLightPixelDn).
+template <int NP>
+double LightRms(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o) {
+  double sum = 0;
+  int n = 0;
+  const double inv_s = 1 / (kSqrt2 * p[kS]);
+  for (int y = -w.r; y <= w.r; ++y)
+    for (int x = -w.r; x <= w.r; ++x) {
+      const double d = std::hypot(x - p[kU0], y - p[kV0]);
+      const double light = p[kA] * 0.5 * std::erfc((d - p[kR]) * inv_s);
+      if (light < kLightPixelDn) continue;
+      double model = p[kB0] + p[kBu] * x + p[kBv] * y + light;
+      if constexpr (NP == 12)
+        model +=
+            p[kH] * 0.5 *
+            std::erfc(-(std::cos(p[kPhi]) * x + std::sin(p[kPhi]) * y - p[kC]) / (p[kW] * kSqrt2));
+      const double value = w.at(x, y);
+      const double res =
+          value >= o.saturation ? std::min(0.0, model - o.saturation) : model - value;
+      sum += res * res, ++n;
+    }
+  return n ? std::sqrt(sum / n) : 1e9;
+}
+
+template <int NP>
+BeaconFitResult FitModel(const Window& w, const Start& s, const BeaconFitOptions& o) {
+  Vec<NP> p = Vec<NP>::Zero();
+  const double b = s.step ? s.step_base : s.median;
+  p[kU0] = s.u0, p[kV0] = s.v0, p[kR] = s.disc_radius, p[kS] = 0.7;
+  p[kA] = s.peak >= o.saturation ? 2 * (o.saturation - b) : 1.5 * (s.peak - b);
+  p[kA] = std::max(p[kA], 1.0);
+  p[kB0] = b;
+  if constexpr (NP == 12) p[kH] = s.step_height, p[kPhi] = s.phi, p[kC] = s.c, p[kW] = 0.7;
+  BeaconFitResult out;
+  out.step = NP == 12;
+  if (!Solve<NP>(w, o, &p, &out.iterations)) {
+    out.status = BeaconFitStatus::kNotConverged;
+    return out;
+  }
+  out.centre = cv::Point2d(w.cx + p[kU0], w.cy + p[kV0]);
+  out.amplitude = p[kA], out.disc_radius = p[kR], out.psf_sigma = p[kS];
+  out.rms = LightRms<NP>(w, p, o);
+  out.status = BeaconFitStatus::kRefined;
+  if (!(p[kA] > 0) || p[kR] >= w.r || std::abs(p[kU0]) >= w.r || std::abs(p[kV0]) >= w.r)
+    out.status = BeaconFitStatus::kBadLight;
+  else if (!(out.rms <= o.max_rms))
+    out.status = BeaconFitStatus::kPoorFit;
+  return out;
+}
+
+}  // namespace
+
+BeaconFitResult FitBeacon(const cv::Mat& v, cv::Point2f start, const BeaconFitOptions& o) {
+  CV_Assert(v.type() == CV_8UC1);
+  BeaconFitResult out;
+  out.centre = start;
+  Window w;
+  int cx = static_cast<int>(std::lround(start.x)), cy = static_cast<int>(std::lround(start.y));
+  if (!Extract(v, cx, cy, o.radius, &w)) {
+    out.status = BeaconFitStatus::kOutsideImage;
+    return out;
+  }
+  Start s = Analyse(w, o);
+  if (s.peak - s.hi < o.min_contrast) {
+    out.status = BeaconFitStatus::kNoPeak;
+    return out;
+  }
+  // Centre the window on the light when the detection sits off it.
+  if (std::abs(s.u0) > 1.5 || std::abs(s.v0) > 1.5) {
+    cx += static_cast<int>(std::lround(s.u0)), cy += static_cast<int>(std::lround(s.v0));
+    if (!Extract(v, cx, cy, o.radius, &w)) {
+      out.status = BeaconFitStatus::kOutsideImage;
+      return out;
+    }
+    s = Analyse(w, o);
+    if (s.peak - s.hi < o.min_contrast) {
+      out.status = BeaconFitStatus::kNoPeak;
+      return out;
+    }
+  }
+  BeaconFitResult fit = s.step ? FitModel<12>(w, s, o) : FitModel<8>(w, s, o);
+  if (fit.status == BeaconFitStatus::kRefined &&
+      std::hypot(fit.centre.x - start.x, fit.centre.y - start.y) > o.max_shift)
+    fit.status = BeaconFitStatus::kMovedTooFar;
+  if (fit.status != BeaconFitStatus::kRefined) fit.centre = start;
+  return fit;
+}
+
+void RefineBeaconFit(const cv::Mat& v, const BeaconFitOptions& options,
+                     std::vector<FeaturePoint>* points) {
+  size_t kept = 0;
+  for (size_t i = 0; i < points->size(); ++i) {
+    FeaturePoint fp = (*points)[i];
+    const BeaconFitResult fit = FitBeacon(v, fp.pt, options);
+    if (fit.status == BeaconFitStatus::kRefined)
+      fp.pt = cv::Point2f(static_cast<float>(fit.centre.x), static_cast<float>(fit.centre.y));
+    else if (options.drop_rejected)
+      continue;
+    (*points)[kept++] = fp;
+  }
+  points->resize(kept);
+}
+
+BeaconFitDetector::BeaconFitDetector(std::unique_ptr<Detector> base,
+                                     const BeaconFitOptions& options)
+    : base_(std::move(base)), options_(options), name_(base_->name() + "+fit") {}
+
+void BeaconFitDetector::Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) {
+  base_->Detect(v, out);
+  RefineBeaconFit(v, options_, out);
+}
+
+DetectorParams BeaconFitDetector::Params() const {
+  DetectorParams params = base_->Params();
+  for (const auto& [key, value] : ToParams(options_, "fit_")) params[key] = value;
+  return params;
+}
+
+}  // namespace mvrp

@@ -1,0 +1,102 @@
+// Sub-pixel position of a beacon light by fitting a model of its image (not in the paper;
+// registered as `<name>+fit` for every base detector, vision/detector.h). `+subpix`
+// (vision/subpixel.h) is the cheap centroid; this stage models the local background as well, so a
+// light beside a hull brightness step, with a saturated core, is not pulled toward the bright side.
+//
+// Model, over the (2·radius+1)² window around the detection (x, y relative to its centre):
+//   V̂(x, y) = B(x, y) + A · L(x, y),
+//   L = ½·erfc((d − R) / (√2·s)),  d = |(x, y) − (u0, v0)|   a disc of radius R blurred by a
+//                                                          Gaussian PSF of σ = s (the light),
+//   B = b0 + bu·x + bv·y + h·Φ((cos φ·x + sin φ·y − c) / w)  a plane plus a straight blurred step
+//                                                          (Φ the normal CDF), the hull or sky.
+// Pixels at or above `saturation` are censored: they only say V̂ >= saturation, so their residual
+// is min(0, V̂ − saturation); the others give V̂ − V. The residuals are weighted by Cauchy's
+// robust loss of scale robust_scale (a second edge or a corner of the hull in the window is
+// down-weighted, not fitted) and minimised by Levenberg–Marquardt (12 parameters, or 8 without
+// the step) from a data-driven start: the light from the centroid of its brightest pixels, the
+// step from the two places where the window's perimeter crosses the level between its dark and
+// bright pixels (no step when the perimeter spans less than min_step DN, or crosses it other than
+// twice).
+//
+// A detection is a light, and refined, when: the window lies inside the image; its peak exceeds
+// the perimeter's 90th percentile by min_contrast DN (a hull corner, an edge or the sky has no such
+// peak; this test is cheap and runs first); the fit converges to a finite result with A > 0 and
+// 0 <= R <= radius; the light moved at most max_shift px from the detection; and the RMS residual
+// over the light's pixels (those where A·L >= 5 DN) is at most max_rms DN. Otherwise the detection
+// is rejected: kept unrefined, or removed when drop_rejected is 1.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "vision/detector.h"
+
+namespace mvrp {
+
+struct BeaconFitOptions {
+  int radius = 6;              // window half-size, px (the light and a few px of background)
+  int max_iterations = 15;     // Levenberg–Marquardt iterations
+  double saturation = 255;     // DN at and above which a pixel is censored
+  double min_contrast = 20;    // DN the peak must exceed the perimeter's 90th percentile by
+  double min_step = 15;        // DN between the perimeter's dark and bright pixels to fit a step
+  double robust_scale = 10;    // DN, Cauchy loss scale
+  double max_shift = 3;        // px from the detection
+  double max_rms = 20;         // DN, RMS residual over the light's pixels
+  bool drop_rejected = false;  // remove rejected detections instead of keeping them unrefined
+
+  std::string Check() const;
+  template <class V>
+  void Visit(V&& v) {
+    v("radius", radius), v("max_iterations", max_iterations), v("saturation", saturation);
+    v("min_contrast", min_contrast), v("min_step", min_step), v("robust_scale", robust_scale);
+    v("max_shift", max_shift), v("max_rms", max_rms), v("drop_rejected", drop_rejected);
+  }
+};
+
+// Why a fit ended (for tests and diagnostics).
+enum class BeaconFitStatus {
+  kRefined,
+  kOutsideImage,
+  kNoPeak,
+  kNotConverged,
+  kBadLight,  // A <= 0 or R outside [0, radius]
+  kMovedTooFar,
+  kPoorFit,
+};
+
+struct BeaconFitResult {
+  BeaconFitStatus status = BeaconFitStatus::kNoPeak;
+  cv::Point2d centre;  // image coordinates; the detection when not refined
+  double amplitude = 0, disc_radius = 0, psf_sigma = 0;
+  bool step = false;  // the background model had a step
+  double rms = 0;     // DN over the light's pixels
+  int iterations = 0;
+};
+
+// Fits the model around `start` (image coordinates). v: CV_8UC1.
+BeaconFitResult FitBeacon(const cv::Mat& v, cv::Point2f start, const BeaconFitOptions& options);
+
+// Refines every point of *points in place (responses unchanged); rejected points are kept or,
+// with drop_rejected, removed (the order of the others is kept).
+void RefineBeaconFit(const cv::Mat& v, const BeaconFitOptions& options,
+                     std::vector<FeaturePoint>* points);
+
+// A base detector followed by RefineBeaconFit. Its parameters are the base's plus the fit options
+// with the prefix "fit_" (fit_radius, fit_max_iterations, ...).
+class BeaconFitDetector : public Detector {
+ public:
+  BeaconFitDetector(std::unique_ptr<Detector> base, const BeaconFitOptions& options);
+  const std::string& name() const override { return name_; }
+  void Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) override;
+  DetectorParams Params() const override;
+
+ private:
+  std::unique_ptr<Detector> base_;
+  BeaconFitOptions options_;
+  std::string name_;
+};
+
+}  // namespace mvrp
