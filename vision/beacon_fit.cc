@@ -28,7 +28,9 @@ constexpr int kMaxSide = 2 * 12 + 1;
 constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInvSqrtPi = 0.5641895835477563;
 constexpr double kInvSqrt2Pi = 0.3989422804014327;
-constexpr double kLightPixelDn = 5;  // a pixel belongs to the light where A·L >= this
+constexpr double kLightPixelDn = 5;
+constexpr double kCentreTolerance = 3e-3;  // px: the fit has converged when the centre moves less
+                                           // // a pixel belongs to the light where A·L >= this
 
 // Parameter indices: the light, then the background (the step's four only with a step).
 enum { kU0, kV0, kA, kR, kS, kB0, kBu, kBv, kH, kPhi, kC, kW };
@@ -69,9 +71,14 @@ Start Analyse(const Window& w, const BeaconFitOptions& o) {
     levels[k++] = w.at(i, -r), levels[k++] = w.at(r, i);
     levels[k++] = w.at(-i, r), levels[k++] = w.at(-r, -i);
   }
-  std::sort(levels.begin(), levels.begin() + n);
-  s.lo = levels[n / 10], s.hi = levels[(9 * n) / 10], s.median = levels[n / 2];
+  auto at = [&](int i) {
+    std::nth_element(levels.begin(), levels.begin() + i, levels.begin() + n);
+    return levels[i];
+  };
+  s.hi = at((9 * n) / 10);
   s.peak = *std::max_element(w.value.begin(), w.value.begin() + w.side * w.side);
+  if (s.peak - s.hi < o.min_contrast) return s;  // not a light
+  s.median = at(n / 2), s.lo = at(n / 10);
   // The light: pixels brighter than halfway from the bright background to the peak.
   const double level = 0.5 * (s.peak + s.hi);
   double sx = 0, sy = 0;
@@ -81,40 +88,49 @@ Start Analyse(const Window& w, const BeaconFitOptions& o) {
       if (w.at(x, y) >= level) ++count, sx += x, sy += y;
   if (count) s.u0 = sx / count, s.v0 = sy / count;
   s.disc_radius = std::max(0.5, std::sqrt(count / CV_PI));
-  // The step: of 16 orientations, the one along which the pixels away from the light split best
+  // The step: of 8 orientations, the one along which the pixels away from the light split best
   // into a dark and a bright side (1-px bins of the distance along the normal; the split that
   // explains the most variance), and the place of that split.
-  const double keep_out = s.disc_radius + 1.5;
-  constexpr int kAngles = 16, kMaxBins = 40;
-  const int bins = static_cast<int>(std::ceil(2 * kSqrt2 * r)) + 2;
+  const double keep_out2 = (s.disc_radius + 1.5) * (s.disc_radius + 1.5);
+  std::array<cv::Point3f, kMaxSide * kMaxSide> background;  // x, y, value
+  int nb = 0;
+  double total = 0;
+  for (int y = -r; y <= r; ++y)
+    for (int x = -r; x <= r; ++x) {
+      const float value = w.at(x, y);
+      if (value >= level || (x - s.u0) * (x - s.u0) + (y - s.v0) * (y - s.v0) < keep_out2) continue;
+      background[nb++] = cv::Point3f(static_cast<float>(x), static_cast<float>(y), value);
+      total += value;
+    }
+  constexpr int kAngles = 8, kMaxBins = 40;
+  const double offset = kSqrt2 * r + 0.5;
+  const int bins = static_cast<int>(2 * offset) + 1;
   double best = 0;
   for (int a = 0; a < kAngles; ++a) {
     const double phi = CV_PI * a / kAngles, nx = std::cos(phi), ny = std::sin(phi);
-    std::array<double, kMaxBins> sum{}, num{};
-    double total = 0, all = 0;
-    for (int y = -r; y <= r; ++y)
-      for (int x = -r; x <= r; ++x) {
-        const double value = w.at(x, y);
-        if (value >= level || std::hypot(x - s.u0, y - s.v0) < keep_out) continue;
-        const int b = static_cast<int>(std::floor(nx * x + ny * y + kSqrt2 * r + 0.5));
-        sum[b] += value, num[b] += 1, total += value, all += 1;
-      }
-    double left = 0, nleft = 0;
+    std::array<double, kMaxBins> sum{};
+    std::array<int, kMaxBins> num{};
+    for (int i = 0; i < nb; ++i) {
+      const int b = static_cast<int>(nx * background[i].x + ny * background[i].y + offset);
+      sum[b] += background[i].z, ++num[b];
+    }
+    double left = 0;
+    int nleft = 0;
     for (int b = 0; b + 1 < bins; ++b) {
       left += sum[b], nleft += num[b];
-      const double nright = all - nleft;
+      const int nright = nb - nleft;
       if (nleft < 3 || nright < 3) continue;
       const double mean_left = left / nleft, mean_right = (total - left) / nright;
-      const double explained =
-          nleft * nright / all * (mean_left - mean_right) * (mean_left - mean_right);
-      if (explained <= best || std::abs(mean_left - mean_right) < o.min_step) continue;
+      const double diff = mean_right - mean_left;
+      const double explained = static_cast<double>(nleft) * nright / nb * diff * diff;
+      if (explained <= best || std::abs(diff) < o.min_step) continue;
       best = explained;
-      const double split = b + 0.5 - kSqrt2 * r;  // along (nx, ny), between bins b and b + 1
+      const double split = b + 1 - offset;  // along (nx, ny), between bins b and b + 1
       s.step = true;
-      s.step_height = std::abs(mean_right - mean_left);
+      s.step_height = std::abs(diff);
       s.step_base = std::min(mean_left, mean_right);
-      s.phi = mean_right > mean_left ? phi : phi + CV_PI;
-      s.c = mean_right > mean_left ? split : -split;
+      s.phi = diff > 0 ? phi : phi + CV_PI;
+      s.c = diff > 0 ? split : -split;
     }
   }
   return s;
@@ -146,10 +162,13 @@ double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
   if constexpr (NP == 12)
     cphi = std::cos(p[kPhi]), sphi = std::sin(p[kPhi]), iw = 1 / p[kW], h = p[kH], c = p[kC];
   const double inv_sigma2 = 1 / (o.robust_scale * o.robust_scale);
-  std::array<double, NP * NP> acc{};
-  std::array<double, NP> grad{};
-  double cost = 0;
-  std::array<double, NP> j;
+  // Rows √w·j and √w·r of the weighted least-squares problem, then H = JᵀJ, g = Jᵀr.
+  // The robust cost Σ log(1 + q) as the log of products of (1 + q), 16 pixels at a time (q <= 65025
+  // / robust_scale², so a product stays finite), one log per 16 pixels.
+  alignas(32) std::array<double, kMaxSide * kMaxSide * NP> jbuf;
+  alignas(32) std::array<double, kMaxSide * kMaxSide> rbuf;
+  int rows = 0, in_product = 0;
+  double cost = 0, product = 1;
   for (int y = -w.r; y <= w.r; ++y)
     for (int x = -w.r; x <= w.r; ++x) {
       const double value = w.at(x, y);
@@ -157,7 +176,7 @@ double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
       const double dx = x - u0, dy = y - v0, d = std::sqrt(dx * dx + dy * dy);
       const double t = (d - R) * inv_s;
       double L = 0, dL_dt = 0;
-      if (t < 6) {
+      if (t < 4) {  // erfc(4) < 2e-8
         double e;
         L = 0.5 * Erfc(t, &e);
         dL_dt = -kInvSqrtPi * e;
@@ -167,42 +186,49 @@ double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
       double Phi = 0, phi_z = 0, z = 0;
       if constexpr (NP == 12) {
         z = (cphi * x + sphi * y - c) * iw;
-        double e;
-        Phi = 0.5 * Erfc(-z / kSqrt2, &e);
-        phi_z = kInvSqrt2Pi * e;
+        if (std::abs(z) < 6) {  // Φ(−6) < 1e-9
+          double e;
+          Phi = 0.5 * Erfc(-z / kSqrt2, &e);
+          phi_z = kInvSqrt2Pi * e;
+        } else {
+          Phi = z > 0;
+        }
         model += h * Phi;
       }
       const bool censored = value >= o.saturation;
       if (censored && model >= o.saturation) continue;  // residual 0, no gradient
       const double res = censored ? model - o.saturation : model - value;
       const double q = res * res * inv_sigma2;
-      cost += std::log1p(q);
+      product *= 1 + q;
+      if (++in_product == 16) cost += std::log(product), product = 1, in_product = 0;
       if (!H) continue;
-      const double weight = 1 / (1 + q);
+      const double sqrt_weight = 1 / std::sqrt(1 + q);
       const double dL_dd = dL_dt * inv_s, inv_d = d > 1e-12 ? 1 / d : 0;
-      j[kU0] = -A * dL_dd * dx * inv_d;
-      j[kV0] = -A * dL_dd * dy * inv_d;
-      j[kA] = L;
-      j[kR] = -A * dL_dd;
-      j[kS] = -A * dL_dt * t / s;
-      j[kB0] = 1, j[kBu] = x, j[kBv] = y;
+      double* j = &jbuf[rows * NP];
+      rbuf[rows++] = sqrt_weight * res;
+      const double light = -sqrt_weight * A * dL_dd;
+      j[kU0] = light * dx * inv_d;
+      j[kV0] = light * dy * inv_d;
+      j[kA] = sqrt_weight * L;
+      j[kR] = light;
+      j[kS] = -sqrt_weight * A * dL_dt * t / s;
+      j[kB0] = sqrt_weight, j[kBu] = sqrt_weight * x, j[kBv] = sqrt_weight * y;
       if constexpr (NP == 12) {
-        j[kH] = Phi;
-        j[kPhi] = h * phi_z * (-sphi * x + cphi * y) * iw;
-        j[kC] = -h * phi_z * iw;
-        j[kW] = -h * phi_z * z * iw;
-      }
-      for (int a = 0; a < NP; ++a) {
-        const double wa = weight * j[a];
-        grad[a] += wa * res;
-        for (int b = 0; b <= a; ++b) acc[a * NP + b] += wa * j[b];
+        const double edge = sqrt_weight * h * phi_z * iw;
+        j[kH] = sqrt_weight * Phi;
+        j[kPhi] = edge * (-sphi * x + cphi * y);
+        j[kC] = -edge;
+        j[kW] = -edge * z;
       }
     }
+  cost += std::log(product);
   if (H) {
-    for (int a = 0; a < NP; ++a) {
-      (*g)[a] = grad[a];
-      for (int b = 0; b <= a; ++b) (*H)(a, b) = (*H)(b, a) = acc[a * NP + b];
-    }
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, NP, Eigen::RowMajor>> Jr(
+        jbuf.data(), rows, NP);
+    H->setZero();
+    H->template selfadjointView<Eigen::Lower>().rankUpdate(Jr.transpose());
+    *H = H->template selfadjointView<Eigen::Lower>();
+    *g = Jr.transpose() * Eigen::Map<const Eigen::VectorXd>(rbuf.data(), rows);
   }
   return 0.5 * o.robust_scale * o.robust_scale * cost;
 }
@@ -219,31 +245,34 @@ void Clamp(int r, Vec<NP>* p) {
 
 template <int NP>
 bool Solve(const Window& w, const BeaconFitOptions& o, Vec<NP>* p, int* iterations) {
-  Eigen::Matrix<double, NP, NP> H, Hd;
-  Vec<NP> g, trial;
-  double cost = Evaluate<NP>(w, *p, o, &H, &g), lambda = 1e-3;
-  bool converged = false;
-  int it = 0;
-  for (; it < o.max_iterations && !converged; ++it) {
-    for (int attempt = 0; attempt < 8; ++attempt) {
-      Hd = H;
-      Hd.diagonal() += lambda * (H.diagonal().array() + 1e-9).matrix();
-      const Vec<NP> delta = Hd.ldlt().solve(-g);
-      if (!delta.allFinite()) return false;
-      trial = *p + delta;
-      Clamp<NP>(w.r, &trial);
-      Eigen::Matrix<double, NP, NP> H2;
-      Vec<NP> g2;
-      const double c2 = Evaluate<NP>(w, trial, o, &H2, &g2);
-      if (c2 <= cost) {
-        // Converged when the light's centre stops moving.
-        converged = std::hypot(trial[kU0] - (*p)[kU0], trial[kV0] - (*p)[kV0]) < 1e-3;
-        *p = trial, H = H2, g = g2, cost = c2;
-        lambda = std::max(1e-7, lambda / 10);
-        break;
-      }
-      lambda *= 10;
-      if (attempt == 7) converged = true;  // no descent left: at a minimum to working precision
+  // Levenberg–Marquardt with Marquardt's scaling and Nielsen's damping update.
+  Eigen::Matrix<double, NP, NP> H, Hd, H2;
+  Vec<NP> g, g2, trial;
+  double cost = Evaluate<NP>(w, *p, o, &H, &g), lambda = 0.1, nu = 2;
+  int it = 0, evaluations = 1;
+  while (it < o.max_iterations && evaluations < 3 * o.max_iterations) {
+    Hd = H;
+    Hd.diagonal() += lambda * (H.diagonal().array() + 1e-9).matrix();
+    Vec<NP> delta = Hd.ldlt().solve(-g);
+    if (!delta.allFinite()) return false;
+    trial = *p + delta;
+    Clamp<NP>(w.r, &trial);
+    delta = trial - *p;
+    const double predicted = -g.dot(delta) - 0.5 * delta.dot(H * delta);
+    const double c2 = Evaluate<NP>(w, trial, o, &H2, &g2);
+    ++evaluations;
+    if (c2 < cost && predicted > 0) {
+      const double rho = (cost - c2) / predicted;
+      lambda *= std::max(1.0 / 3, 1 - std::pow(2 * rho - 1, 3));
+      nu = 2;
+      ++it;
+      *p = trial, H = H2, g = g2, cost = c2;
+      // Converged when the light's centre stops moving.
+      if (std::hypot(delta[kU0], delta[kV0]) < kCentreTolerance) break;
+    } else {
+      lambda *= nu;
+      nu *= 2;
+      if (nu > 1e6) break;  // no descent left: at a minimum to working precision
     }
   }
   *iterations = it;
@@ -258,14 +287,15 @@ double LightRms(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o) {
   const double inv_s = 1 / (kSqrt2 * p[kS]);
   for (int y = -w.r; y <= w.r; ++y)
     for (int x = -w.r; x <= w.r; ++x) {
-      const double d = std::hypot(x - p[kU0], y - p[kV0]);
-      const double light = p[kA] * 0.5 * std::erfc((d - p[kR]) * inv_s);
+      const double d = std::sqrt((x - p[kU0]) * (x - p[kU0]) + (y - p[kV0]) * (y - p[kV0]));
+      double e;
+      const double light = p[kA] * 0.5 * Erfc((d - p[kR]) * inv_s, &e);
       if (light < kLightPixelDn) continue;
       double model = p[kB0] + p[kBu] * x + p[kBv] * y + light;
       if constexpr (NP == 12)
         model +=
             p[kH] * 0.5 *
-            std::erfc(-(std::cos(p[kPhi]) * x + std::sin(p[kPhi]) * y - p[kC]) / (p[kW] * kSqrt2));
+            Erfc(-(std::cos(p[kPhi]) * x + std::sin(p[kPhi]) * y - p[kC]) / (p[kW] * kSqrt2), &e);
       const double value = w.at(x, y);
       const double res =
           value >= o.saturation ? std::min(0.0, model - o.saturation) : model - value;

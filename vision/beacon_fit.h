@@ -37,13 +37,13 @@
 namespace mvrp {
 
 struct BeaconFitOptions {
-  int radius = 6;              // window half-size, px (the light and a few px of background)
+  int radius = 5;              // window half-size, px (the light and a few px of background)
   int max_iterations = 15;     // Levenberg–Marquardt iterations
   double saturation = 255;     // DN at and above which a pixel is censored
   double min_contrast = 20;    // DN the peak must exceed the perimeter's 90th percentile by
   double min_step = 15;        // DN between the perimeter's dark and bright pixels to fit a step
   double robust_scale = 10;    // DN, Cauchy loss scale
-  double max_shift = 3;        // px from the detection
+  double max_shift = 5;        // px from the detection
   double max_rms = 20;         // DN, RMS residual over the light's pixels
   bool drop_rejected = false;  // remove rejected detections instead of keeping them unrefined
 
