@@ -55,6 +55,7 @@ bool Extract(const cv::Mat& v, int cx, int cy, int r, Window* w) {
 // What the data say before the fit: perimeter levels, the peak, the light's bright pixels and the
 // dominant edge of the background.
 struct Start {
+  bool light = false;  // the peak exceeds the perimeter's 90th percentile by min_contrast
   double lo = 0, hi = 0, median = 0, peak = 0;
   double u0 = 0, v0 = 0, disc_radius = 1;  // centroid and size of the bright pixels
   bool step = false;
@@ -77,10 +78,12 @@ Start Analyse(const Window& w, const BeaconFitOptions& o) {
   };
   s.hi = at((9 * n) / 10);
   s.peak = *std::max_element(w.value.begin(), w.value.begin() + w.side * w.side);
-  if (s.peak - s.hi < o.min_contrast) return s;  // not a light
-  s.median = at(n / 2), s.lo = at(n / 10);
+  s.light = s.peak - s.hi >= o.min_contrast;
+  // Not a light, unless a saturated spot reaches the perimeter (a detection on the rim of a
+  // large light): then only its centroid, for the caller to re-centre the window.
+  if (!s.light && s.peak < o.saturation) return s;
   // The light: pixels brighter than halfway from the bright background to the peak.
-  const double level = 0.5 * (s.peak + s.hi);
+  const double level = s.light ? 0.5 * (s.peak + s.hi) : o.saturation;
   double sx = 0, sy = 0;
   int count = 0;
   for (int y = -r; y <= r; ++y)
@@ -88,6 +91,8 @@ Start Analyse(const Window& w, const BeaconFitOptions& o) {
       if (w.at(x, y) >= level) ++count, sx += x, sy += y;
   if (count) s.u0 = sx / count, s.v0 = sy / count;
   s.disc_radius = std::max(0.5, std::sqrt(count / CV_PI));
+  if (!s.light) return s;
+  s.median = at(n / 2), s.lo = at(n / 10);
   // The step: of 8 orientations, the one along which the pixels away from the light split best
   // into a dark and a bright side (1-px bins of the distance along the normal; the split that
   // explains the most variance), and the place of that split.
@@ -337,28 +342,25 @@ BeaconFitResult FitBeacon(const cv::Mat& v, cv::Point2f start, const BeaconFitOp
   BeaconFitResult out;
   out.centre = start;
   Window w;
+  Start s;
   int cx = static_cast<int>(std::lround(start.x)), cy = static_cast<int>(std::lround(start.y));
-  if (!Extract(v, cx, cy, o.radius, &w)) {
-    out.status = BeaconFitStatus::kOutsideImage;
-    return out;
-  }
-  Start s = Analyse(w, o);
-  if (s.peak - s.hi < o.min_contrast) {
-    out.status = BeaconFitStatus::kNoPeak;
-    return out;
-  }
-  // Centre the window on the light when the detection sits off it.
-  if (std::abs(s.u0) > 1.5 || std::abs(s.v0) > 1.5) {
-    cx += static_cast<int>(std::lround(s.u0)), cy += static_cast<int>(std::lround(s.v0));
+  // At most twice: again centred on the light when the detection sits off it.
+  for (int pass = 0; pass < 2; ++pass) {
     if (!Extract(v, cx, cy, o.radius, &w)) {
       out.status = BeaconFitStatus::kOutsideImage;
       return out;
     }
     s = Analyse(w, o);
-    if (s.peak - s.hi < o.min_contrast) {
+    const bool off = std::abs(s.u0) > 1.5 || std::abs(s.v0) > 1.5;
+    if (pass == 0 && off && (s.light || s.peak >= o.saturation)) {
+      cx += static_cast<int>(std::lround(s.u0)), cy += static_cast<int>(std::lround(s.v0));
+      continue;
+    }
+    if (!s.light) {
       out.status = BeaconFitStatus::kNoPeak;
       return out;
     }
+    break;
   }
   BeaconFitResult fit = s.step ? FitModel<12>(w, s, o) : FitModel<8>(w, s, o);
   if (fit.status == BeaconFitStatus::kRefined &&
