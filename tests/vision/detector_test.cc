@@ -31,15 +31,18 @@ double Nearest(const std::vector<FeaturePoint>& pts, cv::Point2f p) {
   return best;
 }
 
-bool IsBase(const std::string& name) { return name.find("+subpix") == std::string::npos; }
+bool IsBase(const std::string& name) { return name.find('+') == std::string::npos; }
+bool IsFit(const std::string& name) { return name.find("+fit") != std::string::npos; }
+bool IsSubpix(const std::string& name) { return name.find("+subpix") != std::string::npos; }
 
-TEST(DetectorRegistry, NamesIncludeEveryBaseAndSubpixVariant) {
+TEST(DetectorRegistry, NamesIncludeEveryBaseAndItsRefinedVariants) {
   const std::vector<std::string> names = DetectorNames();
   for (const char* base : {"harris", "susan", "fast", "fast9-cv", "harris-cv", "shi-tomasi-cv"}) {
     EXPECT_THAT(names, ::testing::Contains(std::string(base)));
     EXPECT_THAT(names, ::testing::Contains(std::string(base) + "+subpix"));
+    EXPECT_THAT(names, ::testing::Contains(std::string(base) + "+fit"));
   }
-  EXPECT_EQ(names.size(), 12u);
+  EXPECT_EQ(names.size(), 18u);
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
 }
 
@@ -53,7 +56,8 @@ TEST(DetectorRegistry, EveryNameCreatesWithItsNameAndResolvedParams) {
     EXPECT_EQ(bad_key, "");
     const DetectorParams params = d->Params();
     EXPECT_EQ(params.at("max_points"), 200) << name;
-    EXPECT_EQ(params.count("subpix_radius"), IsBase(name) ? 0u : 1u) << name;
+    EXPECT_EQ(params.count("subpix_radius"), IsSubpix(name) ? 1u : 0u) << name;
+    EXPECT_EQ(params.count("fit_radius"), IsFit(name) ? 1u : 0u) << name;
     // Feeding the resolved values back gives the same detector.
     std::unique_ptr<Detector> again = CreateDetector(name, params, &error, &bad_key);
     ASSERT_TRUE(again) << name << ": " << error;
@@ -67,6 +71,11 @@ TEST(DetectorRegistry, ParamsOverrideDefaults) {
   ASSERT_TRUE(d) << error;
   EXPECT_EQ(d->Params().at("k"), 0.05);
   EXPECT_EQ(d->Params().at("subpix_radius"), 3);
+  auto f = CreateDetector("harris+fit", {{"k", 0.05}, {"fit_max_rms", 12}}, &error, &bad_key);
+  ASSERT_TRUE(f) << error;
+  EXPECT_EQ(f->name(), "harris+fit");
+  EXPECT_EQ(f->Params().at("k"), 0.05);
+  EXPECT_EQ(f->Params().at("fit_max_rms"), 12);
   auto s = CreateDetector("susan", {{"false_corner_tests", 1}, {"t", 30}}, &error, &bad_key);
   ASSERT_TRUE(s) << error;
   EXPECT_EQ(s->Params().at("false_corner_tests"), 1);
@@ -100,6 +109,10 @@ TEST(DetectorRegistry, UnknownAndInvalidKeysAreErrorsNamingTheKey) {
       {"fast", {{"subpix_radius", 3}}, "subpix_radius", "unknown key"},
       {"fast+subpix", {{"subpix_radius", 0}}, "subpix_radius", "expected 1 to 15, got 0"},
       {"fast+subpix", {{"threshold", -1}}, "threshold", "expected 0 to 254, got -1"},
+      {"fast+subpix", {{"fit_radius", 5}}, "fit_radius", "unknown key"},
+      {"fast+fit", {{"fit_radius", 2}}, "fit_radius", "expected 3 to 12, got 2"},
+      {"fast+fit", {{"subpix_radius", 3}}, "subpix_radius", "unknown key"},
+      {"susan+fit", {{"fit_drop_rejected", 2}}, "fit_drop_rejected", "expected 0 or 1, got 2"},
       {"harris-cv", {{"ksize", 4}}, "ksize", "expected an odd number, got 4"},
       {"shi-tomasi-cv", {{"quality", 0}}, "quality", "got 0"},
       {"fast9-cv", {{"max_points", 0}}, "max_points", "got 0"},
@@ -140,7 +153,7 @@ TEST(Detectors, NothingOnAnAntiAliasedTiltedEdgeExceptSusan) {
 }
 
 // The paper's detectors and the baselines find a small bright disc: the strongest point within
-// 1 px of the true centre (40.3, 27.6), and the +subpix variants within 0.1 px.
+// 1 px of the true centre (40.3, 27.6), and the +subpix and +fit variants within 0.1 px.
 // Exceptions by definition: on a flat-topped disc of radius >= 2 SUSAN's smallest USANs are the
 // rim pixels (their intermediate values match nothing), so it fires on the rim (tested below);
 // fast9-cv's non-maximum suppression needs a strictly larger score than all 8 neighbours and drops
@@ -164,13 +177,14 @@ TEST(Detectors, FindSmallDiscs) {
   }
 }
 
-TEST(Detectors, SusanFiresOnTheRimOfFlatDiscsAndSubpixMovesToTheCentre) {
+TEST(Detectors, SusanFiresOnTheRimOfFlatDiscsAndSubpixAndFitMoveToTheCentre) {
   for (double radius : {2.0, 3.0}) {
     const cv::Mat disc = testing::Disc(80, 60, kCentre.x, kCentre.y, radius);
     const std::vector<FeaturePoint> pts = Detect("susan", disc);
     ASSERT_FALSE(pts.empty());
     for (const FeaturePoint& p : pts) EXPECT_LT(cv::norm(p.pt - kCentre), radius + 0.8);
     EXPECT_LT(Nearest(Detect("susan+subpix", disc), kCentre), 0.1) << radius;
+    EXPECT_LT(Nearest(Detect("susan+fit", disc), kCentre), 0.1) << radius;
   }
 }
 

@@ -54,6 +54,27 @@ inline void AddBlob(cv::Mat* img, double cx, double cy, double sigma, double pea
     }
 }
 
+// A beacon light as rendered: an emitting disc of `radius` px centred at (cx, cy) (16×16
+// supersampled coverage), blurred by a Gaussian PSF of psf_sigma px, `amplitude` DN at full
+// coverage, added to *img and clipped at 255 (the core saturates when the sum exceeds it).
+inline void AddLight(cv::Mat* img, double cx, double cy, double radius, double psf_sigma,
+                     double amplitude) {
+  cv::Mat light(img->rows, img->cols, CV_64FC1, cv::Scalar(0));
+  for (int y = 0; y < img->rows; ++y)
+    for (int x = 0; x < img->cols; ++x) {
+      if (std::hypot(x - cx, y - cy) > radius + 1.5) continue;
+      light.at<double>(y, x) = Coverage(x, y, 16, [&](double u, double v) {
+        return (u - cx) * (u - cx) + (v - cy) * (v - cy) <= radius * radius;
+      });
+    }
+  if (psf_sigma > 0) cv::GaussianBlur(light, light, cv::Size(0, 0), psf_sigma);
+  for (int y = 0; y < img->rows; ++y)
+    for (int x = 0; x < img->cols; ++x) {
+      uchar& p = img->at<uchar>(y, x);
+      p = Clamp8(p + amplitude * light.at<double>(y, x));
+    }
+}
+
 // An axis-aligned bright rectangle [x0, x1] × [y0, y1] (continuous coordinates), anti-aliased.
 inline cv::Mat Rectangle(int cols, int rows, double x0, double y0, double x1, double y1,
                          double bg = 40, double fg = 200) {
