@@ -40,12 +40,13 @@ def read(path, estimator):
 
 def draw(ax, series, comp, unit):
     # One colour per base detector (tab20 has enough for every registered one); its +subpix
-    # variant dashed, the oracles dotted.
+    # variant dashed, its +fit variant dash-dotted, the oracles dotted.
     bases = sorted({n.split("+")[0] for n in series})
     colors = plt.get_cmap("tab20" if len(bases) > 10 else "tab10")
     for name, s in series.items():
         base = name.split("+")[0]
-        style = ":" if name.startswith("oracle") else "--" if "+subpix" in name else "-"
+        style = (":" if name.startswith("oracle") else "--" if "+subpix" in name
+                 else "-." if "+fit" in name else "-")
         ax.plot(s["frame"], s[comp], style, color=colors(bases.index(base) % colors.N),
                 linewidth=1.2, label=name)
     ax.axhline(0.0, color="0.6", linewidth=0.6)
