@@ -29,7 +29,7 @@ constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInvSqrtPi = 0.5641895835477563;
 constexpr double kInvSqrt2Pi = 0.3989422804014327;
 constexpr double kLightPixelDn = 5;
-constexpr double kCentreTolerance = 3e-3;  // px: the fit has converged when the centre moves less
+constexpr double kCentreTolerance = 5e-3;  // px: the fit has converged when the centre moves less
                                            // // a pixel belongs to the light where A·L >= this
 
 // Parameter indices: the light, then the background (the step's four only with a step).
@@ -181,7 +181,7 @@ double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
       const double dx = x - u0, dy = y - v0, d = std::sqrt(dx * dx + dy * dy);
       const double t = (d - R) * inv_s;
       double L = 0, dL_dt = 0;
-      if (t < 4) {  // erfc(4) < 2e-8
+      if (t < 3.5) {  // A·erfc(3.5) < 0.01 DN for A < 1e4
         double e;
         L = 0.5 * Erfc(t, &e);
         dL_dt = -kInvSqrtPi * e;
@@ -191,7 +191,7 @@ double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
       double Phi = 0, phi_z = 0, z = 0;
       if constexpr (NP == 12) {
         z = (cphi * x + sphi * y - c) * iw;
-        if (std::abs(z) < 6) {  // Φ(−6) < 1e-9
+        if (std::abs(z) < 4.5) {  // h·Φ(−4.5) < 0.001 DN
           double e;
           Phi = 0.5 * Erfc(-z / kSqrt2, &e);
           phi_z = kInvSqrt2Pi * e;
@@ -361,6 +361,12 @@ BeaconFitResult FitBeacon(const cv::Mat& v, cv::Point2f start, const BeaconFitOp
       return out;
     }
     break;
+  }
+  // A light centroid already farther than max_shift (+1 px for what the fit may move) is not
+  // this detection's light.
+  if (std::hypot(cx + s.u0 - start.x, cy + s.v0 - start.y) > o.max_shift + 1) {
+    out.status = BeaconFitStatus::kMovedTooFar;
+    return out;
   }
   BeaconFitResult fit = s.step ? FitModel<12>(w, s, o) : FitModel<8>(w, s, o);
   if (fit.status == BeaconFitStatus::kRefined &&

@@ -38,7 +38,7 @@ namespace mvrp {
 
 struct BeaconFitOptions {
   int radius = 5;              // window half-size, px (the light and a few px of background)
-  int max_iterations = 15;     // Levenberg–Marquardt iterations
+  int max_iterations = 10;     // Levenberg–Marquardt iterations
   double saturation = 255;     // DN at and above which a pixel is censored
   double min_contrast = 20;    // DN the peak must exceed the perimeter's 90th percentile by
   double min_step = 15;        // DN between the perimeter's dark and bright pixels to fit a step
