@@ -28,9 +28,8 @@ constexpr int kMaxSide = 2 * 12 + 1;
 constexpr double kSqrt2 = 1.4142135623730951;
 constexpr double kInvSqrtPi = 0.5641895835477563;
 constexpr double kInvSqrt2Pi = 0.3989422804014327;
-constexpr double kLightPixelDn = 5;
-constexpr double kCentreTolerance = 5e-3;  // px: the fit has converged when the centre moves less
-                                           // // a pixel belongs to the light where A·L >= this
+constexpr double kLightPixelDn = 5;        // a pixel belongs to the light where A·L >= this
+constexpr double kCentreTolerance = 5e-3;  // px: converged when the centre moves less than this
 
 // Parameter indices: the light, then the background (the step's four only with a step).
 enum { kU0, kV0, kA, kR, kS, kB0, kBu, kBv, kH, kPhi, kC, kW };
@@ -56,7 +55,7 @@ bool Extract(const cv::Mat& v, int cx, int cy, int r, Window* w) {
 // dominant edge of the background.
 struct Start {
   bool light = false;  // the peak exceeds the perimeter's 90th percentile by min_contrast
-  double lo = 0, hi = 0, median = 0, peak = 0;
+  double hi = 0, median = 0, peak = 0;
   double u0 = 0, v0 = 0, disc_radius = 1;  // centroid and size of the bright pixels
   bool step = false;
   double phi = 0, c = 0;  // the step's normal angle (toward the bright side) and offset
@@ -92,7 +91,7 @@ Start Analyse(const Window& w, const BeaconFitOptions& o) {
   if (count) s.u0 = sx / count, s.v0 = sy / count;
   s.disc_radius = std::max(0.5, std::sqrt(count / CV_PI));
   if (!s.light) return s;
-  s.median = at(n / 2), s.lo = at(n / 10);
+  s.median = at(n / 2);
   // The step: of 8 orientations, the one along which the pixels away from the light split best
   // into a dark and a bright side (1-px bins of the distance along the normal; the split that
   // explains the most variance), and the place of that split.
@@ -157,7 +156,7 @@ template <int NP>
 using Vec = Eigen::Matrix<double, NP, 1>;
 
 // Robust cost of the residuals and, when H is not null, the weighted normal equations H = Σ w·j·jᵀ
-// (lower triangle), g = Σ w·r·j, w = 1 / (1 + r²/σ²) (Cauchy's loss, iteratively reweighted).
+// and g = Σ w·r·j, w = 1 / (1 + r²/σ²) (Cauchy's loss, iteratively reweighted).
 template <int NP>
 double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
                 Eigen::Matrix<double, NP, NP>* H, Vec<NP>* g) {

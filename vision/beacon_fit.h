@@ -13,17 +13,27 @@
 // is min(0, V̂ − saturation); the others give V̂ − V. The residuals are weighted by Cauchy's
 // robust loss of scale robust_scale (a second edge or a corner of the hull in the window is
 // down-weighted, not fitted) and minimised by Levenberg–Marquardt (12 parameters, or 8 without
-// the step) from a data-driven start: the light from the centroid of its brightest pixels, the
-// step from the two places where the window's perimeter crosses the level between its dark and
-// bright pixels (no step when the perimeter spans less than min_step DN, or crosses it other than
-// twice).
+// the step) from a start taken from the data: the light from the centroid of its brightest pixels
+// (the window re-centred on it once when it sits more than 1.5 px off), the step from the best
+// split into a dark and a bright side of the pixels away from the light, along 8 orientations (no
+// step when the best split differs by less than min_step DN). The model is the renderer's light
+// (render/renderer.h) with its parameters free; the detector knows nothing of the render settings.
 //
 // A detection is a light, and refined, when: the window lies inside the image; its peak exceeds
 // the perimeter's 90th percentile by min_contrast DN (a hull corner, an edge or the sky has no such
-// peak; this test is cheap and runs first); the fit converges to a finite result with A > 0 and
-// 0 <= R <= radius; the light moved at most max_shift px from the detection; and the RMS residual
-// over the light's pixels (those where A·L >= 5 DN) is at most max_rms DN. Otherwise the detection
-// is rejected: kept unrefined, or removed when drop_rejected is 1.
+// peak; this test is cheap and runs first); the fit ends (after at most max_iterations, or when the
+// centre moves less than 0.005 px) with a finite result, A > 0 and 0 <= R < radius; the light lies
+// at most max_shift px from the detection; and the RMS residual over the light's pixels (those
+// where A·L >= 5 DN) is at most max_rms DN. Otherwise the detection
+// is rejected: kept as it is, or removed when drop_rejected is 1.
+//
+// Defaults and why (the 71 paper frames against truth.csv): radius 5 holds the largest paper
+// beacon (R ≈ 2.8 px plus its blur) with a ring of background; 6 gives the same error (0.009 px
+// per axis) for 40 % more time. max_shift 5: FAST and SUSAN fire on the rim of the largest lights,
+// up to ~4 px off centre (3 leaves σ at 0.39 px for susan+fit, 0.24 for fast+fit). max_rms 20: the
+// paper's beacons reach 17 DN where the light lies over the sky (V = max(R, G, B) is not additive
+// there). Keeping the rejected detections (drop_rejected 0) changed no pose against dropping them
+// and never loses a beacon the base detector found.
 #pragma once
 
 #include <memory>
@@ -37,11 +47,11 @@
 namespace mvrp {
 
 struct BeaconFitOptions {
-  int radius = 5;              // window half-size, px (the light and a few px of background)
+  int radius = 5;              // window half-size, px (the light and a ring of background)
   int max_iterations = 10;     // Levenberg–Marquardt iterations
   double saturation = 255;     // DN at and above which a pixel is censored
   double min_contrast = 20;    // DN the peak must exceed the perimeter's 90th percentile by
-  double min_step = 15;        // DN between the perimeter's dark and bright pixels to fit a step
+  double min_step = 15;        // DN between the two sides of the best split to fit a step
   double robust_scale = 10;    // DN, Cauchy loss scale
   double max_shift = 5;        // px from the detection
   double max_rms = 20;         // DN, RMS residual over the light's pixels
