@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "vision/beacon_fit.h"
 #include "vision/fast.h"
 #include "vision/harris.h"
 #include "vision/opencv_baselines.h"
@@ -12,8 +13,34 @@
 namespace mvrp {
 namespace {
 
-constexpr const char kSubpixSuffix[] = "+subpix";
-constexpr const char kSubpixPrefix[] = "subpix_";
+// A refinement stage after a base detector: `<base><suffix>`, its options keyed `<prefix><key>`.
+struct Stage {
+  const char* suffix;
+  const char* prefix;
+  DetectorParams (*defaults)();
+  // Builds the stage around the base from its own (prefixed) parameters; "" or an error.
+  std::string (*make)(const DetectorParams&, std::unique_ptr<Detector>*, std::string* bad_key);
+};
+
+template <class Options, class Impl>
+std::string MakeStage(const DetectorParams& params, std::unique_ptr<Detector>* detector,
+                      std::string* bad_key, const char* prefix) {
+  Options options;
+  std::string error = ApplyParams(params, &options, bad_key, prefix);
+  if (error.empty()) *detector = std::make_unique<Impl>(std::move(*detector), options);
+  return error;
+}
+
+const Stage kStages[] = {
+    {"+subpix", "subpix_", [] { return ToParams(SubpixelOptions(), "subpix_"); },
+     [](const DetectorParams& p, std::unique_ptr<Detector>* d, std::string* k) {
+       return MakeStage<SubpixelOptions, SubpixelDetector>(p, d, k, "subpix_");
+     }},
+    {"+fit", "fit_", [] { return ToParams(BeaconFitOptions(), "fit_"); },
+     [](const DetectorParams& p, std::unique_ptr<Detector>* d, std::string* k) {
+       return MakeStage<BeaconFitOptions, BeaconFitDetector>(p, d, k, "fit_");
+     }},
+};
 
 using Factory = std::unique_ptr<Detector> (*)(const DetectorParams&, std::string*, std::string*);
 
@@ -61,12 +88,25 @@ struct SigmaEntry {
   double sigma_px;
 };
 const SigmaEntry kDefaultSigmaPx[] = {
-    {"harris", 0.7},        {"harris+subpix", 0.5},
-    {"susan", 1.6},         {"susan+subpix", 1.4},
-    {"fast", 1.05},         {"fast+subpix", 1.05},
-    {"fast9-cv", 2.55},     {"fast9-cv+subpix", 2.9},
-    {"harris-cv", 0.75},    {"harris-cv+subpix", 0.75},
-    {"shi-tomasi-cv", 0.6}, {"shi-tomasi-cv+subpix", 0.6},
+    {"harris", 0.7},
+    {"harris+subpix", 0.5},
+    {"susan", 1.6},
+    {"susan+subpix", 1.4},
+    {"fast", 1.05},
+    {"fast+subpix", 1.05},
+    {"fast9-cv", 2.55},
+    {"fast9-cv+subpix", 2.9},
+    {"harris-cv", 0.75},
+    {"harris-cv+subpix", 0.75},
+    {"shi-tomasi-cv", 0.6},
+    {"shi-tomasi-cv+subpix", 0.6},
+    // The +fit stage (vision/beacon_fit.h), measured the same way after it was added.
+    {"harris+fit", 0.05},
+    {"susan+fit", 0.05},
+    {"fast+fit", 0.05},
+    {"fast9-cv+fit", 1.75},
+    {"harris-cv+fit", 0.1},
+    {"shi-tomasi-cv+fit", 0.2},
 };
 
 }  // namespace
@@ -85,7 +125,7 @@ std::vector<std::string> DetectorNames() {
   std::vector<std::string> names;
   for (const Entry& e : kBases) {
     names.push_back(e.name);
-    names.push_back(std::string(e.name) + kSubpixSuffix);
+    for (const Stage& stage : kStages) names.push_back(std::string(e.name) + stage.suffix);
   }
   return names;
 }
@@ -99,8 +139,11 @@ static std::unique_ptr<Detector> CreateStages(const std::string& name, const Det
   error->clear();
   bad_key->clear();
 
-  const bool subpix = EndsWith(name, kSubpixSuffix);
-  const Entry* base = FindBase(subpix ? name.substr(0, name.size() - 7) : name);
+  const Stage* stage = nullptr;
+  for (const Stage& st : kStages)
+    if (EndsWith(name, st.suffix)) stage = &st;
+  const Entry* base =
+      FindBase(stage ? name.substr(0, name.size() - std::string(stage->suffix).size()) : name);
   if (!base) {
     std::string known;
     for (const std::string& n : DetectorNames()) known += (known.empty() ? "" : ", ") + n;
@@ -112,8 +155,8 @@ static std::unique_ptr<Detector> CreateStages(const std::string& name, const Det
   std::string ignored_error, ignored_key;
   std::unique_ptr<Detector> defaults = base->make({}, &ignored_error, &ignored_key);
   DetectorParams known = defaults->Params();
-  if (subpix)
-    for (const auto& [key, value] : ToParams(SubpixelOptions(), kSubpixPrefix)) known[key] = value;
+  if (stage)
+    for (const auto& [key, value] : stage->defaults()) known[key] = value;
   for (const auto& [key, value] : params) {
     if (known.count(key)) continue;
     std::string keys;
@@ -123,16 +166,14 @@ static std::unique_ptr<Detector> CreateStages(const std::string& name, const Det
     return nullptr;
   }
 
-  DetectorParams base_params, subpix_params;
+  DetectorParams base_params, stage_params;
   for (const auto& [key, value] : params)
-    (subpix && key.rfind(kSubpixPrefix, 0) == 0 ? subpix_params : base_params)[key] = value;
+    (stage && key.rfind(stage->prefix, 0) == 0 ? stage_params : base_params)[key] = value;
   std::unique_ptr<Detector> detector = base->make(base_params, error, bad_key);
-  if (!detector) return nullptr;
-  if (!subpix) return detector;
-  SubpixelOptions options;
-  *error = ApplyParams(subpix_params, &options, bad_key, kSubpixPrefix);
+  if (!detector || !stage) return detector;
+  *error = stage->make(stage_params, &detector, bad_key);
   if (!error->empty()) return nullptr;
-  return std::make_unique<SubpixelDetector>(std::move(detector), options);
+  return detector;
 }
 
 // sigma_px is every detector's: taken out here, the rest goes to the detector and its stages.
