@@ -101,8 +101,10 @@ TEST(DetectorRegistry, SigmaPxIsEveryDetectorsOptionWithADefaultByName) {
     EXPECT_EQ(bad_key, "sigma_px");
     EXPECT_THAT(error, ::testing::HasSubstr("expected a finite number > 0, got 0"));
   }
-  EXPECT_EQ(DefaultSigmaPx("harris+fit"), DefaultSigmaPx("harris"));
+  // A name not in the table falls back through its +stage suffixes; +fit has its own entries.
   EXPECT_EQ(DefaultSigmaPx("harris+subpix+fit"), DefaultSigmaPx("harris+subpix"));
+  EXPECT_EQ(DefaultSigmaPx("harris+other"), DefaultSigmaPx("harris"));
+  EXPECT_LT(DefaultSigmaPx("harris+fit"), DefaultSigmaPx("harris+subpix")) << "the model fit";
   EXPECT_EQ(DefaultSigmaPx("no-such-detector"), 1.0);
   EXPECT_GT(DefaultSigmaPx("susan"), DefaultSigmaPx("harris")) << "SUSAN's rim bias";
   std::string error, bad_key;
