@@ -1,5 +1,7 @@
 #include "render/renderer.h"
 
+#include <functional>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -178,7 +180,7 @@ Renderer::~Renderer() = default;
 
 std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& mesh,
                                            const RenderOptions& options, int width, int height,
-                                           std::string* error) {
+                                           std::string* error, const LensRemap& remap) {
   if (const std::string e = options.Check(); !e.empty()) {
     *error = e;
     return nullptr;
@@ -193,7 +195,17 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
     *error = "the mesh is empty or inconsistent";
     return nullptr;
   }
+  if (!remap.empty() && (remap.map_x.size() != cv::Size(remap.width, remap.height) ||
+                         remap.map_y.size() != remap.map_x.size() ||
+                         remap.map_x.type() != CV_32FC1 || remap.map_y.type() != CV_32FC1)) {
+    *error = "the lens remap must be two CV_32FC1 maps of the output size";
+    return nullptr;
+  }
   std::unique_ptr<Renderer> r(new Renderer(context, options, width, height));
+  if (!remap.empty()) {
+    r->remap_ = remap;
+    r->remap_bottom_up_ = FlippedSource(remap, height);
+  }
   Gpu& g = *r->gpu_;
   const GlApi& gl = context->gl();
   g.gl = &gl;
@@ -319,10 +331,11 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
   depth_buf_.resize(static_cast<size_t>(W) * H);
   gl.ReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, depth_buf_.data());
-  out->depth.create(H, W, CV_32FC1);
+  cv::Mat& depth = remap_.empty() ? out->depth : pinhole_depth_;
+  depth.create(H, W, CV_32FC1);
   for (int r = 0; r < H; ++r) {
     const float* src = depth_buf_.data() + static_cast<size_t>(H - 1 - r) * W;
-    float* dst = out->depth.ptr<float>(r);
+    float* dst = depth.ptr<float>(r);
     for (int c = 0; c < W; ++c) dst[c] = static_cast<float>(LinearDepth(src[c], kNear, kFar));
   }
 
@@ -342,7 +355,7 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
     if (uv.x() < -0.5 || uv.x() >= W - 0.5 || uv.y() < -0.5 || uv.y() >= H - 0.5) continue;
     const int u = std::clamp(static_cast<int>(std::lround(uv.x())), 0, W - 1);
     const int v = std::clamp(static_cast<int>(std::lround(uv.y())), 0, H - 1);
-    const float d = out->depth.at<float>(v, u);
+    const float d = depth.at<float>(v, u);
     out->beacon_visible[i] = d <= 0.f || d >= pc.z() - kOcclusionToleranceM;
   }
 
@@ -388,16 +401,31 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
   gl.ReadPixels(0, 0, W, H, GL_RGBA, GL_FLOAT, color_buf_.data());
   gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
 
+  // Lens: the distorted output image resampled from the pinhole one (linear radiance; depth by
+  // nearest sample). Rows of `linear` are top row first from here on.
+  int out_w = W, out_h = H;
+  auto linear_row = [&](int r) {
+    return color_buf_.data() + static_cast<size_t>(H - 1 - r) * W * 4;
+  };
+  std::function<const float*(int)> row = linear_row;
+  if (!remap_.empty()) {
+    ApplyLensRemap(remap_bottom_up_, cv::Mat(H, W, CV_32FC4, color_buf_.data()), false, &remapped_);
+    ApplyLensRemap(remap_, pinhole_depth_, true, &out->depth);
+    out_w = remap_.width;
+    out_h = remap_.height;
+    row = [&](int r) { return remapped_.ptr<float>(r); };
+  }
+
   // Sensor: gain, gamma, read noise, quantisation.
   const SensorOptions& s = options_.sensor;
   const double inv_gamma = 1.0 / s.gamma;
   std::mt19937_64 rng(view.noise_seed);
   std::normal_distribution<double> noise(0.0, s.noise_sigma > 0 ? s.noise_sigma : 1.0);
-  out->rgb.create(H, W, CV_8UC3);
-  for (int r = 0; r < H; ++r) {
-    const float* src = color_buf_.data() + static_cast<size_t>(H - 1 - r) * W * 4;
+  out->rgb.create(out_h, out_w, CV_8UC3);
+  for (int r = 0; r < out_h; ++r) {
+    const float* src = row(r);
     uchar* dst = out->rgb.ptr<uchar>(r);
-    for (int c = 0; c < W; ++c) {
+    for (int c = 0; c < out_w; ++c) {
       for (int k = 0; k < 3; ++k) {
         double x = std::max(0.0, s.exposure * src[4 * c + k]);
         if (s.gamma != 1.0) x = std::pow(x, inv_gamma);

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "render/gl_context.h"
+#include "render/lens_remap.h"
 #include "render/mesh.h"
 #include "render/render_options.h"
 
@@ -48,7 +49,7 @@ struct RenderView {
 struct RenderedFrame {
   cv::Mat rgb;                             // CV_8UC3, R G B, top row first
   cv::Mat depth;                           // CV_32FC1, camera z in metres, 0 where only sky is seen
-  std::vector<Eigen::Vector2d> beacon_uv;  // exact projection of each beacon centre
+  std::vector<Eigen::Vector2d> beacon_uv;  // exact projection of each beacon centre (pinhole image)
   std::vector<double> beacon_depth;        // camera z of each beacon centre
   std::vector<bool> beacon_visible;        // drawn (see the header comment)
 };
@@ -56,10 +57,13 @@ struct RenderedFrame {
 class Renderer {
  public:
   // The context must be current and stay alive as long as the renderer. nullptr and *error on
-  // failure (bad options, shader or framebuffer errors).
+  // failure (bad options, shader or framebuffer errors). width x height is the GL image (the view's
+  // pinhole camera); with a lens remap the output image is remap's size, resampled from it in
+  // linear radiance before the sensor model (depth by nearest sample), and beacon_uv stays in the
+  // pinhole image.
   static std::unique_ptr<Renderer> Create(GlContext* context, const MeshData& mesh,
                                           const RenderOptions& options, int width, int height,
-                                          std::string* error);
+                                          std::string* error, const LensRemap& remap = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -77,6 +81,8 @@ class Renderer {
   int width_, height_;
   std::unique_ptr<Gpu> gpu_;
   std::vector<float> color_buf_, depth_buf_;
+  LensRemap remap_, remap_bottom_up_;  // empty without a lens; the second for GL's row order
+  cv::Mat remapped_, pinhole_depth_;
 };
 
 // Linear depth from a GL depth-buffer value d in [0, 1] for near/far planes (0 for d = 1).

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "estimator/mvrp.h"
+#include "sim/calibration.h"
 #include "vision/detector.h"
 
 #include <algorithm>
@@ -245,10 +246,25 @@ Pose PoseFrom(const MapReader& r, const std::string& key, const YAML::Node& n, d
 
 std::string Location(const std::string& file, const YAML::Node& n) { return Where(file, n.Mark()); }
 
-void ReadCamera(MapReader& root, Scene* s) {
+void ReadCamera(MapReader& root, const std::string& scene_dir, Scene* s) {
   if (!root.Has("camera"))
     root.Fail(YAML::Node(), "camera", "a camera section (required)", "nothing");
   MapReader c(root.file(), root.Node("camera"), "camera");
+  if (c.Has("calibration")) {
+    // The camera from a calibration file (sim/calibration.h); only the pitch is the scene's.
+    YAML::Node n = c.Node("calibration");
+    if (!n.IsScalar()) c.Fail(n, "camera.calibration", "a file path", Shown(n));
+    fs::path p = n.Scalar();
+    if (p.is_relative()) p = fs::path(scene_dir) / p;
+    s->calibration = p.lexically_normal().string();
+    if (std::string e = LoadCameraCalibration(s->calibration, &s->intrinsics); !e.empty())
+      throw SceneError(Where(c.file(), n.Mark()) + ": camera.calibration: " + e);
+    s->pitch_deg = c.Double("pitch_deg", 38.0, -90, 90, "a pitch in [-90, 90] degrees");
+    s->locations["camera.width"] = s->locations["camera.height"] = Location(c.file(), n);
+    s->locations["camera.k1"] = Location(c.file(), n);
+    c.RejectUnknown();
+    return;
+  }
   if (!c.Has("width"))
     c.Fail(YAML::Node(), "camera.width", "a positive integer (required)", "nothing");
   if (!c.Has("height"))
@@ -286,6 +302,14 @@ void ReadCamera(MapReader& root, Scene* s) {
       "a principal point in [-height, 2 height] = [" + Num(-h) + ", " + Num(2.0 * h) + "] pixels";
   s->intrinsics.cx = c.Double("cx", 0.5 * w, -w, 2.0 * w, cx_range.c_str());
   s->intrinsics.cy = c.Double("cy", 0.5 * h, -h, 2.0 * h, cy_range.c_str());
+  // Lens distortion (Brown–Conrady, OpenCV's coefficients; estimator/imaging_model.h).
+  Distortion& d = s->intrinsics.distortion;
+  d.k1 = c.Double("k1", 0, -2, 2, "a radial coefficient in [-2, 2]");
+  d.k2 = c.Double("k2", 0, -2, 2, "a radial coefficient in [-2, 2]");
+  d.k3 = c.Double("k3", 0, -2, 2, "a radial coefficient in [-2, 2]");
+  d.p1 = c.Double("p1", 0, -0.1, 0.1, "a tangential coefficient in [-0.1, 0.1]");
+  d.p2 = c.Double("p2", 0, -0.1, 0.1, "a tangential coefficient in [-0.1, 0.1]");
+  s->locations["camera.k1"] = Location(c.file(), c.Has("k1") ? c.Node("k1") : c.Node("width"));
   c.RejectUnknown();
 }
 
@@ -715,7 +739,7 @@ std::string ParseScene(const YAML::Node& root, const std::string& path, Scene* s
     s.seed = r.Seed("seed", 1);
     s.sensor_seed = s.seed;
     s.prior.seed = s.seed;
-    ReadCamera(r, &s);
+    ReadCamera(r, dir.empty() ? "." : dir, &s);
     ReadBeacons(r, &s);
     ReadTrajectory(r, dir.empty() ? "." : dir, &s, file_alone);
     ReadPrior(r, &s);
@@ -723,7 +747,8 @@ std::string ParseScene(const YAML::Node& root, const std::string& path, Scene* s
     ReadParamSections(r, &s);
     r.RejectUnknown();
     const std::string k = s.intrinsics.Check();
-    if (!k.empty()) return path + ": camera: " + k;
+    if (!k.empty())
+      return (s.intrinsics.distortion.IsZero() ? path : s.Locate("camera.k1")) + ": camera: " + k;
     const long long samples = static_cast<long long>(s.intrinsics.width) * s.intrinsics.height *
                               std::max(1, s.render.msaa_samples);
     if (samples > kMaxImageSamples)
@@ -1015,6 +1040,11 @@ std::string SceneToJson(const Scene& s) {
     << ", \"fx\": " << Num(k.fx) << ", \"fy\": " << Num(k.fy) << ", \"cx\": " << Num(k.cx)
     << ", \"cy\": " << Num(k.cy) << ", \"pitch_deg\": " << Num(s.pitch_deg);
   if (s.hfov_deg > 0) j << ", \"hfov_deg\": " << Num(s.hfov_deg);
+  const Distortion& d = k.distortion;
+  if (!d.IsZero())
+    j << ", \"k1\": " << Num(d.k1) << ", \"k2\": " << Num(d.k2) << ", \"p1\": " << Num(d.p1)
+      << ", \"p2\": " << Num(d.p2) << ", \"k3\": " << Num(d.k3);
+  if (!s.calibration.empty()) j << ", \"calibration\": " << Quote(s.calibration);
   j << "},\n  \"beacons\": [";
   for (size_t i = 0; i < s.beacons.size(); ++i) j << (i ? ", " : "") << Vec(s.beacons[i]);
   j << "],\n  \"trajectory\": [\n";

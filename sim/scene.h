@@ -48,7 +48,8 @@ struct Scene {
   // frame's noise generator is seeded with DeriveSeed(sensor_seed, 1, frame).
   std::uint64_t sensor_seed = 1;
 
-  Intrinsics intrinsics;
+  Intrinsics intrinsics;    // with the lens distortion (camera.k1 ...) when given
+  std::string calibration;  // camera.calibration, resolved ("" when the camera is in the file)
   double pitch_deg = 38.0;
   double hfov_deg = 0;  // 0 when fx, fy were given explicitly
 

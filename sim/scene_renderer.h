@@ -33,7 +33,15 @@ class SceneRenderer {
   std::unique_ptr<GlContext> context_;
   MeshData mesh_;
   std::unique_ptr<Renderer> renderer_;
+  Intrinsics
+      pinhole_;  // the camera the GL draws (the scene's, or with a lens the one LensFor made)
 };
+
+// With lens distortion, the GL draws a pinhole image with the scene's focal lengths that holds
+// every ray of the distorted image (plus a margin of a few pixels) and resamples it (LensRemap).
+// Fills the pinhole camera and the map; "" or the error (a lens whose pinhole image would exceed
+// the GL's 16384 pixels, or whose pixels cannot be undistorted).
+std::string LensFor(const Intrinsics& K, Intrinsics* pinhole, LensRemap* remap);
 
 // Seed of one noise source for one frame, derived from the scene's master seed (SplitMix64), so
 // that every source has its own generator and the same scene and seed give the same bytes.

@@ -100,6 +100,59 @@ TEST_P(RendererGl, BeaconCentroidsMatchTruthProjection) {
 
 INSTANTIATE_TEST_SUITE_P(Msaa, RendererGl, ::testing::Values(0, 4));
 
+// Lens distortion (issue 12): the distorted image is resampled from a pinhole render, and each
+// light's centroid still lies within 0.1 px of the distorted truth projection, for a strong
+// barrel lens (k1 = -0.3) and a pincushion lens with decentring.
+TEST(RendererGlLens, DistortedBeaconCentroidsMatchTruthProjection) {
+  for (const Distortion& d :
+       {Distortion{-0.3, 0.1, 0, 0, 0}, Distortion{0.15, 0, 0.004, -0.003, 0}}) {
+    Scene scene = PaperScene();
+    scene.intrinsics.distortion = d;
+    ASSERT_EQ(scene.intrinsics.Check(), "");
+    scene.render.beacon.intensity = 0.5;
+    scene.render.sensor.noise_sigma = 0;
+    LitAndUnlit r(scene);
+    ASSERT_TRUE(r.ok()) << r.error;
+    int checked = 0;
+    double worst = 0;
+    const std::vector<Pose> poses = {
+        {0, 80, 60, 0, 0, 0}, {0, 45, 25, 0, 0, 0}, {2, 55, 36, -5, 3, -6}, {-3, 50, 30, 8, 2, 5}};
+    for (size_t p = 0; p < poses.size(); ++p) {
+      RenderedFrame a, b;
+      r.lit->Render(static_cast<int>(p), poses[p], &a);
+      r.unlit->Render(static_cast<int>(p), poses[p], &b);
+      ASSERT_EQ(a.rgb.cols, scene.intrinsics.width);
+      ASSERT_EQ(a.rgb.rows, scene.intrinsics.height);
+      ASSERT_EQ(a.depth.size(), a.rgb.size());
+      const auto truth = FrameTruth(scene, poses[p], &a.beacon_visible);
+      for (size_t i = 0; i < truth.size(); ++i) {
+        if (!truth[i].visible) continue;
+        double mass = 0;
+        const Eigen::Vector2d c = LightCentroid(a.rgb, b.rgb, truth[i].uv, 7, &mass);
+        ASSERT_GT(mass, 50) << "pose " << p << " beacon " << i + 1 << " is drawn";
+        worst = std::max(worst, (c - truth[i].uv).norm());
+        EXPECT_LT((c - truth[i].uv).norm(), 0.1)
+            << "k1 " << d.k1 << " pose " << p << " beacon " << i + 1 << " centroid "
+            << c.transpose() << " truth " << truth[i].uv.transpose();
+        ++checked;
+      }
+    }
+    EXPECT_GE(checked, 20);
+    RecordProperty("worst_px_k1_" + std::to_string(d.k1), std::to_string(worst));
+  }
+  // The same scene without the lens gives other pixels (the lens is really in the image).
+  Scene plain = PaperScene(), lens = PaperScene();
+  lens.intrinsics.distortion.k1 = -0.3;
+  lens.intrinsics.distortion.k2 = 0.1;
+  std::string e;
+  auto rp = SceneRenderer::Create(plain, &e), rl = SceneRenderer::Create(lens, &e);
+  ASSERT_TRUE(rp && rl) << e;
+  RenderedFrame fp, fl;
+  rp->Render(0, plain.trajectory[35], &fp);
+  rl->Render(0, lens.trajectory[35], &fl);
+  EXPECT_GT(cv::norm(fp.rgb, fl.rgb, cv::NORM_L1), 1e5);
+}
+
 TEST(RendererGlOcclusion, AllBeaconsVisibleAlongThePaperTrajectory) {
   const Scene scene = PaperScene();
   std::string err;

@@ -1,0 +1,18 @@
+#include "render/lens_remap.h"
+
+#include <opencv2/imgproc.hpp>
+
+namespace mvrp {
+
+LensRemap FlippedSource(const LensRemap& remap, int source_rows) {
+  LensRemap f = remap;
+  f.map_y = static_cast<float>(source_rows - 1) - remap.map_y;
+  return f;
+}
+
+void ApplyLensRemap(const LensRemap& remap, const cv::Mat& src, bool nearest, cv::Mat* dst) {
+  cv::remap(src, *dst, remap.map_x, remap.map_y, nearest ? cv::INTER_NEAREST : cv::INTER_LINEAR,
+            cv::BORDER_CONSTANT, cv::Scalar::all(0));
+}
+
+}  // namespace mvrp
