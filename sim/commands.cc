@@ -1,7 +1,5 @@
 #include "sim/commands.h"
 
-#include "mvrp_git_commit.h"  // generated at build time (sim/git_commit.cmake)
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -9,10 +7,12 @@
 #include <iostream>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/labels.h"
 #include "sim/output.h"
 #include "sim/scene.h"
 #include "sim/scene_renderer.h"
 #include "sim/sweep.h"
+#include "sim/sweep_dir.h"
 #include "sim/truth.h"
 
 #include <unistd.h>
@@ -50,7 +50,9 @@ std::string DepthPath(const std::string& png, const char* ext) {
 
 // One frame's files (the image and, with depth, both depth files), written as one: on failure
 // none of them is touched.
-std::string WriteFrame(const std::string& png, const RenderedFrame& frame, bool depth) {
+// label: the frame's JSON label (sim/labels.h), written beside as FILE.json; "" for none.
+std::string WriteFrame(const std::string& png, const RenderedFrame& frame, bool depth,
+                       const std::string& label = "") {
   std::vector<std::pair<std::string, cv::Mat>> images = {{png, ToBgr(frame.rgb)}};
   if (depth) {
     images.push_back({DepthPath(png, ".png"), DepthMillimetres(frame.depth)});
@@ -61,6 +63,8 @@ std::string WriteFrame(const std::string& png, const RenderedFrame& frame, bool 
     files.push_back({path, ""});
     if (std::string e = EncodeImage(path, image, &files.back().second); !e.empty()) return e;
   }
+  if (!label.empty())
+    files.push_back({std::filesystem::path(png).replace_extension(".json").string(), label});
   return WriteFilesAtomic(files);
 }
 
@@ -147,7 +151,12 @@ int RunRenderCommand(const RenderCommandOptions& o) {
   RenderedFrame frame;
   if (!o.all) {
     renderer->Render(o.frame, scene.trajectory[o.frame], &frame);
-    err = WriteFrame(o.out, frame, o.depth);
+    const Pose& pose = scene.trajectory[o.frame];
+    err = WriteFrame(
+        o.out, frame, o.depth,
+        o.labels ? FrameLabelJson(scene, o.frame, std::filesystem::path(o.out).filename().string(),
+                                  pose, FrameTruth(scene, pose, &frame.beacon_visible))
+                 : "");
     if (!err.empty()) {
       std::cerr << "mvrp render: " << err << "\n";
       return kExitFailure;
@@ -160,27 +169,19 @@ int RunRenderCommand(const RenderCommandOptions& o) {
     if (Interrupted()) return RunFailure("render", "interrupted (nothing written)");
     renderer->Render(f, scene.trajectory[f], &frame);
     std::snprintf(name, sizeof name, "frame_%04d.png", f);
-    err = WriteFrame(staged->Path(name), frame, o.depth);
+    const auto beacons = FrameTruth(scene, scene.trajectory[f], &frame.beacon_visible);
+    err = WriteFrame(staged->Path(name), frame, o.depth,
+                     o.labels ? FrameLabelJson(scene, f, name, scene.trajectory[f], beacons) : "");
     if (!err.empty()) return RunFailure("render", err);
-    truth += TruthCsvRows(f, FrameTruth(scene, scene.trajectory[f], &frame.beacon_visible), true);
+    truth += TruthCsvRows(f, beacons, true);
   }
   err = WriteFileAtomic(staged->Path("truth.csv"), truth);
+  if (err.empty() && o.labels)
+    err = WriteFileAtomic(staged->Path("camera.json"), CameraJson(scene));
   if (err.empty()) err = staged->Commit();
   if (!err.empty()) return RunFailure("render", err);
   return 0;
 }
-
-namespace {
-
-std::string FileSafe(const std::string& name) {
-  std::string o;
-  for (char c : name)
-    o +=
-        (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '+') ? c : '_';
-  return o;
-}
-
-}  // namespace
 
 int RunSweepCommand(const SweepCommandOptions& o) {
   Scene scene;
@@ -221,38 +222,16 @@ int RunSweepCommand(const SweepCommandOptions& o) {
   SweepResult result;
   err = RunSweep(scene, config, &result);
   if (!err.empty()) return RunFailure("sweep", err);
-  std::string scene_json = SceneToJson(scene);
-  scene_json.insert(2, "\"mvrp_version\": " + JsonString(MVRP_VERSION) +
-                           ",\n  \"git_commit\": " + JsonString(MVRP_GIT_COMMIT) +
-                           ",\n  \"command_line\": " + JsonString(o.command_line) +
-                           ",\n  \"renderer\": " + JsonString(result.context) + ",\n  ");
-  std::vector<std::pair<std::string, std::string>> files = {
-      {"frames.csv", FramesCsv(result.rows)},
-      {"truth.csv", result.truth_csv},
-      {"scene.json", scene_json},
-      {"summary.csv", SummaryCsv(scene, result.rows)},
-      {"summary.md", SummaryMarkdown(scene, result.rows)},
-      {"trajectory_truth.tum", TumTrajectory(result.rows, "", "")}};
-  for (const auto& d : config.detectors) {
-    files.push_back({"trajectory_" + FileSafe(d) + ".tum", TumTrajectory(result.rows, d, "mvrp")});
-    files.push_back(
-        {"trajectory_" + FileSafe(d) + "_solvepnp.tum", TumTrajectory(result.rows, d, "solvepnp")});
-  }
-  for (const auto& [name, data] : files) {
-    err = WriteFileAtomic(staged.Path(name), data);
-    if (!err.empty()) return RunFailure("sweep", err);
-  }
-  // The plots are part of the result the user asked for: when they cannot be drawn (the script
-  // fails, the disk is full, the run is interrupted) nothing is committed.
-  if (o.plots) {
-    err = RunChild({"/usr/bin/python3", std::string(MVRP_SOURCE_DIR) + "/scripts/plot_errors.py",
-                    staged.Path("")});
-    if (!err.empty())
-      return RunFailure("sweep", err == "interrupted"
-                                     ? "interrupted while plotting (nothing written)"
-                                     : "plotting failed (" + err +
-                                           "); nothing written (--no-plots skips the plots)");
-  }
+  SweepDirContents contents;
+  contents.scene = &scene;
+  contents.rows = &result.rows;
+  contents.truth_csv = std::move(result.truth_csv);
+  contents.detectors = config.detectors;
+  contents.command_line = o.command_line;
+  contents.renderer = result.context;
+  contents.plots = o.plots;
+  err = WriteSweepDir(staged, contents);
+  if (!err.empty()) return RunFailure("sweep", err);
   err = staged.Commit();
   if (!err.empty()) return RunFailure("sweep", err);
   if (!o.quiet)

@@ -25,6 +25,7 @@ struct RenderCommandOptions {
   std::string out;                     // FILE.png for one frame, DIR for --all
   bool depth = false;                  // also write depth (16-bit PNG, millimetres)
   bool force = false;                  // replace an existing non-empty DIR
+  bool labels = false;                 // per-frame JSON labels and camera.json (sim/labels.h)
 };
 int RunRenderCommand(const RenderCommandOptions& o);
 

@@ -73,6 +73,8 @@ int Run(int argc, char** argv) {
       "--depth", render.depth,
       "also write depth: 16-bit PNG in millimetres and 32-bit float TIFF in metres");
   render_cmd->add_flag("--force", render.force, "replace an existing DIR");
+  render_cmd->add_flag("--labels", render.labels,
+                       "also write per-frame JSON labels (pose, beacon pixels) and camera.json");
 
   mvrp::SweepCommandOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "the paper's comparison along the trajectory");

@@ -45,6 +45,8 @@ struct DetectorChain::Impl {
   Pose next_initial;
   int frames_since_trusted = 1;  // frames since next_initial was estimated
   std::vector<FeaturePoint> points;
+  bool external = false;                                // CreateExternal
+  const std::vector<Eigen::Vector2d>* given = nullptr;  // StepPoints
 };
 
 DetectorChain::~DetectorChain() = default;
@@ -71,13 +73,35 @@ std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const s
   return c;
 }
 
+std::unique_ptr<DetectorChain> DetectorChain::CreateExternal(const Scene& scene,
+                                                             const std::string& name,
+                                                             const Pose& prior) {
+  std::string err;
+  auto c = Create(scene, kOracle, prior, &err);  // the oracles have no detector
+  c->name_ = name;
+  c->impl_->external = true;
+  return c;
+}
+
+const DetectorChain::Frame& DetectorChain::StepPoints(const std::vector<Eigen::Vector2d>& points,
+                                                      const std::vector<BeaconTruth>& truth,
+                                                      double t_fe_ms) {
+  impl_->given = &points;
+  Step(cv::Mat(), truth);
+  impl_->given = nullptr;
+  frame_.t_fe_ms = t_fe_ms;
+  return frame_;
+}
+
 const DetectorChain::Frame& DetectorChain::Step(const cv::Mat& v,
                                                 const std::vector<BeaconTruth>& truth) {
   Impl& m = *impl_;
   Frame& f = frame_;
   f.extracted.clear();
   f.t_fe_ms = 0;
-  if (m.detector) {
+  if (m.external) {
+    if (m.given) f.extracted = *m.given;
+  } else if (m.detector) {
     const auto t0 = Clock::now();
     m.detector->Detect(v, &m.points);
     f.t_fe_ms = Ms(Clock::now() - t0);
@@ -189,16 +213,6 @@ std::string ParseFrameRange(const std::string& text, int n, std::vector<int>* fr
 
 namespace {
 
-// One rendered frame as every chain sees it.
-struct FrameInput {
-  int frame = 0;
-  Pose truth_pose;
-  std::vector<BeaconTruth> truth;
-  cv::Mat v;
-  // The Cramér–Rao bound (unit pixel sigma) with the visible beacons, shared by all chains.
-  Eigen::Matrix<double, 6, 1> crb = Eigen::Matrix<double, 6, 1>::Zero();
-};
-
 // The rows (mvrp, then solvepnp) of one chain's frame.
 void AppendRows(const FrameInput& in, const DetectorChain& chain, const DetectorChain::Frame& cf,
                 double t1, std::vector<FrameRow>* out) {
@@ -245,6 +259,23 @@ constexpr size_t kBlockFrames = 8;
 
 }  // namespace
 
+Eigen::Matrix<double, 6, 1> CrbUnitSigma(const Scene& scene, const Pose& truth_pose,
+                                         const std::vector<BeaconTruth>& truth) {
+  std::vector<Eigen::Vector3d> visible_beacons;
+  for (size_t b = 0; b < truth.size(); ++b)
+    if (truth[b].visible) visible_beacons.push_back(scene.beacons[b]);
+  Eigen::Matrix<double, 6, 6> cov;
+  if (visible_beacons.size() >= 3 &&
+      PoseCovariance(scene.intrinsics, scene.pitch_deg, visible_beacons, truth_pose, 1.0, &cov))
+    return cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+  return Eigen::Matrix<double, 6, 1>::Zero();
+}
+
+void AppendFrameRows(const FrameInput& in, const DetectorChain& chain,
+                     const DetectorChain::Frame& cf, double t1, std::vector<FrameRow>* out) {
+  AppendRows(in, chain, cf, t1, out);
+}
+
 int DefaultJobs() { return std::max(1u, std::thread::hardware_concurrency()); }
 
 std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult* result) {
@@ -280,14 +311,7 @@ std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult*
       renderer->Render(in.frame, in.truth_pose, &frame);
       in.truth = FrameTruth(scene, in.truth_pose, &frame.beacon_visible);
       VChannel(frame.rgb, &in.v);
-      std::vector<Eigen::Vector3d> visible_beacons;
-      for (size_t b = 0; b < in.truth.size(); ++b)
-        if (in.truth[b].visible) visible_beacons.push_back(scene.beacons[b]);
-      Eigen::Matrix<double, 6, 6> cov;
-      in.crb.setZero();
-      if (visible_beacons.size() >= 3 && PoseCovariance(scene.intrinsics, scene.pitch_deg,
-                                                        visible_beacons, in.truth_pose, 1.0, &cov))
-        in.crb = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+      in.crb = CrbUnitSigma(scene, in.truth_pose, in.truth);
     }
     return true;
   };

@@ -79,10 +79,17 @@ class DetectorChain {
   // referenced, not copied: it must outlive the chain.
   static std::unique_ptr<DetectorChain> Create(const Scene& scene, const std::string& name,
                                                const Pose& prior, std::string* error);
+  // A chain named `name` whose points come from outside (an external detector's CSV, a recorded
+  // frame's detections after undistortion): StepPoints feeds them; Step gives it no points.
+  static std::unique_ptr<DetectorChain> CreateExternal(const Scene& scene, const std::string& name,
+                                                       const Pose& prior);
   ~DetectorChain();
   // Runs one frame: v is the frame's V channel, truth its beacons' truth (for the oracles and
   // N_miss).
   const Frame& Step(const cv::Mat& v, const std::vector<BeaconTruth>& truth);
+  // The same on given points (pixels); t_fe_ms is reported as the extraction time.
+  const Frame& StepPoints(const std::vector<Eigen::Vector2d>& points,
+                          const std::vector<BeaconTruth>& truth, double t_fe_ms = 0);
   const std::string& name() const { return name_; }
 
  private:
@@ -92,6 +99,24 @@ class DetectorChain {
   std::unique_ptr<Impl> impl_;
   Frame frame_;
 };
+
+// One frame as every chain sees it: its index, truth pose, beacon truth, V channel, and the
+// Cramér–Rao bound (unit pixel sigma) with the visible beacons, shared by all chains.
+struct FrameInput {
+  int frame = 0;
+  Pose truth_pose;
+  std::vector<BeaconTruth> truth;
+  cv::Mat v;
+  Eigen::Matrix<double, 6, 1> crb = Eigen::Matrix<double, 6, 1>::Zero();
+};
+// The Cramér–Rao standard deviations (unit pixel sigma) at the truth with the visible beacons;
+// zero with fewer than 3 or when singular.
+Eigen::Matrix<double, 6, 1> CrbUnitSigma(const Scene& scene, const Pose& truth_pose,
+                                         const std::vector<BeaconTruth>& truth);
+// The rows (mvrp, then solvepnp) of one chain's frame, as the sweep writes them; t1: the
+// estimator's T1 (px), the inlier radius of the measured pixel error.
+void AppendFrameRows(const FrameInput& in, const DetectorChain& chain,
+                     const DetectorChain::Frame& cf, double t1, std::vector<FrameRow>* out);
 
 // Names `--detectors all` expands to: the vision registry (paper's first) and the oracles.
 std::vector<std::string> AllDetectorNames();

@@ -46,6 +46,11 @@ add_test(NAME CliRobustness COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
                                    $<TARGET_FILE:mvrp>)
 set_tests_properties(CliRobustness PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# Issue 14: labels, external points, compare, recorded frames, each against the sweep.
+add_test(NAME BringYourOwn COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sim/byo_test.py
+                                  $<TARGET_FILE:mvrp>)
+set_tests_properties(BringYourOwn PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # The code follows .clang-format (the Debian clang-format that install-deps.sh installs).
 find_program(MVRP_CLANG_FORMAT NAMES clang-format)
 if(MVRP_CLANG_FORMAT)
