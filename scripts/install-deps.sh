@@ -7,7 +7,8 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libopencv-dev libtinygltf-dev libglfw3-dev libosmesa6-dev libgl-dev libglm-dev
   libceres-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev
-  python3 python3-matplotlib python3-numpy python3-scipy python3-yaml xvfb xauth clang-format
+  python3 python3-matplotlib python3-numpy python3-scipy python3-yaml python3-opencv python3-pytest
+  pybind11-dev xvfb xauth clang-format
   parallel slurmctld slurmd slurm-client
 )
 

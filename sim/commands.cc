@@ -77,6 +77,13 @@ int RunFailure(const char* cmd, const std::string& err) {
 
 }  // namespace
 
+bool LoadSceneOrReport(const std::string& path, const std::vector<std::string>& overrides,
+                       Scene* scene) {
+  return Load(path, overrides, scene);
+}
+
+int ReportRunFailure(const char* cmd, const std::string& err) { return RunFailure(cmd, err); }
+
 std::string OneLine(std::string text) {
   for (char& c : text)
     if (c == '\n' || c == '\r') c = ' ';

@@ -13,6 +13,14 @@ constexpr int kExitBadInput = 2;
 std::string OneLine(std::string text);
 constexpr int kExitFailure = 1;
 
+struct Scene;
+// Shared by the command files: loads SCENE (the default when empty) with --set overrides; false
+// after printing the error.
+bool LoadSceneOrReport(const std::string& path, const std::vector<std::string>& overrides,
+                       Scene* scene);
+// Prints "mvrp CMD: ERR" (one line); returns kExitFailure, or 128 + the signal when interrupted.
+int ReportRunFailure(const char* cmd, const std::string& err);
+
 // overrides: the --set KEY=VALUE assignments (sim/scene.h LoadScene).
 int RunSceneCommand(const std::string& scene_path, const std::vector<std::string>& overrides);
 int RunTruthCommand(const std::string& scene_path, const std::vector<std::string>& overrides);
@@ -43,6 +51,24 @@ struct SweepCommandOptions {
   std::string command_line;
 };
 int RunSweepCommand(const SweepCommandOptions& o);
+
+// `mvrp estimate`: the estimator on an external detector's points (sim/external.h), written as a
+// sweep directory (sim/estimate_command.cc).
+struct EstimateCommandOptions {
+  std::string scene;
+  std::vector<std::string> overrides;  // --set KEY=VALUE
+  std::string points;                  // --points FILE (frame,u,v[,score])
+  std::string detector;                // --detector NAME: the name in the rows and file names
+  std::string visibility;              // --visibility truth.csv of `mvrp render --all`
+  std::string out;                     // DIR
+  std::string frames;                  // --frames RANGE
+  bool has_frames = false;
+  bool has_min_score = false;
+  double min_score = 0;  // --min-score S: drop points scored below S
+  bool quiet = false, force = false, plots = true;
+  std::string command_line;
+};
+int RunEstimateCommand(const EstimateCommandOptions& o);
 
 // `mvrp view ARGS...`: runs the live viewer, the mvrp-view executable beside this one (it links
 // GLFW, mvrp does not), with ARGS (execv; returns only when that fails, with kExitFailure).

@@ -93,6 +93,22 @@ int Run(int argc, char** argv) {
   sweep_cmd->add_flag("--force", sweep.force, "replace an existing DIR");
   sweep_cmd->add_flag("!--no-plots", sweep.plots, "skip the matplotlib plots");
 
+  mvrp::EstimateCommandOptions est;
+  auto* est_cmd = app.add_subcommand(
+      "estimate", "the estimator on an external detector's points (CSV frame,u,v[,score])");
+  est_cmd->add_option("scene", est.scene, "scene file (default: scenes/paper.yaml)");
+  est_cmd->add_option("--set", est.overrides, set_help);
+  est_cmd->add_option("--points", est.points, "CSV of frame,u,v[,score]")->required();
+  est_cmd->add_option("--detector", est.detector, "the detector's name in the outputs")->required();
+  est_cmd->add_option("--visibility", est.visibility,
+                      "truth.csv of `mvrp render --all` (occlusion; default: in view = visible)");
+  est_cmd->add_option("--out", est.out, "output directory")->required();
+  est_cmd->add_option("--frames", est.frames, "START:END[:STEP] (inclusive) or i,j,k");
+  est_cmd->add_option("--min-score", est.min_score, "drop points scored below S");
+  est_cmd->add_flag("--quiet", est.quiet, "no summary line on stderr");
+  est_cmd->add_flag("--force", est.force, "replace an existing DIR");
+  est_cmd->add_flag("!--no-plots", est.plots, "skip the matplotlib plots");
+
   // Listed for --help only: "view" is dispatched above, before parsing (see `mvrp view --help`).
   app.add_subcommand("view", "live viewer: play the trajectory with the pipeline's overlays (GLFW)")
       ->allow_extras();
@@ -112,6 +128,17 @@ int Run(int argc, char** argv) {
     sweep.has_frames = sweep_cmd->count("--frames") > 0;
     for (int i = 0; i < argc; ++i) sweep.command_line += (i ? " " : "") + std::string(argv[i]);
     return mvrp::RunSweepCommand(sweep);
+  }
+  auto command_line = [&] {
+    std::string s;
+    for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+    return s;
+  };
+  if (*est_cmd) {
+    est.has_frames = est_cmd->count("--frames") > 0;
+    est.has_min_score = est_cmd->count("--min-score") > 0;
+    est.command_line = command_line();
+    return mvrp::RunEstimateCommand(est);
   }
   return mvrp::kExitBadInput;
 }

@@ -88,6 +88,46 @@ class Byo(unittest.TestCase):
                 v = K[1][1] * pc[1] / pc[2] + K[1][2]
                 self.assertLess(math.hypot(u - b["u"], v - b["v"]), 1e-3, (f, b))
 
+    # Part 1: mvrp estimate, the README's tutorial (a Python SimpleBlobDetector).
+    def test_estimate_on_an_external_python_detector_writes_a_sweep_directory(self):
+        pts = self.path("blob.csv")
+        r = subprocess.run([PY, os.path.join(ROOT, "scripts", "blob_detector.py"), self.frames,
+                            "--out", pts], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        out = self.path("est")
+        r = mvrp("estimate", SCENE, "--points", pts, "--detector", "blob", "--visibility",
+                 os.path.join(self.frames, "truth.csv"), "--frames", f"0:{N - 1}", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for name in ("frames.csv", "summary.csv", "summary.md", "truth.csv", "scene.json",
+                     "errors.png", "trajectory_blob.tum", "trajectory_blob_solvepnp.tum",
+                     "trajectory_truth.tum", ".mvrp-result"):
+            self.assertTrue(os.path.isfile(os.path.join(out, name)), name)
+        rows = read_csv(os.path.join(out, "frames.csv"))
+        self.assertEqual(len(rows), 2 * N)
+        self.assertEqual({r["detector"] for r in rows}, {"blob"})
+        sweep_rows = read_csv(os.path.join(self.sweep, "frames.csv"))
+        # The truth columns and counts of visible beacons are the sweep's.
+        for a, b in zip(rows[::2], sweep_rows[::4]):
+            self.assertEqual([a[k] for k in ("frame", "x", "y", "z", "n_visible")],
+                             [b[k] for k in ("frame", "x", "y", "z", "n_visible")])
+        with open(os.path.join(out, "truth.csv")) as f, open(os.path.join(self.sweep, "truth.csv")) as g:
+            self.assertEqual(f.read(), g.read())
+
+    def test_estimate_bad_points_are_one_located_line_and_nothing_written(self):
+        pts = self.path("bad.csv")
+        with open(pts, "w") as f:
+            f.write("frame,u,v\n0,1,2\n1,2,x\n")
+        out = self.path("est_bad")
+        r = mvrp("estimate", SCENE, "--points", pts, "--detector", "b", "--out", out)
+        self.assertEqual(r.returncode, 2)
+        self.assertEqual(r.stderr, f"mvrp estimate: {pts}:3:5: v: expected a finite number, got 'x'\n")
+        self.assertFalse(os.path.exists(out))
+        r = mvrp("estimate", SCENE, "--points", pts, "--detector", "a/b", "--out", out)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--detector:", r.stderr)
+        self.assertEqual(len(r.stderr.splitlines()), 1)
+        self.assertFalse(os.path.exists(out))
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)
