@@ -70,6 +70,11 @@ struct EstimateCommandOptions {
 };
 int RunEstimateCommand(const EstimateCommandOptions& o);
 
+// `mvrp compare BASE NEW [--tolerances FILE]` (sim/compare.h): the Markdown report on stdout;
+// exit 1 when a metric is worse than its tolerance.
+int RunCompareCommand(const std::string& base, const std::string& now,
+                      const std::string& tolerances_path);
+
 // `mvrp view ARGS...`: runs the live viewer, the mvrp-view executable beside this one (it links
 // GLFW, mvrp does not), with ARGS (execv; returns only when that fails, with kExitFailure).
 int RunViewCommand(int argc, char** argv);

@@ -109,6 +109,14 @@ int Run(int argc, char** argv) {
   est_cmd->add_flag("--force", est.force, "replace an existing DIR");
   est_cmd->add_flag("!--no-plots", est.plots, "skip the matplotlib plots");
 
+  std::string cmp_base, cmp_new, cmp_tolerances;
+  auto* cmp_cmd = app.add_subcommand(
+      "compare", "compare two sweep directories (Markdown); exit 1 when a metric got worse");
+  cmp_cmd->add_option("base", cmp_base, "the reference sweep directory")->required();
+  cmp_cmd->add_option("new", cmp_new, "the sweep directory to judge")->required();
+  cmp_cmd->add_option("--tolerances", cmp_tolerances,
+                      "CSV detector,estimator,metric,abs,rel[,better] added to the defaults");
+
   // Listed for --help only: "view" is dispatched above, before parsing (see `mvrp view --help`).
   app.add_subcommand("view", "live viewer: play the trajectory with the pipeline's overlays (GLFW)")
       ->allow_extras();
@@ -134,6 +142,7 @@ int Run(int argc, char** argv) {
     for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
     return s;
   };
+  if (*cmp_cmd) return mvrp::RunCompareCommand(cmp_base, cmp_new, cmp_tolerances);
   if (*est_cmd) {
     est.has_frames = est_cmd->count("--frames") > 0;
     est.has_min_score = est_cmd->count("--min-score") > 0;

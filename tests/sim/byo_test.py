@@ -128,6 +128,66 @@ class Byo(unittest.TestCase):
         self.assertEqual(len(r.stderr.splitlines()), 1)
         self.assertFalse(os.path.exists(out))
 
+    # Part 5: mvrp compare.
+    def edited_copy(self, name, edit):
+        """A copy of the sweep with summary.csv rows passed through edit(row) (None drops it)."""
+        d = self.path(name)
+        shutil.copytree(self.sweep, d)
+        rows = read_csv(os.path.join(d, "summary.csv"))
+        with open(os.path.join(d, "summary.csv")) as f:
+            header = f.readline().strip().split(",")
+        with open(os.path.join(d, "summary.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, header, lineterminator="\n")
+            w.writeheader()
+            for r in rows:
+                r = edit(dict(r))
+                if r is not None:
+                    w.writerow(r)
+        return d
+
+    def test_compare_passes_on_itself_and_fails_on_a_worse_metric(self):
+        r = mvrp("compare", self.sweep, self.sweep)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("0 of", r.stdout.splitlines()[0])
+
+        def worse(row):
+            if row["detector"] == "fast" and row["estimator"] == "mvrp":
+                row["e_y"] = f"{float(row['e_y']) * 1.2 + 0.01:.5f}"   # beyond 0.002 + 5 %
+                row["e_z"] = f"{float(row['e_z']) * 1.01:.5f}"          # within
+            return row
+        new = self.edited_copy("cmp_worse", worse)
+        r = mvrp("compare", self.sweep, new)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        bad = [l for l in r.stdout.splitlines() if "❌" in l and l.startswith("|")]
+        self.assertTrue(bad)
+        self.assertTrue(all(l.startswith("| fast | mvrp | e_y |") for l in bad), bad)
+        # A tolerance file can open it up again.
+        tol = self.path("tol.csv")
+        with open(tol, "w") as f:
+            f.write("detector,estimator,metric,abs,rel,better\nfast,*,e_y,0.5,0,lower\n")
+        r = mvrp("compare", self.sweep, new, "--tolerances", tol)
+        self.assertEqual(r.returncode, 0, r.stdout)
+        with open(tol, "w") as f:
+            f.write("detector,estimator,metric,abs,rel\n*,*,e_y,off,0\n")
+        self.assertEqual(mvrp("compare", self.sweep, new, "--tolerances", tol).returncode, 0)
+
+    def test_compare_a_missing_detector_is_worse_and_bad_input_exits_2(self):
+        new = self.edited_copy("cmp_missing", lambda r: None if r["detector"] == "harris" else r)
+        r = mvrp("compare", self.sweep, new)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("| harris | mvrp | e_y |", r.stdout)
+        self.assertIn("missing in NEW", r.stdout)
+        tol = self.path("bad_tol.csv")
+        with open(tol, "w") as f:
+            f.write("detector,estimator,metric,abs,rel\n*,*,e_y,lots,0\n")
+        r = mvrp("compare", self.sweep, self.sweep, "--tolerances", tol)
+        self.assertEqual((r.returncode, r.stdout), (2, ""))
+        self.assertEqual(r.stderr, f"mvrp compare: {tol}:2:9: abs: expected a non-negative number "
+                                   "or off, got 'lots'\n")
+        r = mvrp("compare", self.sweep, self.path("nowhere"))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("nowhere/summary.csv: cannot read", r.stderr)
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)
