@@ -16,8 +16,10 @@ add_custom_target(mvrp_git_commit
                   BYPRODUCTS ${MVRP_GENERATED}/mvrp_git_commit.h VERBATIM)
 add_dependencies(mvrp_sim mvrp_git_commit)
 target_include_directories(mvrp_sim PRIVATE ${MVRP_GENERATED})
+# videoio: `mvrp run --video` (sim/recorded.cc).
+find_package(OpenCV REQUIRED COMPONENTS videoio)
 target_link_libraries(mvrp_sim PUBLIC mvrp_estimator mvrp_vision mvrp_render
-                      PRIVATE yaml-cpp mvrp_warnings)
+                      PRIVATE yaml-cpp opencv_videoio mvrp_warnings)
 
 # CLI11 is included by main.cc and view_main.cc alone (it costs ~10 s per translation unit).
 add_executable(mvrp main.cc)

@@ -184,7 +184,8 @@ int RunRenderCommand(const RenderCommandOptions& o) {
   }
   err = WriteFileAtomic(staged->Path("truth.csv"), truth);
   if (err.empty() && o.labels)
-    err = WriteFileAtomic(staged->Path("camera.json"), CameraJson(scene));
+    err = WriteFilesAtomic({{staged->Path("camera.json"), CameraJson(scene)},
+                            {staged->Path("camera.yaml"), CameraOpenCvYaml(scene)}});
   if (err.empty()) err = staged->Commit();
   if (!err.empty()) return RunFailure("render", err);
   return 0;

@@ -70,6 +70,22 @@ struct EstimateCommandOptions {
 };
 int RunEstimateCommand(const EstimateCommandOptions& o);
 
+// `mvrp run`: the pipeline on recorded frames (sim/recorded.h), sim/run_command.cc.
+struct RunCommandOptions {
+  std::string scene;                   // pitch, beacons, estimator and detector options
+  std::vector<std::string> overrides;  // --set KEY=VALUE
+  std::string input;                   // --images DIR or --video FILE
+  std::string calibration;             // --calibration FILE (OpenCV YAML or ROS camera_info)
+  std::string truth;                   // --truth FILE (CSV or .tum), optional
+  std::string visibility;              // --visibility truth.csv (occlusion), optional
+  std::string prior;                   // --prior x,y,z,psi,theta,phi, optional with --truth
+  std::string detectors = "harris,susan,fast";
+  std::string out;
+  bool quiet = false, force = false, plots = true;
+  std::string command_line;
+};
+int RunRecordedCommand(const RunCommandOptions& o);
+
 // `mvrp compare BASE NEW [--tolerances FILE]` (sim/compare.h): the Markdown report on stdout;
 // exit 1 when a metric is worse than its tolerance.
 int RunCompareCommand(const std::string& base, const std::string& now,

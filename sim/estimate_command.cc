@@ -25,8 +25,13 @@ int RunEstimateCommand(const EstimateCommandOptions& o) {
   if (err.empty() && o.out.empty()) err = "--out DIR is required";
   std::map<int, std::vector<ExternalPoint>> points;
   if (err.empty()) err = ReadPointsCsv(o.points, n, &points);
-  if (err.empty() && !o.visibility.empty())
-    err = ReadVisibilityCsv(o.visibility, scene, &config.visible);
+  if (err.empty() && !o.visibility.empty()) {
+    err = ReadVisibilityCsv(o.visibility, static_cast<int>(scene.beacons.size()), &config.visible);
+    std::vector<int> frames = config.frames;
+    if (frames.empty())
+      for (int f = 0; f < n; ++f) frames.push_back(f);
+    if (err.empty()) err = CheckVisibilityCovers(o.visibility, config.visible, frames);
+  }
   if (!err.empty()) {
     std::cerr << "mvrp estimate: " << OneLine(err) << "\n";
     return kExitBadInput;

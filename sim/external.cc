@@ -112,12 +112,9 @@ std::string ReadPointsCsv(const std::string& path, int n_frames,
   return "";
 }
 
-std::string ReadVisibilityCsv(const std::string& path, const Scene& scene,
-                              std::vector<std::vector<bool>>* visible) {
-  const int n = static_cast<int>(scene.trajectory.size());
-  const int nb = static_cast<int>(scene.beacons.size());
-  visible->assign(n, std::vector<bool>(nb, false));
-  std::vector<std::vector<bool>> seen(n, std::vector<bool>(nb, false));
+std::string ReadVisibilityCsv(const std::string& path, int n_beacons, Visibility* visible) {
+  visible->clear();
+  std::map<int, int> count;
   std::vector<std::string> lines;
   if (std::string err = ReadLines(path, &lines); !err.empty()) return err;
   if (lines.empty() || lines[0].rfind("frame,beacon,u,v,depth,visible", 0) != 0)
@@ -131,25 +128,31 @@ std::string ReadVisibilityCsv(const std::string& path, const Scene& scene,
     if (f.size() != 6)
       return Located(path, ln, 1, "expected 6 columns, got " + std::to_string(f.size()));
     long frame = 0, beacon = 0;
-    if (!ParseWhole(f[0].text, &frame) || frame >= n)
+    if (!ParseWhole(f[0].text, &frame))
       return Located(path, ln, f[0].column,
-                     "frame: expected a frame of the scene (0.." + std::to_string(n - 1) +
-                         "), got '" + f[0].text + "'");
-    if (!ParseWhole(f[1].text, &beacon) || beacon >= nb)
+                     "frame: expected a frame number, got '" + f[0].text + "'");
+    if (!ParseWhole(f[1].text, &beacon) || beacon >= n_beacons)
       return Located(path, ln, f[1].column,
-                     "beacon: expected a beacon of the scene (0.." + std::to_string(nb - 1) +
+                     "beacon: expected a beacon of the scene (0.." + std::to_string(n_beacons - 1) +
                          "), got '" + f[1].text + "'");
     if (f[5].text != "0" && f[5].text != "1")
       return Located(path, ln, f[5].column, "visible: expected 0 or 1, got '" + f[5].text + "'");
-    (*visible)[frame][beacon] = f[5].text == "1";
-    seen[frame][beacon] = true;
+    auto& v = (*visible)[static_cast<int>(frame)];
+    if (v.empty()) v.assign(n_beacons, false);
+    v[beacon] = f[5].text == "1";
+    ++count[static_cast<int>(frame)];
   }
-  for (int fr = 0; fr < n; ++fr)
-    for (int b = 0; b < nb; ++b)
-      if (!seen[fr][b])
-        return path + ": frame " + std::to_string(fr) + ", beacon " + std::to_string(b) +
-               ": missing (expected every frame and beacon of the scene, " + std::to_string(n) +
-               " x " + std::to_string(nb) + ")";
+  for (const auto& [frame, n] : count)
+    if (n != n_beacons)
+      return path + ": frame " + std::to_string(frame) + ": expected " + std::to_string(n_beacons) +
+             " beacons (the scene's), got " + std::to_string(n);
+  return "";
+}
+
+std::string CheckVisibilityCovers(const std::string& path, const Visibility& visible,
+                                  const std::vector<int>& frames) {
+  for (int f : frames)
+    if (!visible.count(f)) return path + ": no rows for frame " + std::to_string(f);
   return "";
 }
 
@@ -180,7 +183,7 @@ std::string EstimateExternal(const Scene& scene, const EstimateConfig& config,
     FrameInput in;
     in.frame = f;
     in.truth_pose = scene.trajectory[f];
-    in.truth = FrameTruth(scene, in.truth_pose, rendered ? &config.visible[f] : nullptr);
+    in.truth = FrameTruth(scene, in.truth_pose, rendered ? &config.visible.at(f) : nullptr);
     in.crb = CrbUnitSigma(scene, in.truth_pose, in.truth);
     uv.clear();
     if (auto it = points.find(f); it != points.end())

@@ -27,17 +27,21 @@ struct ExternalPoint {
 std::string ReadPointsCsv(const std::string& path, int n_frames,
                           std::map<int, std::vector<ExternalPoint>>* points);
 
-// Reads the `visible` column of a truth.csv that `mvrp render --all` wrote for `scene`:
-// visible[frame][beacon]. "" or a located error (the frames and beacons must be the scene's).
-std::string ReadVisibilityCsv(const std::string& path, const Scene& scene,
-                              std::vector<std::vector<bool>>* visible);
+// Reads the `visible` column of a truth.csv that `mvrp render --all` wrote: visible[frame][beacon]
+// for each frame it lists, every one with all n_beacons beacons. "" or a located error.
+using Visibility = std::map<int, std::vector<bool>>;
+std::string ReadVisibilityCsv(const std::string& path, int n_beacons, Visibility* visible);
+// "" when `visible` lists every frame of `frames`, else "PATH: no rows for frame N".
+std::string CheckVisibilityCovers(const std::string& path, const Visibility& visible,
+                                  const std::vector<int>& frames);
 
 struct EstimateConfig {
   std::string detector;     // the name the rows carry
   std::vector<int> frames;  // in order; empty = all
   double min_score = -1e300;
-  // visible[frame][beacon] from a rendered truth.csv; empty: "visible" = in view (no occlusion).
-  std::vector<std::vector<bool>> visible;
+  // visible[frame][beacon] from a rendered truth.csv, covering the frames; empty: "visible" = in
+  // view (no occlusion).
+  Visibility visible;
 };
 
 // The MVRP estimator and solvePnP on the given points along the scene's trajectory, one chain from

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdio>
+#include <opencv2/core/persistence.hpp>
 
 namespace mvrp {
 namespace {
@@ -59,6 +60,15 @@ std::string CameraJson(const Scene& scene) {
   o += "],\n  \"Nu\": " + std::to_string(k.width) + ",\n  \"Nv\": " + std::to_string(k.height) +
        ",\n  \"cameraMatrix\": " + matrix + ",\n  \"distCoeffs\": [0, 0, 0, 0, 0]\n}\n";
   return o;
+}
+
+std::string CameraOpenCvYaml(const Scene& scene) {
+  const Intrinsics& k = scene.intrinsics;
+  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  fs << "image_width" << k.width << "image_height" << k.height;
+  fs << "camera_matrix" << (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+  fs << "distortion_coefficients" << cv::Mat::zeros(1, 5, CV_64F);
+  return fs.releaseAndGetString();
 }
 
 }  // namespace mvrp

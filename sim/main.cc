@@ -109,6 +109,29 @@ int Run(int argc, char** argv) {
   est_cmd->add_flag("--force", est.force, "replace an existing DIR");
   est_cmd->add_flag("!--no-plots", est.plots, "skip the matplotlib plots");
 
+  mvrp::RunCommandOptions run;
+  auto* run_cmd = app.add_subcommand(
+      "run", "the pipeline on recorded frames (images or a video) with a camera calibration");
+  run_cmd->add_option(
+      "scene,--scene", run.scene,
+      "scene file: pitch, beacons, estimator, detectors (default: scenes/paper.yaml)");
+  run_cmd->add_option("--set", run.overrides, set_help);
+  auto* images = run_cmd->add_option("--images", run.input, "folder of *.png, *.jpg, *.jpeg");
+  auto* video = run_cmd->add_option("--video", run.input, "video file (OpenCV)");
+  images->excludes(video);
+  run_cmd
+      ->add_option("--calibration", run.calibration, "OpenCV FileStorage YAML or ROS camera_info")
+      ->required();
+  run_cmd->add_option("--truth", run.truth, "truth poses: CSV x,y,z,psi,theta,phi or TUM (.tum)");
+  run_cmd->add_option("--visibility", run.visibility, "truth.csv of `mvrp render --all`");
+  run_cmd->add_option("--prior", run.prior, "x,y,z,psi,theta,phi for the first frame");
+  run_cmd->add_option("--detectors", run.detectors, "comma-separated detectors, or all")
+      ->capture_default_str();
+  run_cmd->add_option("--out", run.out, "output directory")->required();
+  run_cmd->add_flag("--quiet", run.quiet, "no summary line on stderr");
+  run_cmd->add_flag("--force", run.force, "replace an existing DIR");
+  run_cmd->add_flag("!--no-plots", run.plots, "skip the matplotlib plots");
+
   std::string cmp_base, cmp_new, cmp_tolerances;
   auto* cmp_cmd = app.add_subcommand(
       "compare", "compare two sweep directories (Markdown); exit 1 when a metric got worse");
@@ -142,6 +165,14 @@ int Run(int argc, char** argv) {
     for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
     return s;
   };
+  if (*run_cmd) {
+    if (run.input.empty()) {
+      std::cerr << "mvrp run: give --images DIR or --video FILE\n";
+      return mvrp::kExitBadInput;
+    }
+    run.command_line = command_line();
+    return mvrp::RunRecordedCommand(run);
+  }
   if (*cmp_cmd) return mvrp::RunCompareCommand(cmp_base, cmp_new, cmp_tolerances);
   if (*est_cmd) {
     est.has_frames = est_cmd->count("--frames") > 0;

@@ -16,14 +16,20 @@ std::string FileSafe(const std::string& name) {
   return o;
 }
 
-std::string WriteSweepDir(const StagedDir& staged, const SweepDirContents& c) {
-  const Scene& scene = *c.scene;
-  const std::vector<FrameRow>& rows = *c.rows;
+std::string SceneJsonWithRun(const Scene& scene, const std::string& command_line,
+                             const std::string& renderer) {
   std::string scene_json = SceneToJson(scene);
   scene_json.insert(2, "\"mvrp_version\": " + JsonString(MVRP_VERSION) +
                            ",\n  \"git_commit\": " + JsonString(MVRP_GIT_COMMIT) +
-                           ",\n  \"command_line\": " + JsonString(c.command_line) +
-                           ",\n  \"renderer\": " + JsonString(c.renderer) + ",\n  ");
+                           ",\n  \"command_line\": " + JsonString(command_line) +
+                           ",\n  \"renderer\": " + JsonString(renderer) + ",\n  ");
+  return scene_json;
+}
+
+std::string WriteSweepDir(const StagedDir& staged, const SweepDirContents& c) {
+  const Scene& scene = *c.scene;
+  const std::vector<FrameRow>& rows = *c.rows;
+  const std::string scene_json = SceneJsonWithRun(scene, c.command_line, c.renderer);
   std::vector<std::pair<std::string, std::string>> files = {
       {"frames.csv", FramesCsv(rows)},
       {"truth.csv", c.truth_csv},

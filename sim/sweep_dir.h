@@ -25,6 +25,10 @@ struct SweepDirContents {
 // plot script's failure says so ("interrupted while plotting ..." when interrupted).
 std::string WriteSweepDir(const StagedDir& staged, const SweepDirContents& c);
 
+// scene.json: the resolved scene with the version, git commit, command line and renderer.
+std::string SceneJsonWithRun(const Scene& scene, const std::string& command_line,
+                             const std::string& renderer);
+
 // A detector name as a file name part (letters, digits, -, _, +; anything else becomes _).
 std::string FileSafe(const std::string& name);
 

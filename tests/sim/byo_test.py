@@ -188,6 +188,169 @@ class Byo(unittest.TestCase):
         self.assertEqual(r.returncode, 2)
         self.assertIn("nowhere/summary.csv: cannot read", r.stderr)
 
+    # Part 2: mvrp run on recorded frames (the rendered frames, treated as recorded).
+    def recorded(self, name, ext=".png"):
+        """Frames 0..N-1 of the render in a folder of their own (as PNG or JPEG)."""
+        import cv2
+        d = self.path(name)
+        os.makedirs(d)
+        for f in range(N):
+            src = os.path.join(self.frames, f"frame_{f:04d}.png")
+            if ext == ".png":
+                shutil.copy(src, d)
+            else:
+                cv2.imwrite(os.path.join(d, f"frame_{f:04d}{ext}"), cv2.imread(src),
+                            [cv2.IMWRITE_JPEG_QUALITY, 95])
+        return d
+
+    def opencv_calibration(self, distortion=(0, 0, 0, 0, 0)):
+        import cv2
+        import numpy as np
+        with open(os.path.join(self.frames, "camera.json")) as f:
+            cam = json.load(f)
+        path = self.path("calib_opencv.yaml")
+        fs = cv2.FileStorage(path, cv2.FILE_STORAGE_WRITE)
+        fs.write("image_width", cam["width"])
+        fs.write("image_height", cam["height"])
+        fs.write("camera_matrix", np.array(cam["camera_matrix"], dtype=np.float64))
+        fs.write("distortion_coefficients", np.array([distortion], dtype=np.float64))
+        fs.release()
+        return path
+
+    def ros_calibration(self):
+        with open(os.path.join(self.frames, "camera.json")) as f:
+            cam = json.load(f)
+        k = [v for row in cam["camera_matrix"] for v in row]
+        path = self.path("calib_ros.yaml")
+        with open(path, "w") as f:
+            f.write(f"image_width: {cam['width']}\nimage_height: {cam['height']}\n"
+                    f"camera_name: harness\ncamera_matrix:\n  rows: 3\n  cols: 3\n"
+                    f"  data: [{', '.join(repr(float(v)) for v in k)}]\n"
+                    "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n"
+                    "  cols: 5\n  data: [0, 0, 0, 0, 0]\n")
+        return path
+
+    def truth_csv(self):
+        scene = json.loads(mvrp("scene", SCENE).stdout)
+        path = self.path("truth_poses.csv")
+        with open(path, "w") as f:
+            f.write("x,y,z,psi,theta,phi\n")
+            for p in scene["trajectory"][:N]:
+                f.write(",".join(repr(float(v)) for v in p) + "\n")
+        return path
+
+    def summary_without_timings(self, d):
+        return without_timings(read_csv(os.path.join(d, "summary.csv")))
+
+    def test_run_on_rendered_frames_gives_the_sweeps_table(self):
+        # With the render's own camera.yaml, and with one written by Python's cv2.FileStorage.
+        out = self.path("run_png_own")
+        r = mvrp("run", SCENE, "--images", self.recorded("rec_own"), "--calibration",
+                 os.path.join(self.frames, "camera.yaml"), "--truth", self.truth_csv(),
+                 "--visibility", os.path.join(self.frames, "truth.csv"), "--detectors",
+                 "harris,fast", "--out", out, "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(self.summary_without_timings(out), self.summary_without_timings(self.sweep))
+        out = self.path("run_png")
+        r = mvrp("run", SCENE, "--images", self.recorded("rec_png"), "--calibration",
+                 self.opencv_calibration(), "--truth", self.truth_csv(), "--visibility",
+                 os.path.join(self.frames, "truth.csv"), "--detectors", "harris,fast", "--out", out,
+                 "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(without_timings(read_csv(os.path.join(out, "frames.csv"))),
+                         without_timings(read_csv(os.path.join(self.sweep, "frames.csv"))))
+        self.assertEqual(self.summary_without_timings(out), self.summary_without_timings(self.sweep))
+        with open(os.path.join(out, "truth.csv")) as f, open(os.path.join(self.sweep, "truth.csv")) as g:
+            self.assertEqual(f.read(), g.read())
+        for name in ("trajectory_harris.tum", "trajectory_fast_solvepnp.tum", "inputs.csv"):
+            self.assertTrue(os.path.isfile(os.path.join(out, name)), name)
+
+    def test_run_with_ros_camera_info_and_tum_truth_matches_to_the_tum_precision(self):
+        out = self.path("run_ros")
+        r = mvrp("run", "--scene", SCENE, "--images", self.recorded("rec_ros"), "--calibration",
+                 self.ros_calibration(), "--truth", os.path.join(self.sweep, "trajectory_truth.tum"),
+                 "--visibility", os.path.join(self.frames, "truth.csv"), "--detectors",
+                 "harris,fast", "--out", out, "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        got, want = (read_csv(os.path.join(d, "frames.csv")) for d in (out, self.sweep))
+        self.assertEqual(len(got), len(want))
+        for a, b in zip(got, want):
+            self.assertEqual((a["frame"], a["detector"], a["status"], a["n_matched"]),
+                             (b["frame"], b["detector"], b["status"], b["n_matched"]))
+            for k in ("x_est", "y_est", "z_est", "psi_est", "theta_est", "phi_est"):
+                self.assertAlmostEqual(float(a[k]), float(b[k]), delta=1e-4)
+
+    def test_run_reports_bad_frames_by_name_and_goes_on(self):
+        import cv2
+        d = self.recorded("rec_bad")
+        with open(os.path.join(d, "frame_0003.png"), "wb") as f:
+            f.write(b"\x89PNG broken")
+        img = cv2.imread(os.path.join(d, "frame_0005.png"))
+        cv2.imwrite(os.path.join(d, "frame_0005.png"), cv2.resize(img, (256, 192)))
+        out = self.path("run_bad")
+        r = mvrp("run", SCENE, "--images", d, "--calibration", self.opencv_calibration(), "--truth",
+                 self.truth_csv(), "--detectors", "harris", "--out", out, "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("skipped frame 3 (frame_0003.png): cannot read", r.stderr)
+        self.assertIn("skipped frame 5 (frame_0005.png): 256x192 pixels, expected 512x384", r.stderr)
+        inputs = read_csv(os.path.join(out, "inputs.csv"))
+        self.assertEqual([i["read"] for i in inputs].count("0"), 2)
+        frames = {r["frame"] for r in read_csv(os.path.join(out, "frames.csv"))}
+        self.assertEqual(frames, {str(f) for f in range(N) if f not in (3, 5)})
+
+    def test_run_without_truth_writes_estimates_and_statuses(self):
+        out = self.path("run_notruth")
+        r = mvrp("run", SCENE, "--images", self.recorded("rec_jpg", ".jpg"), "--calibration",
+                 self.ros_calibration(), "--prior", "0,80,60,0,0,0", "--detectors", "harris",
+                 "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = read_csv(os.path.join(out, "estimates.csv"))
+        self.assertEqual(len(rows), 2 * N)
+        self.assertNotIn("x", rows[0])
+        self.assertNotIn("n_miss", rows[0])
+        self.assertIn("status", rows[0])
+        self.assertFalse(os.path.exists(os.path.join(out, "summary.csv")))
+        # Without --prior nor --truth: one line, exit 2, nothing written.
+        out2 = self.path("run_noprior")
+        r = mvrp("run", SCENE, "--images", self.recorded("rec_noprior"), "--calibration",
+                 self.ros_calibration(), "--out", out2)
+        self.assertEqual(r.returncode, 2)
+        self.assertEqual(r.stderr, "mvrp run: --prior x,y,z,psi,theta,phi is required without --truth\n")
+        self.assertFalse(os.path.exists(out2))
+
+    def test_run_on_a_video(self):
+        import cv2
+        video = self.path("flight.avi")
+        w = cv2.VideoWriter(video, cv2.VideoWriter_fourcc(*"MJPG"), 10, (512, 384))
+        for f in range(N):
+            w.write(cv2.imread(os.path.join(self.frames, f"frame_{f:04d}.png")))
+        w.release()
+        out = self.path("run_video")
+        r = mvrp("run", SCENE, "--video", video, "--calibration", self.opencv_calibration(),
+                 "--truth", self.truth_csv(), "--detectors", "harris", "--out", out, "--no-plots")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        inputs = read_csv(os.path.join(out, "inputs.csv"))
+        self.assertEqual([i["image"] for i in inputs], [f"flight.avi#{f}" for f in range(N)])
+
+    def test_run_bad_calibration_is_one_located_line(self):
+        bad = self.path("calib_bad.yaml")
+        with open(self.ros_calibration()) as f:
+            text = f.read().replace("plumb_bob", "fisheye")
+        with open(bad, "w") as f:
+            f.write(text)
+        out = self.path("run_badcal")
+        r = mvrp("run", SCENE, "--images", self.frames, "--calibration", bad, "--truth",
+                 self.truth_csv(), "--out", out)
+        self.assertEqual(r.returncode, 2)
+        self.assertEqual(r.stderr, f"mvrp run: {bad}:8:19: distortion_model: expected plumb_bob or "
+                                   "rational_polynomial, got 'fisheye'\n")
+        self.assertFalse(os.path.exists(out))
+        # 12 truth poses for the 71 frames of the render.
+        r = mvrp("run", SCENE, "--images", self.frames, "--calibration", self.ros_calibration(),
+                 "--truth", self.truth_csv(), "--out", out)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn(f"12 poses for 71 frames", r.stderr)
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)

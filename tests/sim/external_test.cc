@@ -64,16 +64,19 @@ TEST(PointsCsv, ErrorsNameFileLineColumnAndKey) {
             std::string::npos);
 }
 
-TEST(VisibilityCsv, NeedsEveryFrameAndBeaconOfTheScene) {
-  Scene scene;
-  ASSERT_EQ(LoadScene(kPaper, &scene), "");
-  std::vector<std::vector<bool>> vis;
+TEST(VisibilityCsv, NeedsEveryBeaconOfEachFrameAndTheFramesAsked) {
+  Visibility vis;
   const std::string a = WriteTemp("vis.csv", "frame,beacon,u,v,depth,visible\n0,0,1,2,3,1\n");
-  EXPECT_NE(ReadVisibilityCsv(a, scene, &vis).find("frame 0, beacon 1: missing"),
-            std::string::npos);
+  EXPECT_EQ(ReadVisibilityCsv(a, 7, &vis),
+            a + ": frame 0: expected 7 beacons (the scene's), got 1");
   const std::string b = WriteTemp("vis2.csv", "frame,beacon,u,v,depth,in_view\n");
-  EXPECT_NE(ReadVisibilityCsv(b, scene, &vis).find(b + ":1:1: expected the header"),
-            std::string::npos);
+  EXPECT_NE(ReadVisibilityCsv(b, 7, &vis).find(b + ":1:1: expected the header"), std::string::npos);
+  const std::string c =
+      WriteTemp("vis3.csv", "frame,beacon,u,v,depth,visible\n3,0,1,2,3,0\n3,1,1,2,3,1\n");
+  ASSERT_EQ(ReadVisibilityCsv(c, 2, &vis), "");
+  EXPECT_EQ(vis.at(3), (std::vector<bool>{false, true}));
+  EXPECT_EQ(CheckVisibilityCovers(c, vis, {3}), "");
+  EXPECT_EQ(CheckVisibilityCovers(c, vis, {3, 4}), c + ": no rows for frame 4");
 }
 
 // Points equal to what harris extracts, given as an external detector named harris, give the
@@ -97,7 +100,6 @@ TEST(EstimateExternal, BuiltInDetectorsPointsGiveTheSweepsRows) {
   EstimateConfig config;
   config.detector = "harris";
   config.frames = frames;
-  config.visible.assign(scene.trajectory.size(), std::vector<bool>(scene.beacons.size(), true));
   RenderedFrame frame;
   cv::Mat v;
   std::vector<FeaturePoint> pts;
