@@ -31,3 +31,6 @@ find_package(glfw3 REQUIRED)
 add_executable(mvrp-view view_main.cc viewer.cc ${PROJECT_SOURCE_DIR}/render/glfw_context.cc)
 target_link_libraries(mvrp-view PRIVATE mvrp_sim glfw CLI11::CLI11 mvrp_warnings)
 add_dependencies(mvrp mvrp-view)
+
+# `import mvrp` (pybind11), when pybind11 is installed.
+add_subdirectory(python)

@@ -51,6 +51,14 @@ add_test(NAME BringYourOwn COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/
                                   $<TARGET_FILE:mvrp>)
 set_tests_properties(BringYourOwn PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# `import mvrp` (sim/python), with pytest, when pybind11 was found.
+if(TARGET mvrp_python)
+  add_test(NAME PythonBindings COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/sim/python)
+  set_tests_properties(PythonBindings PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:mvrp_python>;MVRP_EXE=$<TARGET_FILE:mvrp>;MPLBACKEND=Agg")
+endif()
+
 # The code follows .clang-format (the Debian clang-format that install-deps.sh installs).
 find_program(MVRP_CLANG_FORMAT NAMES clang-format)
 if(MVRP_CLANG_FORMAT)
