@@ -280,6 +280,48 @@ class Byo(unittest.TestCase):
             for k in ("x_est", "y_est", "z_est", "psi_est", "theta_est", "phi_est"):
                 self.assertAlmostEqual(float(a[k]), float(b[k]), delta=1e-4)
 
+    def test_run_undistorts_the_points_of_a_distorted_camera(self):
+        """Frames warped through a plumb_bob lens: with its coefficients the estimate is far
+        closer to the truth than when the same frames are taken as pinhole images."""
+        import cv2
+        import numpy as np
+        with open(os.path.join(self.frames, "camera.json")) as f:
+            cam = json.load(f)
+        K = np.array(cam["camera_matrix"], dtype=np.float64)
+        D = np.array([-0.12, 0.03, 0.0005, -0.0005, 0.0])
+        W, H = cam["width"], cam["height"]
+        u, v = np.meshgrid(np.arange(W, dtype=np.float64), np.arange(H, dtype=np.float64))
+        grid = np.stack([u.ravel(), v.ravel()], axis=1).reshape(-1, 1, 2)
+        crit = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 100, 1e-10)
+        src = cv2.undistortPointsIter(grid, K, D, None, K, crit).reshape(H, W, 2).astype(np.float32)
+        d = self.path("rec_distorted")
+        os.makedirs(d)
+        for f in range(N):
+            img = cv2.imread(os.path.join(self.frames, f"frame_{f:04d}.png"))
+            cv2.imwrite(os.path.join(d, f"frame_{f:04d}.png"),
+                        cv2.remap(img, src[..., 0], src[..., 1], cv2.INTER_LINEAR,
+                                  borderMode=cv2.BORDER_REPLICATE))
+        errors = {}
+        for name, dist in (("lens", D), ("pinhole", np.zeros(5))):
+            cal = self.path(f"calib_{name}.yaml")
+            fs = cv2.FileStorage(cal, cv2.FILE_STORAGE_WRITE)
+            fs.write("image_width", W)
+            fs.write("image_height", H)
+            fs.write("camera_matrix", K)
+            fs.write("distortion_coefficients", dist.reshape(1, 5))
+            fs.release()
+            out = self.path(f"run_{name}")
+            r = mvrp("run", SCENE, "--images", d, "--calibration", cal, "--truth", self.truth_csv(),
+                     "--detectors", "harris", "--out", out, "--no-plots")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            row = [r for r in read_csv(os.path.join(out, "summary.csv")) if r["estimator"] == "mvrp"][0]
+            errors[name] = math.hypot(float(row["e_y"]), float(row["e_z"]))
+        sweep = [r for r in read_csv(os.path.join(self.sweep, "summary.csv"))
+                 if r["detector"] == "harris" and r["estimator"] == "mvrp"][0]
+        reference = math.hypot(float(sweep["e_y"]), float(sweep["e_z"]))
+        self.assertLess(abs(errors["lens"] - reference), 0.5 * abs(errors["pinhole"] - reference),
+                        (errors, reference))
+
     def test_run_reports_bad_frames_by_name_and_goes_on(self):
         import cv2
         d = self.recorded("rec_bad")
