@@ -1,26 +1,37 @@
-// Camera calibration files: what `camera: {calibration: FILE}` in a scene (and `mvrp run`) reads.
-//
-// Two formats, told apart by their content:
-//  - OpenCV FileStorage YAML (what cv::calibrateCamera users save): image_width, image_height,
-//    camera_matrix (3x3 !!opencv-matrix), distortion_coefficients (k1, k2, p1, p2[, k3], 1x4, 1x5
-//    or 5x1; a longer vector only with zeros beyond k3);
-//  - ROS camera_info YAML (camera_calibration_parsers): image_width, image_height,
-//    camera_matrix: {rows: 3, cols: 3, data: [...]}, distortion_model: plumb_bob (or
-//    rational_polynomial with zeros beyond k3), distortion_coefficients: {data: [k1, k2, p1, p2,
-//    k3]}.
-// Only square-to-the-axes cameras: the matrix's skew (row 0, column 1) must be 0.
+// Camera calibration files: what `camera: {calibration: FILE}` in a scene and `mvrp run
+// --calibration` read, told apart by content:
+//   OpenCV FileStorage YAML (first line "%YAML:1.0", read with cv::FileStorage): image_width,
+//     image_height, camera_matrix (3x3), distortion_coefficients (4, 5, 8, 12 or 14 values;
+//     optional);
+//   ROS camera_info YAML (read with yaml-cpp): image_width, image_height, camera_matrix {rows: 3,
+//     cols: 3, data: [9]}, distortion_model (plumb_bob or rational_polynomial),
+//     distortion_coefficients {data: [...]}; the other keys of camera_info are ignored.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "estimator/imaging_model.h"
 
 namespace mvrp {
 
-constexpr unsigned long long kMaxCalibrationFileBytes = 1u << 20;  // 1 MiB
+struct Calibration {
+  Intrinsics intrinsics;
+  std::vector<double> distortion;  // OpenCV's order (k1, k2, p1, p2[, k3[, k4, k5, k6 ...]])
+  std::string format;              // "opencv" or "ros"
+  bool HasDistortion() const;
+};
+// "" or "FILE:LINE:COL: KEY: expected ..., got ..." (LINE:COL where the key is, or 1:1).
+std::string ReadCalibration(const std::string& path, Calibration* out);
 
-// Fills *K (size, focal lengths, principal point, distortion) from the file. "" on success, else
-// a one-line error naming the file and the key ("FILE: camera_matrix: expected ...").
+// Undistorts pixel points of the calibrated camera to the pinhole K (in place); no-op without
+// distortion.
+void UndistortToPinhole(const Calibration& c, std::vector<Eigen::Vector2d>* points);
+
+// The camera of the imaging model (size, K and the lens: k1, k2, p1, p2, k3, which is what
+// estimator/imaging_model.h models; a file with other non-zero coefficients is refused). "" or the
+// located error.
 std::string LoadCameraCalibration(const std::string& path, Intrinsics* K);
 
 }  // namespace mvrp

@@ -3,7 +3,9 @@
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
+#include <iterator>
 
 #include "sim/commands.h"
 #include "sim/output.h"
@@ -50,9 +52,11 @@ int Run(int argc, char** argv) {
   // A first word that is no option and no command (CLI11 would say "A subcommand is required").
   if (argc >= 2 && argv[1][0] != '-') {
     const std::string cmd = argv[1];
-    if (cmd != "scene" && cmd != "truth" && cmd != "render" && cmd != "sweep") {
+    const char* known[] = {"scene", "truth", "render", "sweep", "estimate", "run", "compare"};
+    if (std::find(std::begin(known), std::end(known), cmd) == std::end(known)) {
       std::cerr << "mvrp: unknown command '" << mvrp::ShownText(cmd)
-                << "' (expected one of scene, truth, render, sweep, view; see mvrp --help)\n";
+                << "' (expected one of scene, truth, render, sweep, estimate, run, compare, view; "
+                   "see mvrp --help)\n";
       return mvrp::kExitBadInput;
     }
   }
@@ -83,6 +87,8 @@ int Run(int argc, char** argv) {
       "--depth", render.depth,
       "also write depth: 16-bit PNG in millimetres and 32-bit float TIFF in metres");
   render_cmd->add_flag("--force", render.force, "replace an existing DIR");
+  render_cmd->add_flag("--labels", render.labels,
+                       "also write per-frame JSON labels (pose, beacon pixels) and camera.json");
 
   mvrp::SweepCommandOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "the paper's comparison along the trajectory");
@@ -100,6 +106,53 @@ int Run(int argc, char** argv) {
   sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress on stderr");
   sweep_cmd->add_flag("--force", sweep.force, "replace an existing DIR");
   sweep_cmd->add_flag("!--no-plots", sweep.plots, "skip the matplotlib plots");
+
+  mvrp::EstimateCommandOptions est;
+  auto* est_cmd = app.add_subcommand(
+      "estimate", "the estimator on an external detector's points (CSV frame,u,v[,score])");
+  est_cmd->add_option("scene", est.scene, "scene file (default: scenes/paper.yaml)");
+  est_cmd->add_option("--set", est.overrides, set_help);
+  est_cmd->add_option("--points", est.points, "CSV of frame,u,v[,score]")->required();
+  est_cmd->add_option("--detector", est.detector, "the detector's name in the outputs")->required();
+  est_cmd->add_option("--visibility", est.visibility,
+                      "truth.csv of `mvrp render --all` (occlusion; default: in view = visible)");
+  est_cmd->add_option("--out", est.out, "output directory")->required();
+  est_cmd->add_option("--frames", est.frames, "START:END[:STEP] (inclusive) or i,j,k");
+  est_cmd->add_option("--min-score", est.min_score, "drop points scored below S");
+  est_cmd->add_flag("--quiet", est.quiet, "no summary line on stderr");
+  est_cmd->add_flag("--force", est.force, "replace an existing DIR");
+  est_cmd->add_flag("!--no-plots", est.plots, "skip the matplotlib plots");
+
+  mvrp::RunCommandOptions run;
+  auto* run_cmd = app.add_subcommand(
+      "run", "the pipeline on recorded frames (images or a video) with a camera calibration");
+  run_cmd->add_option(
+      "scene,--scene", run.scene,
+      "scene file: pitch, beacons, estimator, detectors (default: scenes/paper.yaml)");
+  run_cmd->add_option("--set", run.overrides, set_help);
+  auto* images = run_cmd->add_option("--images", run.input, "folder of *.png, *.jpg, *.jpeg");
+  auto* video = run_cmd->add_option("--video", run.input, "video file (OpenCV)");
+  images->excludes(video);
+  run_cmd
+      ->add_option("--calibration", run.calibration, "OpenCV FileStorage YAML or ROS camera_info")
+      ->required();
+  run_cmd->add_option("--truth", run.truth, "truth poses: CSV x,y,z,psi,theta,phi or TUM (.tum)");
+  run_cmd->add_option("--visibility", run.visibility, "truth.csv of `mvrp render --all`");
+  run_cmd->add_option("--prior", run.prior, "x,y,z,psi,theta,phi for the first frame");
+  run_cmd->add_option("--detectors", run.detectors, "comma-separated detectors, or all")
+      ->capture_default_str();
+  run_cmd->add_option("--out", run.out, "output directory")->required();
+  run_cmd->add_flag("--quiet", run.quiet, "no summary line on stderr");
+  run_cmd->add_flag("--force", run.force, "replace an existing DIR");
+  run_cmd->add_flag("!--no-plots", run.plots, "skip the matplotlib plots");
+
+  std::string cmp_base, cmp_new, cmp_tolerances;
+  auto* cmp_cmd = app.add_subcommand(
+      "compare", "compare two sweep directories (Markdown); exit 1 when a metric got worse");
+  cmp_cmd->add_option("base", cmp_base, "the reference sweep directory")->required();
+  cmp_cmd->add_option("new", cmp_new, "the sweep directory to judge")->required();
+  cmp_cmd->add_option("--tolerances", cmp_tolerances,
+                      "CSV detector,estimator,metric,abs,rel[,better] added to the defaults");
 
   // Listed for --help only: "view" is dispatched above, before parsing (see `mvrp view --help`).
   app.add_subcommand("view", "live viewer: play the trajectory with the pipeline's overlays (GLFW)")
@@ -120,6 +173,26 @@ int Run(int argc, char** argv) {
     sweep.has_frames = sweep_cmd->count("--frames") > 0;
     for (int i = 0; i < argc; ++i) sweep.command_line += (i ? " " : "") + std::string(argv[i]);
     return mvrp::RunSweepCommand(sweep);
+  }
+  auto command_line = [&] {
+    std::string s;
+    for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+    return s;
+  };
+  if (*run_cmd) {
+    if (run.input.empty()) {
+      std::cerr << "mvrp run: give --images DIR or --video FILE\n";
+      return mvrp::kExitBadInput;
+    }
+    run.command_line = command_line();
+    return mvrp::RunRecordedCommand(run);
+  }
+  if (*cmp_cmd) return mvrp::RunCompareCommand(cmp_base, cmp_new, cmp_tolerances);
+  if (*est_cmd) {
+    est.has_frames = est_cmd->count("--frames") > 0;
+    est.has_min_score = est_cmd->count("--min-score") > 0;
+    est.command_line = command_line();
+    return mvrp::RunEstimateCommand(est);
   }
   return mvrp::kExitBadInput;
 }

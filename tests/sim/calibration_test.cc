@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Calibration : public ::testing::Test {
+class CameraCalibration : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("mvrp_calib_" + std::to_string(::getpid()));
@@ -31,7 +31,7 @@ class Calibration : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(Calibration, OpenCvAndRosFormatsGiveTheSameCamera) {
+TEST_F(CameraCalibration, OpenCvAndRosFormatsGiveTheSameCamera) {
   // Written by OpenCV itself.
   const std::string cvfile = (dir_ / "cv.yaml").string();
   {
@@ -72,14 +72,14 @@ rectification_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}
   }
 }
 
-TEST_F(Calibration, BadFilesAreOneLineNamingTheKey) {
+TEST_F(CameraCalibration, BadFilesAreOneLineNamingTheKey) {
   Intrinsics k;
   const auto err = [&](const std::string& name, const std::string& text) {
     const std::string e = LoadCameraCalibration(Write(name, text), &k);
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
     return e;
   };
-  EXPECT_NE(err("a.yaml", "image_width: 640\nimage_height: 480\n").find("camera_matrix: missing"),
+  EXPECT_NE(err("a.yaml", "image_width: 640\nimage_height: 480\n").find("camera_matrix: expected"),
             std::string::npos);
   EXPECT_NE(err("b.yaml",
                 "image_width: 640\nimage_height: 480\ncamera_matrix: {data: [500, 3, 320, 0, 500, "
@@ -89,7 +89,7 @@ TEST_F(Calibration, BadFilesAreOneLineNamingTheKey) {
   EXPECT_NE(err("c.yaml",
                 "image_width: 640\nimage_height: 480\ncamera_matrix: {data: [500, 0, 320, 0, 500, "
                 "240, 0, 0, 1]}\ndistortion_model: equidistant\n")
-                .find("distortion_model: expected plumb_bob"),
+                .find("distortion_model: expected"),
             std::string::npos);
   EXPECT_NE(err("d.yaml",
                 "image_width: 640\nimage_height: 480\ncamera_matrix: {data: [500, 0, 320, 0, 500, "

@@ -351,8 +351,8 @@ TEST_F(InputLimits, UnknownCommandIsNamed) {
   std::string err;
   EXPECT_EQ(Run("bogus", &err), 2);
   EXPECT_EQ(err,
-            "mvrp: unknown command 'bogus' (expected one of scene, truth, render, sweep, view; see "
-            "mvrp --help)\n");
+            "mvrp: unknown command 'bogus' (expected one of scene, truth, render, sweep, estimate, "
+            "run, compare, view; see mvrp --help)\n");
 }
 
 }  // namespace
