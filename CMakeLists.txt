@@ -12,6 +12,26 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 include(CTest)  # BUILD_TESTING, on by default
 option(MVRP_BUILD_BENCHMARKS "Build the Google Benchmark target mvrp_bench" OFF)
 
+# Sanitizers for everything we compile (scripts/sanitize.sh: address,undefined; GCC or Clang).
+set(MVRP_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for all targets, e.g. address,undefined")
+if(MVRP_SANITIZE)
+  add_compile_options(-fsanitize=${MVRP_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${MVRP_SANITIZE})
+endif()
+# libFuzzer targets in tests/fuzz (scripts/fuzz.sh); Clang only (-DCMAKE_CXX_COMPILER=clang++-14).
+# Our libraries get coverage instrumentation (fuzzer-no-link) and ASan+UBSan; the targets link
+# libFuzzer's main.
+option(MVRP_FUZZ "Build the libFuzzer targets in tests/fuzz (Clang)" OFF)
+if(MVRP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MVRP_FUZZ needs Clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
 find_package(Ceres REQUIRED)
@@ -32,4 +52,7 @@ add_subdirectory(sim)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(MVRP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

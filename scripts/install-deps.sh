@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libopencv-dev libtinygltf-dev libglfw3-dev libosmesa6-dev libgl-dev libglm-dev
   libceres-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev
   python3 python3-matplotlib python3-numpy xvfb xauth clang-format
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz, Clang 14, ASan+UBSan) into build-fuzz/ and runs each
+# for MVRP_FUZZ_SECONDS (default 30) on a copy of its seed corpus. Fails on any crash, sanitizer
+# report, leak, hang (an input running > 10 s), allocation > 512 MB or RSS > 2 GB; the input that
+# did it is kept in build-fuzz/artifacts/ and printed in hex. Prints one summary line per target
+# with executions per second and total executions. Usage: scripts/fuzz.sh [TARGET...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=${MVRP_JOBS:-$(nproc)}
+seconds=${MVRP_FUZZ_SECONDS:-30}
+targets=("$@")
+((${#targets[@]})) || targets=(fuzz_scene fuzz_trajectory_csv fuzz_gltf)
+
+cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DBUILD_TESTING=OFF -DMVRP_FUZZ=ON >/dev/null
+cmake --build build-fuzz -j"$jobs" --target "${targets[@]}"
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+artifacts=$PWD/build-fuzz/artifacts
+mkdir -p "$artifacts"
+export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+
+failed=()
+summary=()
+for t in "${targets[@]}"; do
+  corpus=$work/corpus_$t
+  mkdir -p "$corpus" "$work/tmp_$t"
+  cp tests/fuzz/corpus/"$t"/* "$corpus"/  # the committed seeds are never written to
+  dict=()
+  [[ -f tests/fuzz/$t.dict ]] && dict=(-dict="tests/fuzz/$t.dict")
+  log=$work/$t.log
+  echo "fuzz: $t for ${seconds} s" >&2
+  rc=0
+  TMPDIR=$work/tmp_$t build-fuzz/tests/fuzz/"$t" "${dict[@]}" -max_total_time="$seconds" \
+    -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 -detect_leaks=1 -print_final_stats=1 \
+    -artifact_prefix="$artifacts/$t-" "$corpus" >"$log" 2>&1 || rc=$?
+  runs=$(sed -n 's/^stat::number_of_executed_units: *\([0-9]*\).*/\1/p' "$log" | tail -1)
+  secs=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log" | tail -1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *\([0-9]*\).*/\1/p' "$log" | tail -1)
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 || true)
+  corpus_n=$(find "$corpus" -type f | wc -l)
+  if ((rc != 0)); then
+    failed+=("$t")
+    echo "fuzz: $t FAILED (exit $rc):" >&2
+    grep -E 'ERROR:|SUMMARY:|==ERROR|runtime error|out-of-memory|malloc\(|timeout|leak' "$log" | head -20 >&2 || true
+    tail -60 "$log" >&2
+    for a in "$artifacts/$t-"*; do
+      [[ -f $a ]] || continue
+      echo "fuzz: reproducer $a ($(stat -c %s "$a") bytes):" >&2
+      head -c 2048 "$a" | od -An -c | head -40 >&2
+    done
+  fi
+  summary+=("fuzz: $t: ${runs:-?} execs in ${secs:-?} s = ${rate:-?} execs/s, ${cov:-cov: ?}, corpus $corpus_n files$( ((rc)) && echo ", FAILED (exit $rc)")")
+done
+printf '%s\n' "${summary[@]}"
+if ((${#failed[@]})); then
+  echo "fuzz: failed: ${failed[*]} (reproducers in build-fuzz/artifacts/; rerun one with build-fuzz/tests/fuzz/TARGET FILE)" >&2
+  exit 1
+fi
