@@ -53,7 +53,9 @@ for t in "${targets[@]}"; do
       head -c 2048 "$a" | od -An -c | head -40 >&2
     done
   fi
-  summary+=("fuzz: $t: ${runs:-?} execs in ${secs:-?} s = ${rate:-?} execs/s, ${cov:-cov: ?}, corpus $corpus_n files$( ((rc)) && echo ", FAILED (exit $rc)")")
+  status=ok
+  ((rc == 0)) || status="FAILED (exit $rc)"
+  summary+=("fuzz: $t: ${runs:-?} execs in ${secs:-?} s = ${rate:-?} execs/s, ${cov:-cov: ?}, corpus $corpus_n files, $status")
 done
 printf '%s\n' "${summary[@]}"
 if ((${#failed[@]})); then

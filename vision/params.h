@@ -53,7 +53,9 @@ DetectorParams ToParams(Options opts, const std::string& prefix = "") {
 template <class Options>
 std::string ApplyParams(const DetectorParams& params, Options* opts, std::string* bad_key,
                         const std::string& prefix = "") {
-  for (const auto& [key, value] : params) {
+  for (const auto& kv : params) {
+    const auto& key = kv.first;  // not a structured binding: Clang 14 cannot capture one
+    const auto& value = kv.second;
     bool found = false;
     std::string error;
     opts->Visit([&](const char* field_key, auto& field) {
