@@ -45,7 +45,9 @@ std::unique_ptr<OsMesaContext> OsMesaContext::Create(std::string* error) {
     names = {"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"};
   std::string why;
   for (const auto& n : names) {
-    impl->lib = dlopen(n.c_str(), RTLD_NOW | RTLD_LOCAL);
+    // RTLD_NODELETE: dlclose leaves the library mapped, so that LeakSanitizer can still name it
+    // at exit (tests/lsan.supp suppresses leaks inside libOSMesa).
+    impl->lib = dlopen(n.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
     if (impl->lib) break;
     const char* e = dlerror();
     why = e ? e : n;
