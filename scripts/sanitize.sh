@@ -13,4 +13,11 @@ cmake --build build-asan -j"$jobs"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
-ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 -E '^ClangFormat$'
+rc=0
+ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 -E '^(ClangFormat|ViewGl\..*)$' || rc=1
+# The viewer (GLFW, Mesa's GLX driver under Xvfb) runs under ASan+UBSan without the leak check:
+# glfwTerminate unloads the GLX driver, so its allocations are no longer attributable at exit and
+# the suppression cannot name them. (OSMesa is kept loaded: render/gl_context.cc, RTLD_NODELETE.)
+ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
+  ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 -R '^ViewGl\.' || rc=1
+exit $rc
