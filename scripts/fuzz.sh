@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets (tests/fuzz, Clang 14, ASan+UBSan) into build-fuzz/ and runs each
 # for MVRP_FUZZ_SECONDS (default 30) on a copy of its seed corpus. Fails on any crash, sanitizer
 # report, leak, hang (an input running > 10 s), allocation > 512 MB or RSS > 2 GB; the input that
-# did it is kept in build-fuzz/artifacts/ and printed in hex. Prints one summary line per target
+# did it is kept in build-fuzz/artifacts/ and its start printed. Prints one summary line per target
 # with executions per second and total executions. Usage: scripts/fuzz.sh [TARGET...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,6 +31,7 @@ for t in "${targets[@]}"; do
   cp tests/fuzz/corpus/"$t"/* "$corpus"/  # the committed seeds are never written to
   dict=()
   [[ -f tests/fuzz/$t.dict ]] && dict=(-dict="tests/fuzz/$t.dict")
+  rm -f "$artifacts/$t-"*  # only this run's reproducers
   log=$work/$t.log
   echo "fuzz: $t for ${seconds} s" >&2
   rc=0
@@ -50,7 +51,7 @@ for t in "${targets[@]}"; do
     for a in "$artifacts/$t-"*; do
       [[ -f $a ]] || continue
       echo "fuzz: reproducer $a ($(stat -c %s "$a") bytes):" >&2
-      head -c 2048 "$a" | od -An -c | head -40 >&2
+      od -An -c -N 1024 "$a" >&2 || true
     done
   fi
   status=ok
