@@ -10,14 +10,6 @@
 namespace mvrp {
 namespace {
 
-// Whether `count` elements of `elem` bytes, `stride` apart from `start`, lie within `size` bytes
-// (without overflow: a huge accessor count must not wrap around the bound).
-bool FitsIn(size_t size, size_t start, size_t stride, size_t count, size_t elem) {
-  if (count == 0) return true;
-  if (start > size || size - start < elem) return false;
-  return (count - 1) <= (size - start - elem) / stride;
-}
-
 // Reads accessor `index` as floats (VEC3) or indices (SCALAR); false when the layout is
 // unsupported.
 bool ReadFloat3(const tinygltf::Model& m, int index, std::vector<Eigen::Vector3f>* out) {
@@ -31,7 +23,10 @@ bool ReadFloat3(const tinygltf::Model& m, int index, std::vector<Eigen::Vector3f
   const auto& b = m.buffers[v.buffer].data;
   const size_t stride = a.ByteStride(v) > 0 ? a.ByteStride(v) : 12;
   const size_t start = v.byteOffset + a.byteOffset;
-  if (!FitsIn(b.size(), start, stride, a.count, 12)) return false;
+  // Written so that a huge count cannot wrap the bound around (64-bit overflow).
+  if (a.count > 0 && (start > b.size() || b.size() - start < 12 ||
+                      (a.count - 1) > (b.size() - start - 12) / stride))
+    return false;
   out->resize(a.count);
   for (size_t i = 0; i < a.count; ++i) {
     float f[3];
@@ -54,7 +49,9 @@ bool ReadIndices(const tinygltf::Model& m, int index, std::vector<std::uint32_t>
   if (size != 1 && size != 2 && size != 4) return false;
   const size_t stride = a.ByteStride(v) > 0 ? a.ByteStride(v) : size;
   const size_t start = v.byteOffset + a.byteOffset;
-  if (!FitsIn(b.size(), start, stride, a.count, size)) return false;
+  if (a.count > 0 && (start > b.size() || b.size() - start < size_t(size) ||
+                      (a.count - 1) > (b.size() - start - size) / stride))
+    return false;
   out->resize(a.count);
   for (size_t i = 0; i < a.count; ++i) {
     const unsigned char* p = b.data() + start + stride * i;
