@@ -1,5 +1,6 @@
-// The glTF loader's accessor bounds on counts that overflow the bound computation (found by
-// tests/fuzz/fuzz_gltf; reproducer tests/fuzz/corpus/fuzz_gltf/regress_count_overflow.gltf).
+// The glTF loader's accessor bounds on counts that overflow the bound computation (found in
+// review while writing tests/fuzz/fuzz_gltf, which aborts on it; its regression seed is
+// tests/fuzz/corpus/fuzz_gltf/regress_count_overflow.gltf).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
