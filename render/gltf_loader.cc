@@ -97,7 +97,10 @@ bool ReadFloat3(const tinygltf::Model& m, int index, std::vector<Eigen::Vector3f
   const auto& b = m.buffers[v.buffer].data;
   const size_t stride = a.ByteStride(v) > 0 ? a.ByteStride(v) : 12;
   const size_t start = v.byteOffset + a.byteOffset;
-  if (a.count > 0 && start + stride * (a.count - 1) + 12 > b.size()) return false;
+  // Written so that a huge count cannot wrap the bound around (64-bit overflow).
+  if (a.count > 0 && (start > b.size() || b.size() - start < 12 ||
+                      (a.count - 1) > (b.size() - start - 12) / stride))
+    return false;
   out->resize(a.count);
   for (size_t i = 0; i < a.count; ++i) {
     float f[3];
@@ -120,7 +123,9 @@ bool ReadIndices(const tinygltf::Model& m, int index, std::vector<std::uint32_t>
   if (size != 1 && size != 2 && size != 4) return false;
   const size_t stride = a.ByteStride(v) > 0 ? a.ByteStride(v) : size;
   const size_t start = v.byteOffset + a.byteOffset;
-  if (a.count > 0 && start + stride * (a.count - 1) + size > b.size()) return false;
+  if (a.count > 0 && (start > b.size() || b.size() - start < size_t(size) ||
+                      (a.count - 1) > (b.size() - start - size) / stride))
+    return false;
   out->resize(a.count);
   for (size_t i = 0; i < a.count; ++i) {
     const unsigned char* p = b.data() + start + stride * i;
@@ -161,6 +166,10 @@ struct Loader {
   MeshData* mesh;
   std::string error;
   int depth = 0;
+  // glTF nodes form disjoint trees (a node has at most one parent, scene roots are roots): a node
+  // reached twice is an error, which also bounds the work (a fan-out of repeated children would
+  // otherwise visit 2^depth nodes).
+  std::vector<bool> visited;
 
   void Node(int index, const Eigen::Matrix4d& parent) {
     if (!error.empty()) return;
@@ -168,6 +177,13 @@ struct Loader {
       error = path + ": invalid node hierarchy";
       return;
     }
+    if (visited.empty()) visited.assign(model.nodes.size(), false);
+    if (visited[index]) {
+      error = path + ": node " + std::to_string(index) +
+              " is reached twice (glTF nodes must form disjoint trees)";
+      return;
+    }
+    visited[index] = true;
     const auto& n = model.nodes[index];
     const Eigen::Matrix4d world = parent * NodeMatrix(n);
     if (n.mesh >= 0) {
@@ -308,7 +324,7 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
     return path + ": not a valid glTF 2.0 file: " + e;
   }
   MeshData out;
-  Loader loader{model, path, default_color, &out, "", 0};
+  Loader loader{model, path, default_color, &out, "", 0, {}};
   if (!model.scenes.empty()) {
     const int s =
         model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size())
@@ -316,8 +332,13 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
             : 0;
     for (int n : model.scenes[s].nodes) loader.Node(n, Eigen::Matrix4d::Identity());
   } else {
+    // No scene: every node that is nobody's child is a root.
+    std::vector<bool> child(model.nodes.size(), false);
+    for (const auto& node : model.nodes)
+      for (int c : node.children)
+        if (c >= 0 && c < static_cast<int>(child.size())) child[c] = true;
     for (size_t n = 0; n < model.nodes.size(); ++n)
-      loader.Node(static_cast<int>(n), Eigen::Matrix4d::Identity());
+      if (!child[n]) loader.Node(static_cast<int>(n), Eigen::Matrix4d::Identity());
   }
   if (!loader.error.empty()) return loader.error;
   if (out.indices.empty()) return path + ": the glTF file has no triangle mesh";

@@ -10,6 +10,7 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-scipy python3-yaml python3-opencv python3-pytest
   pybind11-dev xvfb xauth clang-format
   parallel slurmctld slurmd slurm-client
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()
