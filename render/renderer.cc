@@ -4,6 +4,11 @@
 #include <cmath>
 #include <random>
 
+#include "render/auto_exposure.h"
+#include "render/haze.h"
+#include "render/jpeg.h"
+#include "render/optics.h"
+
 namespace mvrp {
 namespace {
 
@@ -50,13 +55,17 @@ in vec3 v_nrm;
 in vec3 v_col;
 in vec3 v_pos;
 uniform vec3 u_sun, u_sun_color, u_ambient, u_up;
+uniform float u_haze_beta;  // render/haze.h; 0 = off
+uniform vec3 u_airlight;
 out vec4 color;
 void main() {
   vec3 n = normalize(v_nrm);
   if (dot(n, v_pos) > 0.0) n = -n;
   float sky = 0.5 + 0.5 * dot(n, u_up);
   vec3 light = u_ambient * (0.6 + 0.4 * sky) + u_sun_color * max(dot(n, u_sun), 0.0);
-  color = vec4(v_col * light, 1.0);
+  vec3 c = v_col * light;
+  if (u_haze_beta > 0.0) c = mix(u_airlight, c, exp(-u_haze_beta * length(v_pos)));
+  color = vec4(c, 1.0);
 })";
 
 const char* kBeaconVs = R"(#version 330 core
@@ -258,64 +267,89 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
 
 void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>& beacons,
                       RenderedFrame* out) {
-  const GlApi& gl = context_->gl();
-  Gpu& g = *gpu_;
   const int W = width_, H = height_;
   context_->MakeCurrent();
-
   // Clip from camera (x right, y down, z forward), so that NDC x = 2 (u + 0.5) / W - 1 and
   // NDC y = 1 - 2 (v + 0.5) / H for the pinhole pixel (u, v).
-  Eigen::Matrix4d clip_from_camera = Eigen::Matrix4d::Zero();
-  clip_from_camera(0, 0) = 2.0 * view.fx / W;
-  clip_from_camera(0, 2) = 2.0 * (view.cx + 0.5) / W - 1.0;
-  clip_from_camera(1, 1) = -2.0 * view.fy / H;
-  clip_from_camera(1, 2) = 1.0 - 2.0 * (view.cy + 0.5) / H;
-  clip_from_camera(2, 2) = (kFar + kNear) / (kFar - kNear);
-  clip_from_camera(2, 3) = -2.0 * kFar * kNear / (kFar - kNear);
-  clip_from_camera(3, 2) = 1.0;
-  const Eigen::Matrix4d clip_from_tanker = clip_from_camera * view.camera_from_tanker;
+  Eigen::Matrix4d& p = clip_from_camera_;
+  p.setZero();
+  p(0, 0) = 2.0 * view.fx / W;
+  p(0, 2) = 2.0 * (view.cx + 0.5) / W - 1.0;
+  p(1, 1) = -2.0 * view.fy / H;
+  p(1, 2) = 1.0 - 2.0 * (view.cy + 0.5) / H;
+  p(2, 2) = (kFar + kNear) / (kFar - kNear);
+  p(2, 3) = -2.0 * kFar * kNear / (kFar - kNear);
+  p(3, 2) = 1.0;
 
+  SkyPass(view);
+  MeshPass(view, view.camera_from_tanker);
+  DepthPass(out);
+  BeaconTruthPass(view, beacons, out);
+  LightsPass(view, view.camera_from_tanker, beacons, *out);
+  ReadColorPass(/*accumulate=*/false);
+  for (const Eigen::Matrix4d& sub : view.subframe_camera_from_tanker) {  // motion blur
+    SkyPass(view);
+    MeshPass(view, sub);
+    LightsPass(view, sub, beacons, *out);
+    ReadColorPass(/*accumulate=*/true);
+  }
+  if (!view.subframe_camera_from_tanker.empty())
+    linear_ *= 1.0 / (1.0 + view.subframe_camera_from_tanker.size());
+  LinearStagePass(view);
+  SensorPass(view, out);
+}
+
+void Renderer::SkyPass(const RenderView& view) {
+  const GlApi& gl = context_->gl();
+  Gpu& g = *gpu_;
   gl.BindFramebuffer(GL_FRAMEBUFFER, g.fbo_draw);
-  gl.Viewport(0, 0, W, H);
+  gl.Viewport(0, 0, width_, height_);
   gl.Disable(GL_CULL_FACE);
   gl.Disable(GL_BLEND);
   gl.ClearColor(0, 0, 0, 1);
   gl.DepthMask(GL_TRUE);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-  // Sky.
   gl.Disable(GL_DEPTH_TEST);
   gl.UseProgram(g.sky);
   gl.Uniform4f(g.U(g.sky, "u_intr"), float(view.fx), float(view.fy), float(view.cx),
                float(view.cy));
-  gl.Uniform1f(g.U(g.sky, "u_height"), float(H));
+  gl.Uniform1f(g.U(g.sky, "u_height"), float(height_));
   SetVec(gl, g.U(g.sky, "u_up"), view.up_camera.normalized());
   SetVec(gl, g.U(g.sky, "u_zenith"), options_.sky_zenith);
   SetVec(gl, g.U(g.sky, "u_horizon"), options_.sky_horizon);
   gl.BindVertexArray(g.empty_vao);
   gl.DrawArrays(GL_TRIANGLES, 0, 3);
+}
 
-  // Tanker.
+void Renderer::MeshPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker) {
+  const GlApi& gl = context_->gl();
+  Gpu& g = *gpu_;
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
   gl.UseProgram(g.mesh_prog);
-  SetMat(gl, g.U(g.mesh_prog, "u_clip_from_tanker"), clip_from_tanker);
-  SetMat(gl, g.U(g.mesh_prog, "u_camera_from_tanker"), view.camera_from_tanker);
+  SetMat(gl, g.U(g.mesh_prog, "u_clip_from_tanker"), clip_from_camera_ * camera_from_tanker);
+  SetMat(gl, g.U(g.mesh_prog, "u_camera_from_tanker"), camera_from_tanker);
   SetVec(gl, g.U(g.mesh_prog, "u_sun"), view.sun_camera.normalized());
   SetVec(gl, g.U(g.mesh_prog, "u_sun_color"), options_.sun_color);
   SetVec(gl, g.U(g.mesh_prog, "u_ambient"), options_.ambient_color);
   SetVec(gl, g.U(g.mesh_prog, "u_up"), view.up_camera.normalized());
+  gl.Uniform1f(g.U(g.mesh_prog, "u_haze_beta"), float(HazeExtinction(options_.haze)));
+  SetVec(gl, g.U(g.mesh_prog, "u_airlight"), options_.haze.color);
   gl.BindVertexArray(g.vao);
   gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+}
 
-  // Depth of the mesh: resolve (one sample per pixel) and read back, bottom row first.
-  const GLuint read_fbo = g.msaa ? g.fbo_resolve : g.fbo_draw;
+// Depth of the mesh: resolve (one sample per pixel) and read back, bottom row first.
+void Renderer::DepthPass(RenderedFrame* out) {
+  const GlApi& gl = context_->gl();
+  Gpu& g = *gpu_;
+  const int W = width_, H = height_;
   if (g.msaa) {
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo_draw);
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, g.fbo_resolve);
     gl.BlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
   }
-  gl.BindFramebuffer(GL_FRAMEBUFFER, read_fbo);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, g.msaa ? g.fbo_resolve : g.fbo_draw);
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
   depth_buf_.resize(static_cast<size_t>(W) * H);
   gl.ReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, depth_buf_.data());
@@ -325,81 +359,167 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
     float* dst = out->depth.ptr<float>(r);
     for (int c = 0; c < W; ++c) dst[c] = static_cast<float>(LinearDepth(src[c], kNear, kFar));
   }
+}
 
-  // Beacon truth and visibility against the mesh depth.
+namespace {
+
+// Exact projection of a tanker-frame point: false when behind the near plane.
+bool Project(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker,
+             const Eigen::Vector3d& p_tanker, Eigen::Vector2d* uv, double* depth) {
+  const Eigen::Vector3d pc =
+      camera_from_tanker.block<3, 3>(0, 0) * p_tanker + camera_from_tanker.block<3, 1>(0, 3);
+  *depth = pc.z();
+  if (pc.z() <= kNear) return false;
+  *uv = Eigen::Vector2d(view.fx * pc.x() / pc.z() + view.cx, view.fy * pc.y() / pc.z() + view.cy);
+  return true;
+}
+
+// Seen when inside the image and the mesh at its centre pixel is not nearer (see the header).
+bool Unoccluded(const cv::Mat& depth, const Eigen::Vector2d& uv, double z) {
+  const int W = depth.cols, H = depth.rows;
+  if (uv.x() < -0.5 || uv.x() >= W - 0.5 || uv.y() < -0.5 || uv.y() >= H - 0.5) return false;
+  const int u = std::clamp(static_cast<int>(std::lround(uv.x())), 0, W - 1);
+  const int v = std::clamp(static_cast<int>(std::lround(uv.y())), 0, H - 1);
+  const float d = depth.at<float>(v, u);
+  return d <= 0.f || d >= z - kOcclusionToleranceM;
+}
+
+}  // namespace
+
+// Beacon truth and visibility against the mesh depth; a beacon whose light has failed (gain 0)
+// is not drawn, hence not visible.
+void Renderer::BeaconTruthPass(const RenderView& view, const std::vector<Eigen::Vector3d>& beacons,
+                               RenderedFrame* out) {
   const size_t nb = beacons.size();
   out->beacon_uv.assign(nb, Eigen::Vector2d::Zero());
   out->beacon_depth.assign(nb, 0.0);
   out->beacon_visible.assign(nb, false);
   for (size_t i = 0; i < nb; ++i) {
-    const Eigen::Vector3d pc = view.camera_from_tanker.block<3, 3>(0, 0) * beacons[i] +
-                               view.camera_from_tanker.block<3, 1>(0, 3);
-    out->beacon_depth[i] = pc.z();
-    if (pc.z() <= kNear) continue;
-    const Eigen::Vector2d uv(view.fx * pc.x() / pc.z() + view.cx,
-                             view.fy * pc.y() / pc.z() + view.cy);
-    out->beacon_uv[i] = uv;
-    if (uv.x() < -0.5 || uv.x() >= W - 0.5 || uv.y() < -0.5 || uv.y() >= H - 0.5) continue;
-    const int u = std::clamp(static_cast<int>(std::lround(uv.x())), 0, W - 1);
-    const int v = std::clamp(static_cast<int>(std::lround(uv.y())), 0, H - 1);
-    const float d = out->depth.at<float>(v, u);
-    out->beacon_visible[i] = d <= 0.f || d >= pc.z() - kOcclusionToleranceM;
+    if (!Project(view, view.camera_from_tanker, beacons[i], &out->beacon_uv[i],
+                 &out->beacon_depth[i]))
+      continue;
+    const bool lit = view.beacon_gain.size() != nb || view.beacon_gain[i] > 0;
+    out->beacon_visible[i] = lit && Unoccluded(out->depth, out->beacon_uv[i], out->beacon_depth[i]);
   }
+  light_visible_.assign(view.lights.size(), false);
+  for (size_t i = 0; i < view.lights.size(); ++i) {
+    Eigen::Vector2d uv;
+    double z = 0;
+    light_visible_[i] =
+        Project(view, view.camera_from_tanker, view.lights[i].position_tanker, &uv, &z) &&
+        Unoccluded(out->depth, uv, z);
+  }
+}
 
-  // Beacon lights, additive, on the draw target.
-  if (options_.draw_beacons) {
-    gl.BindFramebuffer(GL_FRAMEBUFFER, g.fbo_draw);
-    gl.Disable(GL_DEPTH_TEST);
-    gl.DepthMask(GL_FALSE);
-    gl.Enable(GL_BLEND);
-    gl.BlendEquation(GL_FUNC_ADD);
-    gl.BlendFunc(GL_ONE, GL_ONE);
-    gl.UseProgram(g.beacon);
-    gl.BindVertexArray(g.empty_vao);
-    const double sigma = options_.beacon.psf_sigma_px;
-    const Eigen::Vector3d color = options_.beacon.color * options_.beacon.intensity;
-    for (size_t i = 0; i < nb; ++i) {
-      if (!out->beacon_visible[i]) continue;
-      const double radius =
-          options_.beacon.radius_m * 0.5 * (view.fx + view.fy) / out->beacon_depth[i];
-      const double reach = radius + 4.0 * sigma + 2.0;
-      const double wx = out->beacon_uv[i].x() + 0.5, wy = H - (out->beacon_uv[i].y() + 0.5);
-      gl.Uniform4f(g.U(g.beacon, "u_rect"), float(2.0 * (wx - reach) / W - 1.0),
-                   float(2.0 * (wy - reach) / H - 1.0), float(2.0 * (wx + reach) / W - 1.0),
-                   float(2.0 * (wy + reach) / H - 1.0));
-      gl.Uniform2f(g.U(g.beacon, "u_center"), float(wx), float(wy));
-      gl.Uniform1f(g.U(g.beacon, "u_radius"), float(radius));
-      gl.Uniform1f(g.U(g.beacon, "u_sigma"), float(sigma));
-      SetVec(gl, g.U(g.beacon, "u_color"), color);
-      gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+// Beacon and distractor lights, additive, on the draw target, at the given (sub-frame) pose; which
+// are seen is the centre pose's decision.
+void Renderer::LightsPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker,
+                          const std::vector<Eigen::Vector3d>& beacons, const RenderedFrame& out) {
+  if (!options_.draw_beacons) return;
+  const GlApi& gl = context_->gl();
+  Gpu& g = *gpu_;
+  const int W = width_, H = height_;
+  gl.BindFramebuffer(GL_FRAMEBUFFER, g.fbo_draw);
+  gl.Disable(GL_DEPTH_TEST);
+  gl.DepthMask(GL_FALSE);
+  gl.Enable(GL_BLEND);
+  gl.BlendEquation(GL_FUNC_ADD);
+  gl.BlendFunc(GL_ONE, GL_ONE);
+  gl.UseProgram(g.beacon);
+  gl.BindVertexArray(g.empty_vao);
+  const double sigma = options_.beacon.psf_sigma_px;
+  const bool centre = &camera_from_tanker == &view.camera_from_tanker;
+  const auto draw = [&](const Eigen::Vector2d& uv, double depth, double radius_m,
+                        const Eigen::Vector3d& radiance) {
+    const double radius = radius_m * 0.5 * (view.fx + view.fy) / depth;
+    const double reach = radius + 4.0 * sigma + 2.0;
+    const double wx = uv.x() + 0.5, wy = H - (uv.y() + 0.5);
+    gl.Uniform4f(g.U(g.beacon, "u_rect"), float(2.0 * (wx - reach) / W - 1.0),
+                 float(2.0 * (wy - reach) / H - 1.0), float(2.0 * (wx + reach) / W - 1.0),
+                 float(2.0 * (wy + reach) / H - 1.0));
+    gl.Uniform2f(g.U(g.beacon, "u_center"), float(wx), float(wy));
+    gl.Uniform1f(g.U(g.beacon, "u_radius"), float(radius));
+    gl.Uniform1f(g.U(g.beacon, "u_sigma"), float(sigma));
+    SetVec(gl, g.U(g.beacon, "u_color"), radiance);
+    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  };
+  const bool haze = options_.haze.visibility_m > 0;
+  const Eigen::Vector3d color = options_.beacon.color * options_.beacon.intensity;
+  for (size_t i = 0; i < beacons.size(); ++i) {
+    if (!out.beacon_visible[i]) continue;
+    Eigen::Vector2d uv = out.beacon_uv[i];
+    double depth = out.beacon_depth[i];
+    if (!centre && !Project(view, camera_from_tanker, beacons[i], &uv, &depth)) continue;
+    double gain = view.beacon_gain.size() == beacons.size() ? view.beacon_gain[i] : 1.0;
+    if (haze) {
+      const Eigen::Vector3d pc =
+          camera_from_tanker.block<3, 3>(0, 0) * beacons[i] + camera_from_tanker.block<3, 1>(0, 3);
+      gain *= HazeTransmittance(options_.haze, pc.norm());
     }
-    gl.Disable(GL_BLEND);
-    gl.DepthMask(GL_TRUE);
+    draw(uv, depth, options_.beacon.radius_m, gain == 1.0 ? color : Eigen::Vector3d(gain * color));
   }
+  for (size_t i = 0; i < view.lights.size(); ++i) {
+    const RenderLight& l = view.lights[i];
+    Eigen::Vector2d uv;
+    double depth = 0;
+    if (!light_visible_[i] || !Project(view, camera_from_tanker, l.position_tanker, &uv, &depth))
+      continue;
+    const double t = haze ? HazeTransmittance(options_.haze, depth) : 1.0;
+    draw(uv, depth, l.radius_m, t * l.radiance);
+  }
+  gl.Disable(GL_BLEND);
+  gl.DepthMask(GL_TRUE);
+}
 
-  // Colour: resolve and read back.
+// Colour: resolve, read back and flip into the linear image (or add to it, for motion blur).
+void Renderer::ReadColorPass(bool accumulate) {
+  const GlApi& gl = context_->gl();
+  Gpu& g = *gpu_;
+  const int W = width_, H = height_;
   if (g.msaa) {
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo_draw);
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, g.fbo_resolve);
     gl.BlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  gl.BindFramebuffer(GL_FRAMEBUFFER, read_fbo);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, g.msaa ? g.fbo_resolve : g.fbo_draw);
   color_buf_.resize(static_cast<size_t>(W) * H * 4);
   gl.ReadPixels(0, 0, W, H, GL_RGBA, GL_FLOAT, color_buf_.data());
   gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  linear_.create(H, W, CV_32FC3);
+  for (int r = 0; r < H; ++r) {
+    const float* src = color_buf_.data() + static_cast<size_t>(H - 1 - r) * W * 4;
+    float* dst = linear_.ptr<float>(r);
+    for (int c = 0; c < W; ++c)
+      for (int k = 0; k < 3; ++k)
+        dst[3 * c + k] = accumulate ? dst[3 * c + k] + src[4 * c + k] : src[4 * c + k];
+  }
+}
 
-  // Sensor: gain, gamma, read noise, quantisation.
+// The linear-radiance stage: optics that act on the light before it reaches the sensor. (A lens
+// distortion remap goes last here, before the sensor.)
+void Renderer::LinearStagePass(const RenderView& view) {
+  const PinholeView k{view.fx, view.fy, view.cx, view.cy};
+  AddGlare(options_.glare, k, view.sun_camera, &linear_);
+  ApplyVignetting(options_.vignetting, k, &vignette_, &linear_);
+}
+
+// Sensor: gain (with auto-exposure's), blooming, gamma, read noise, quantisation; then JPEG.
+void Renderer::SensorPass(const RenderView& view, RenderedFrame* out) {
+  const int W = width_, H = height_;
   const SensorOptions& s = options_.sensor;
+  const double gain = s.exposure * view.exposure_gain;
+  out->metered = options_.auto_exposure.enabled ? MeteredLevel(linear_) : 0.0;
+  Bloom(options_.bloom, gain, &linear_, &scratch_);
   const double inv_gamma = 1.0 / s.gamma;
   std::mt19937_64 rng(view.noise_seed);
   std::normal_distribution<double> noise(0.0, s.noise_sigma > 0 ? s.noise_sigma : 1.0);
   out->rgb.create(H, W, CV_8UC3);
   for (int r = 0; r < H; ++r) {
-    const float* src = color_buf_.data() + static_cast<size_t>(H - 1 - r) * W * 4;
+    const float* src = linear_.ptr<float>(r);
     uchar* dst = out->rgb.ptr<uchar>(r);
     for (int c = 0; c < W; ++c) {
       for (int k = 0; k < 3; ++k) {
-        double x = std::max(0.0, s.exposure * src[4 * c + k]);
+        double x = std::max(0.0, gain * src[3 * c + k]);
         if (s.gamma != 1.0) x = std::pow(x, inv_gamma);
         x *= 255.0;
         if (s.noise_sigma > 0) x += noise(rng);
@@ -407,6 +527,7 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
       }
     }
   }
+  if (options_.jpeg_quality > 0) JpegRoundTrip(options_.jpeg_quality, &out->rgb, &jpeg_buf_);
 }
 
 }  // namespace mvrp

@@ -16,6 +16,13 @@
 //
 // Radiometry: linear RGB in float buffers; the sensor applies exposure (gain), gamma, Gaussian read
 // noise (8-bit DN, seeded per frame by the caller) and quantisation on the CPU, deterministically.
+//
+// Passes, in order (Render calls them by name): sky, mesh (haze in its shader, render/haze.h),
+// depth, beacon truth, lights (beacons and distractors), colour read-back into the linear image;
+// for motion blur the sky, mesh and lights passes repeat for each extra sub-frame pose and the
+// linear images are averaged. Then the linear-radiance stage (render/optics.h: glare, vignetting;
+// a lens remap belongs at its end), and the sensor (gain incl. auto-exposure, blooming
+// (render/optics.h), gamma, noise, quantisation) and JPEG (render/jpeg.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -33,6 +40,14 @@ namespace mvrp {
 
 constexpr double kOcclusionToleranceM = 0.25;
 
+// A light that is not a beacon (navigation and anti-collision lights: distractors). Drawn like a
+// beacon, hidden like one by the mesh; it is in no truth.
+struct RenderLight {
+  Eigen::Vector3d position_tanker = Eigen::Vector3d::Zero();
+  Eigen::Vector3d radiance{1, 1, 1};  // colour times intensity, as BeaconLightOptions
+  double radius_m = 0.15;
+};
+
 // What the camera is and where it looks, as plain numbers (the renderer decides no pose).
 struct RenderView {
   int width = 0, height = 0;
@@ -43,6 +58,12 @@ struct RenderView {
   Eigen::Vector3d sun_camera =
       -Eigen::Vector3d::UnitY();  // unit vector toward the sun, camera frame
   std::uint64_t noise_seed = 0;
+  // Motion blur: further sub-frame poses over the exposure; the frame is the mean of the centre
+  // pose's image and theirs (equal weights, linear radiance). Truth and depth are the centre's.
+  std::vector<Eigen::Matrix4d> subframe_camera_from_tanker;
+  std::vector<double> beacon_gain;  // radiance scale per beacon (0 = failed); empty = all 1
+  std::vector<RenderLight> lights;  // distractor lights lit in this frame
+  double exposure_gain = 1.0;       // auto-exposure's gain on top of sensor.exposure
 };
 
 struct RenderedFrame {
@@ -50,7 +71,8 @@ struct RenderedFrame {
   cv::Mat depth;                           // CV_32FC1, camera z in metres, 0 where only sky is seen
   std::vector<Eigen::Vector2d> beacon_uv;  // exact projection of each beacon centre
   std::vector<double> beacon_depth;        // camera z of each beacon centre
-  std::vector<bool> beacon_visible;        // drawn (see the header comment)
+  std::vector<bool> beacon_visible;        // drawn (see the header comment; a failed one is not)
+  double metered = 0;  // mean linear level of the image before the gain (auto-exposure's input)
 };
 
 class Renderer {
@@ -75,8 +97,25 @@ class Renderer {
   GlContext* context_;
   RenderOptions options_;
   int width_, height_;
+  // The passes of Render, in order.
+  void SkyPass(const RenderView& view);
+  void MeshPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker);
+  void DepthPass(RenderedFrame* out);
+  void BeaconTruthPass(const RenderView& view, const std::vector<Eigen::Vector3d>& beacons,
+                       RenderedFrame* out);
+  void LightsPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker,
+                  const std::vector<Eigen::Vector3d>& beacons, const RenderedFrame& out);
+  void ReadColorPass(bool accumulate);
+  void LinearStagePass(const RenderView& view);
+  void SensorPass(const RenderView& view, RenderedFrame* out);
+
   std::unique_ptr<Gpu> gpu_;
+  Eigen::Matrix4d clip_from_camera_ = Eigen::Matrix4d::Identity();
   std::vector<float> color_buf_, depth_buf_;
+  cv::Mat linear_;              // CV_32FC3 linear RGB, top row first
+  cv::Mat vignette_, scratch_;  // reused buffers of the linear stage
+  std::vector<bool> light_visible_;
+  std::vector<uchar> jpeg_buf_;
 };
 
 // Linear depth from a GL depth-buffer value d in [0, 1] for near/far planes (0 for d = 1).

@@ -602,6 +602,111 @@ void ReadPrior(MapReader& root, Scene* s) {
   p.RejectUnknown();
 }
 
+// The impairments of render: (README "Renderer"); every key has its range, all off by default.
+void ReadImpairments(MapReader& root, MapReader& r, Scene* s) {
+  RenderOptions& o = s->render;
+  o.frame_rate_hz =
+      r.Double("frame_rate_hz", o.frame_rate_hz, 1e-3, 10000, "a frame rate in [0.001, 10000] Hz");
+  o.jpeg_quality =
+      r.Int("jpeg_quality", o.jpeg_quality, 0, 100, "0 (off) or a quality in [1, 100]");
+  const auto section = [&](const char* key, const auto& read) {
+    if (!r.Has(key)) return;
+    MapReader m(root.file(), r.Node(key), std::string("render.") + key);
+    read(m);
+    m.RejectUnknown();
+  };
+  section("haze", [&](MapReader& m) {
+    o.haze.color = o.sky_horizon;
+    o.haze.visibility_m = m.Double("visibility_m", 0, 0, 1e6, "a range in [0, 1e6] m (0 = off)");
+    o.haze.color = m.Color("color", o.haze.color);
+  });
+  section("glare", [&](MapReader& m) {
+    o.glare.veil = m.Double("veil", o.glare.veil, 0, 1000, "a radiance in [0, 1000]");
+    o.glare.halo_deg = m.Double("halo_deg", o.glare.halo_deg, 0.01, 90, "an angle in [0.01, 90]");
+    o.glare.sun_radiance =
+        m.Double("sun_radiance", o.glare.sun_radiance, 0, 1e6, "a radiance in [0, 1e6]");
+    o.glare.flare = m.Double("flare", o.glare.flare, 0, 1000, "a radiance in [0, 1000]");
+  });
+  section("vignetting", [&](MapReader& m) {
+    o.vignetting.strength = m.Double("strength", o.vignetting.strength, 0, 1, "a value in [0, 1]");
+  });
+  section("bloom", [&](MapReader& m) {
+    o.bloom.full_well =
+        m.Double("full_well", o.bloom.full_well, 1e-3, 1000, "a level in [0.001, 1000]");
+    o.bloom.spill = m.Double("spill", o.bloom.spill, 0, 1, "a fraction in [0, 1]");
+    o.bloom.sigma_px = m.Double("sigma_px", o.bloom.sigma_px, 0, 50, "a sigma in [0, 50] pixels");
+    o.bloom.streak_px =
+        m.Double("streak_px", o.bloom.streak_px, 0, 50, "a sigma in [0, 50] pixels");
+  });
+  section("auto_exposure", [&](MapReader& m) {
+    AutoExposureOptions& a = o.auto_exposure;
+    a.enabled = m.Bool("enabled", true);
+    a.target = m.Double("target", a.target, 1e-3, 1, "a level in [0.001, 1]");
+    a.time_constant_s =
+        m.Double("time_constant_s", a.time_constant_s, 0, 100, "a time in [0, 100] s");
+    a.min_gain = m.Double("min_gain", a.min_gain, 1e-4, 1e4, "a gain in [1e-4, 1e4]");
+    a.max_gain = m.Double("max_gain", a.max_gain, 1e-4, 1e4, "a gain in [1e-4, 1e4]");
+    if (a.max_gain < a.min_gain)
+      m.Fail(m.Node("max_gain"), "render.auto_exposure.max_gain", "a gain of at least min_gain",
+             Num(a.max_gain));
+  });
+  section("motion_blur", [&](MapReader& m) {
+    const std::string most = "a time in [0, 1 / frame_rate_hz = " + Num(1.0 / o.frame_rate_hz) +
+                             "] s (the exposure fits in one frame)";
+    o.motion_blur.exposure_s = m.Double("exposure_s", 0, 0, 1.0 / o.frame_rate_hz, most.c_str());
+    o.motion_blur.samples =
+        m.Int("samples", o.motion_blur.samples, 1, 31, "an odd count in [1, 31]");
+    if (o.motion_blur.samples % 2 == 0)
+      m.Fail(m.Node("samples"), "render.motion_blur.samples", "an odd count in [1, 31]",
+             std::to_string(o.motion_blur.samples));
+  });
+  const auto list = [&](const char* key, size_t most, const auto& read) {
+    if (!r.Has(key)) return;
+    YAML::Node l = r.Node(key);
+    const std::string name = std::string("render.") + key;
+    if (!l.IsSequence() || l.size() > most)
+      r.Fail(l, name, "a list of at most " + std::to_string(most) + " entries",
+             l.IsSequence() ? std::to_string(l.size()) : Shown(l));
+    for (size_t i = 0; i < l.size(); ++i) {
+      MapReader m(root.file(), l[i], name + "[" + std::to_string(i) + "]");
+      read(m);
+      m.RejectUnknown();
+    }
+  };
+  list("lights", 64, [&](MapReader& m) {
+    LightSpec l;
+    if (!m.Has("position"))
+      m.Fail(YAML::Node(), m.Key("position"), "[x, y, z] in metres (required)", "nothing");
+    const auto v = m.Numbers(m.Key("position"), m.Node("position"), 3);
+    for (int k = 0; k < 3; ++k)
+      m.Number(m.Key("position") + "[" + std::to_string(k) + "]", m.Node("position")[k],
+               -kMaxBeaconM, kMaxBeaconM, "a coordinate within ±" + Num(kMaxBeaconM) + " m");
+    l.position = Eigen::Vector3d(v[0], v[1], v[2]);
+    l.color = m.Color("color", l.color);
+    l.intensity = m.Double("intensity", l.intensity, 0, 1000, "a non-negative intensity");
+    l.radius_m = m.Double("radius_m", l.radius_m, 1e-6, 100, "a positive radius in metres");
+    l.flash_hz = m.Double("flash_hz", l.flash_hz, 0, 1000, "a rate in [0, 1000] Hz (0 = steady)");
+    l.flash_s = m.Double("flash_s", l.flash_s, 0, 10, "a duration in [0, 10] s");
+    l.phase_s = m.Double("phase_s", l.phase_s, 0, 1e6, "a time in [0, 1e6] s");
+    o.lights.push_back(l);
+  });
+  list("beacon_faults", kMaxBeacons, [&](MapReader& m) {
+    BeaconFault f;
+    const int n = static_cast<int>(s->beacons.size());
+    if (!m.Has("beacon"))
+      m.Fail(YAML::Node(), m.Key("beacon"), "a beacon index (required)", "nothing");
+    f.beacon = m.Int("beacon", 0, 0, n - 1,
+                     ("a beacon index in [0, " + std::to_string(n - 1) + "]").c_str());
+    const std::string mode = m.String("mode", "failed");
+    if (mode != "failed" && mode != "flicker")
+      m.Fail(m.Node("mode"), m.Key("mode"), "failed or flicker", "'" + ShownText(mode) + "'");
+    f.failed = mode == "failed";
+    f.flicker_hz = m.Double("flicker_hz", f.flicker_hz, 0, 1000, "a rate in [0, 1000] Hz");
+    f.depth = m.Double("depth", f.depth, 0, 1, "a modulation depth in [0, 1]");
+    o.beacon_faults.push_back(f);
+  });
+}
+
 void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
   RenderOptions& o = s->render;
   o.mesh = "../assets/tanker.glb";
@@ -644,6 +749,7 @@ void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
       s->sensor_seed = n.Seed("seed", s->seed);
       n.RejectUnknown();
     }
+    ReadImpairments(root, r, s);
     r.RejectUnknown();
   }
   fs::path m = o.mesh;
@@ -1049,7 +1155,38 @@ std::string SceneToJson(const Scene& s) {
     << ", \"psf_sigma_px\": " << Num(r.beacon.psf_sigma_px) << "}"
     << ", \"sensor\": {\"exposure\": " << Num(r.sensor.exposure)
     << ", \"gamma\": " << Num(r.sensor.gamma) << ", \"noise_sigma\": " << Num(r.sensor.noise_sigma)
-    << ", \"seed\": " << s.sensor_seed << "}}\n}\n";
+    << ", \"seed\": " << s.sensor_seed << "}";
+  j << ", \"frame_rate_hz\": " << Num(r.frame_rate_hz) << ", \"jpeg_quality\": " << r.jpeg_quality
+    << ", \"haze\": {\"visibility_m\": " << Num(r.haze.visibility_m)
+    << ", \"color\": " << Vec(r.haze.color) << "}, \"glare\": {\"veil\": " << Num(r.glare.veil)
+    << ", \"halo_deg\": " << Num(r.glare.halo_deg)
+    << ", \"sun_radiance\": " << Num(r.glare.sun_radiance) << ", \"flare\": " << Num(r.glare.flare)
+    << "}, \"vignetting\": {\"strength\": " << Num(r.vignetting.strength)
+    << "}, \"bloom\": {\"full_well\": " << Num(r.bloom.full_well)
+    << ", \"spill\": " << Num(r.bloom.spill) << ", \"sigma_px\": " << Num(r.bloom.sigma_px)
+    << ", \"streak_px\": " << Num(r.bloom.streak_px)
+    << "}, \"auto_exposure\": {\"enabled\": " << (r.auto_exposure.enabled ? "true" : "false")
+    << ", \"target\": " << Num(r.auto_exposure.target)
+    << ", \"time_constant_s\": " << Num(r.auto_exposure.time_constant_s)
+    << ", \"min_gain\": " << Num(r.auto_exposure.min_gain)
+    << ", \"max_gain\": " << Num(r.auto_exposure.max_gain)
+    << "}, \"motion_blur\": {\"exposure_s\": " << Num(r.motion_blur.exposure_s)
+    << ", \"samples\": " << r.motion_blur.samples << "}, \"lights\": [";
+  for (size_t i = 0; i < r.lights.size(); ++i) {
+    const LightSpec& l = r.lights[i];
+    j << (i ? ", " : "") << "{\"position\": " << Vec(l.position) << ", \"color\": " << Vec(l.color)
+      << ", \"intensity\": " << Num(l.intensity) << ", \"radius_m\": " << Num(l.radius_m)
+      << ", \"flash_hz\": " << Num(l.flash_hz) << ", \"flash_s\": " << Num(l.flash_s)
+      << ", \"phase_s\": " << Num(l.phase_s) << "}";
+  }
+  j << "], \"beacon_faults\": [";
+  for (size_t i = 0; i < r.beacon_faults.size(); ++i) {
+    const BeaconFault& f = r.beacon_faults[i];
+    j << (i ? ", " : "") << "{\"beacon\": " << f.beacon << ", \"mode\": \""
+      << (f.failed ? "failed" : "flicker") << "\", \"flicker_hz\": " << Num(f.flicker_hz)
+      << ", \"depth\": " << Num(f.depth) << "}";
+  }
+  j << "]}\n}\n";
   return j.str();
 }
 

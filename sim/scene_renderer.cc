@@ -1,5 +1,8 @@
 #include "sim/scene_renderer.h"
 
+#include <cmath>
+
+#include "render/auto_exposure.h"
 #include "render/gltf_loader.h"
 
 namespace mvrp {
@@ -72,11 +75,65 @@ RenderView SceneRenderer::View(int index, const Pose& truth) const {
   v.sun_camera = c_from_u * Eigen::Vector3d(std::sin(az) * std::cos(el),
                                             std::cos(az) * std::cos(el), std::sin(el));
   v.noise_seed = DeriveSeed(s.sensor_seed, /*stream=*/1, static_cast<std::uint64_t>(index));
+  for (const Pose& p : SubframePoses(s, index, truth))
+    v.subframe_camera_from_tanker.push_back(CameraFromTanker(p, s.pitch_deg));
+  const double t = index / s.render.frame_rate_hz;
+  constexpr double kTwoPi = 6.283185307179586;
+  for (const LightSpec& l : s.render.lights) {
+    if (l.flash_hz > 0) {
+      const double period = 1.0 / l.flash_hz;
+      const double since = t - l.phase_s;
+      if (since < 0 || since - period * std::floor(since / period) >= l.flash_s) continue;
+    }
+    v.lights.push_back({l.position, l.color * l.intensity, l.radius_m});
+  }
+  if (!s.render.beacon_faults.empty()) {
+    v.beacon_gain.assign(s.beacons.size(), 1.0);
+    for (const BeaconFault& f : s.render.beacon_faults)
+      v.beacon_gain[f.beacon] =
+          f.failed ? 0.0 : 1.0 - f.depth * (0.5 + 0.5 * std::sin(kTwoPi * f.flicker_hz * t));
+  }
   return v;
 }
 
+std::vector<Pose> SubframePoses(const Scene& s, int index, const Pose& truth) {
+  const MotionBlurOptions& b = s.render.motion_blur;
+  std::vector<Pose> poses;
+  const int n = static_cast<int>(s.trajectory.size());
+  if (b.exposure_s <= 0 || b.samples <= 1 || n < 2) return poses;
+  // Rate (per second) by central differences, one-sided at the ends.
+  const int lo = std::max(0, index - 1), hi = std::min(n - 1, index + 1);
+  const Eigen::Matrix<double, 6, 1> rate = (s.trajectory[hi].Vector() - s.trajectory[lo].Vector()) *
+                                           (s.render.frame_rate_hz / std::max(1, hi - lo));
+  const int half = (b.samples - 1) / 2;
+  for (int j = -half; j <= half; ++j)
+    if (j != 0)
+      poses.push_back(Pose::FromVector(truth.Vector() + rate * (b.exposure_s * j / b.samples)));
+  return poses;
+}
+
 void SceneRenderer::Render(int index, const Pose& truth, RenderedFrame* out) {
-  renderer_->Render(View(index, truth), scene_->beacons, out);
+  const Scene& s = *scene_;
+  const AutoExposureOptions& ae = s.render.auto_exposure;
+  if (!ae.enabled) {
+    renderer_->Render(View(index, truth), s.beacons, out);
+    return;
+  }
+  // Run the loop from frame 0 up to `index` when frames come out of order.
+  const int n = static_cast<int>(s.trajectory.size());
+  if (index < ae_next_) {
+    ae_next_ = 0;
+    ae_gain_ = 1.0;
+  }
+  const double dt = 1.0 / s.render.frame_rate_hz;
+  while (ae_next_ <= index) {
+    const int f = ae_next_;
+    RenderView v = View(f, f == index || f >= n ? truth : s.trajectory[f]);
+    v.exposure_gain = ae_gain_;
+    renderer_->Render(v, s.beacons, out);
+    ae_gain_ = NextExposureGain(ae, s.render.sensor.exposure, ae_gain_, out->metered, dt);
+    ++ae_next_;
+  }
 }
 
 }  // namespace mvrp

@@ -1,6 +1,14 @@
 // Renders a scene's frames: owns the GL context (OSMesa), the tanker mesh and the renderer, and
 // turns a truth pose into the plain view the renderer takes (camera_from_tanker from the imaging
-// model, sky-up and sun directions in the camera frame, a per-frame noise seed).
+// model, sky-up and sun directions in the camera frame, a per-frame noise seed) plus what changes
+// with time t = index / render.frame_rate_hz: the sub-frame poses of motion blur (the trajectory's
+// rate at the frame, by central differences, times offsets over the exposure), the distractor
+// lights lit at t (strobes), the faulty beacons' gains, and the auto-exposure gain.
+//
+// Auto-exposure makes a frame depend on the frames before it. The loop's state is kept here and
+// run from frame 0: rendering frame K after frame K - 1 costs one frame; rendering it out of order
+// first renders (and meters) the frames before it, so that `mvrp render --frame K` gives the bytes
+// of the K-th frame of `--all`.
 #pragma once
 
 #include <memory>
@@ -24,6 +32,7 @@ class SceneRenderer {
   // Renders frame `index` at pose `truth` (normally scene.trajectory[index]).
   void Render(int index, const Pose& truth, RenderedFrame* out);
 
+  // The view without the auto-exposure gain (1).
   RenderView View(int index, const Pose& truth) const;
   std::string ContextDescription() const { return context_->Description(); }
 
@@ -33,7 +42,14 @@ class SceneRenderer {
   std::unique_ptr<GlContext> context_;
   MeshData mesh_;
   std::unique_ptr<Renderer> renderer_;
+  int ae_next_ = 0;       // the frame whose gain ae_gain_ is
+  double ae_gain_ = 1.0;  // auto-exposure gain for frame ae_next_
 };
+
+// The sub-frame poses of motion blur at frame `index` (without the centre pose): `truth` plus the
+// trajectory's rate times offsets e (j / n) for j = +-1 .. +-(n - 1) / 2, n = samples, e the
+// exposure. Empty when blur is off.
+std::vector<Pose> SubframePoses(const Scene& scene, int index, const Pose& truth);
 
 // Seed of one noise source for one frame, derived from the scene's master seed (SplitMix64), so
 // that every source has its own generator and the same scene and seed give the same bytes.
