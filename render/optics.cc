@@ -24,10 +24,15 @@ constexpr Ghost kGhosts[] = {{-0.8, 18, {0.6f, 0.8f, 1.0f}},
 }  // namespace
 
 void AddGlare(const GlareOptions& o, const PinholeView& k, const Eigen::Vector3d& sun_camera,
-              cv::Mat* linear) {
+              const cv::Mat& depth, cv::Mat* linear) {
   if (o.veil <= 0 && o.sun_radiance <= 0 && o.flare <= 0) return;
   const int W = linear->cols, H = linear->rows;
   const Eigen::Vector3d s = sun_camera.normalized();
+  if (s.z() > 0) {  // hidden behind the mesh?
+    const long u = std::lround(k.fx * s.x() / s.z() + k.cx),
+               v = std::lround(k.fy * s.y() / s.z() + k.cy);
+    if (u >= 0 && u < depth.cols && v >= 0 && v < depth.rows && depth.at<float>(v, u) > 0) return;
+  }
   const double h2 = o.halo_deg * o.halo_deg;
   const double pixel_deg = 180.0 / kPi / std::max(k.fx, 1e-9);
   const bool sun_in_front = s.z() > 0;

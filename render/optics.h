@@ -30,8 +30,10 @@ struct PinholeView {
   double fx = 0, fy = 0, cx = 0, cy = 0;  // OpenCV pixel convention
 };
 
+// `depth` (CV_32FC1, 0 where the sky is seen): the sun behind the mesh (its image's pixel has a
+// depth) makes no glare.
 void AddGlare(const GlareOptions& o, const PinholeView& k, const Eigen::Vector3d& sun_camera,
-              cv::Mat* linear);
+              const cv::Mat& depth, cv::Mat* linear);
 
 // *map: CV_32FC1 factor per pixel, rebuilt only when the size or view changes.
 void ApplyVignetting(const VignettingOptions& o, const PinholeView& k, cv::Mat* map,

@@ -51,6 +51,7 @@ struct AutoExposureOptions {  // render/auto_exposure.h: exposure loop with a la
 struct MotionBlurOptions {  // the frame integrates sub-frame poses over the exposure
   double exposure_s = 0;    // exposure time; 0 = off
   int samples = 5;          // sub-frame poses (odd: the centre pose is one of them)
+  bool hull = true;         // false: only the lights are integrated (the hull at the centre pose)
 };
 
 // A light on the tanker that is not a beacon: navigation lights (steady) and anti-collision

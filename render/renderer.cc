@@ -285,17 +285,24 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
   MeshPass(view, view.camera_from_tanker);
   DepthPass(out);
   BeaconTruthPass(view, beacons, out);
-  LightsPass(view, view.camera_from_tanker, beacons, *out);
-  ReadColorPass(/*accumulate=*/false);
-  for (const Eigen::Matrix4d& sub : view.subframe_camera_from_tanker) {  // motion blur
-    SkyPass(view);
-    MeshPass(view, sub);
-    LightsPass(view, sub, beacons, *out);
-    ReadColorPass(/*accumulate=*/true);
+  const auto& subframes = view.subframe_camera_from_tanker;  // motion blur
+  if (subframes.empty() || options_.motion_blur.hull) {
+    LightsPass(view, view.camera_from_tanker, beacons, *out, 1.0);
+    ReadColorPass(/*accumulate=*/false);
+    for (const Eigen::Matrix4d& sub : subframes) {
+      SkyPass(view);
+      MeshPass(view, sub);
+      LightsPass(view, sub, beacons, *out, 1.0);
+      ReadColorPass(/*accumulate=*/true);
+    }
+    if (!subframes.empty()) linear_ *= 1.0 / (1.0 + subframes.size());
+  } else {  // the lights alone are integrated, on the centre pose's hull
+    const double w = 1.0 / (1.0 + subframes.size());
+    LightsPass(view, view.camera_from_tanker, beacons, *out, w);
+    for (const Eigen::Matrix4d& sub : subframes) LightsPass(view, sub, beacons, *out, w);
+    ReadColorPass(/*accumulate=*/false);
   }
-  if (!view.subframe_camera_from_tanker.empty())
-    linear_ *= 1.0 / (1.0 + view.subframe_camera_from_tanker.size());
-  LinearStagePass(view);
+  LinearStagePass(view, out->depth);
   SensorPass(view, out);
 }
 
@@ -414,7 +421,8 @@ void Renderer::BeaconTruthPass(const RenderView& view, const std::vector<Eigen::
 // Beacon and distractor lights, additive, on the draw target, at the given (sub-frame) pose; which
 // are seen is the centre pose's decision.
 void Renderer::LightsPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker,
-                          const std::vector<Eigen::Vector3d>& beacons, const RenderedFrame& out) {
+                          const std::vector<Eigen::Vector3d>& beacons, const RenderedFrame& out,
+                          double weight) {
   if (!options_.draw_beacons) return;
   const GlApi& gl = context_->gl();
   Gpu& g = *gpu_;
@@ -450,7 +458,7 @@ void Renderer::LightsPass(const RenderView& view, const Eigen::Matrix4d& camera_
     Eigen::Vector2d uv = out.beacon_uv[i];
     double depth = out.beacon_depth[i];
     if (!centre && !Project(view, camera_from_tanker, beacons[i], &uv, &depth)) continue;
-    double gain = view.beacon_gain.size() == beacons.size() ? view.beacon_gain[i] : 1.0;
+    double gain = (view.beacon_gain.size() == beacons.size() ? view.beacon_gain[i] : 1.0) * weight;
     if (haze) {
       const Eigen::Vector3d pc =
           camera_from_tanker.block<3, 3>(0, 0) * beacons[i] + camera_from_tanker.block<3, 1>(0, 3);
@@ -464,7 +472,7 @@ void Renderer::LightsPass(const RenderView& view, const Eigen::Matrix4d& camera_
     double depth = 0;
     if (!light_visible_[i] || !Project(view, camera_from_tanker, l.position_tanker, &uv, &depth))
       continue;
-    const double t = haze ? HazeTransmittance(options_.haze, depth) : 1.0;
+    const double t = (haze ? HazeTransmittance(options_.haze, depth) : 1.0) * weight;
     draw(uv, depth, l.radius_m, t * l.radiance);
   }
   gl.Disable(GL_BLEND);
@@ -497,9 +505,9 @@ void Renderer::ReadColorPass(bool accumulate) {
 
 // The linear-radiance stage: optics that act on the light before it reaches the sensor. (A lens
 // distortion remap goes last here, before the sensor.)
-void Renderer::LinearStagePass(const RenderView& view) {
+void Renderer::LinearStagePass(const RenderView& view, const cv::Mat& depth) {
   const PinholeView k{view.fx, view.fy, view.cx, view.cy};
-  AddGlare(options_.glare, k, view.sun_camera, &linear_);
+  AddGlare(options_.glare, k, view.sun_camera, depth, &linear_);
   ApplyVignetting(options_.vignetting, k, &vignette_, &linear_);
 }
 

@@ -20,7 +20,9 @@
 // Passes, in order (Render calls them by name): sky, mesh (haze in its shader, render/haze.h),
 // depth, beacon truth, lights (beacons and distractors), colour read-back into the linear image;
 // for motion blur the sky, mesh and lights passes repeat for each extra sub-frame pose and the
-// linear images are averaged. Then the linear-radiance stage (render/optics.h: glare, vignetting;
+// linear images are averaged (or, with motion_blur.hull off, only the lights are drawn at every
+// sub-frame pose, each with weight 1 / samples, on the centre pose's hull: cheaper, and exact for
+// the lights). Then the linear-radiance stage (render/optics.h: glare, vignetting;
 // a lens remap belongs at its end), and the sensor (gain incl. auto-exposure, blooming
 // (render/optics.h), gamma, noise, quantisation) and JPEG (render/jpeg.h).
 #pragma once
@@ -104,9 +106,10 @@ class Renderer {
   void BeaconTruthPass(const RenderView& view, const std::vector<Eigen::Vector3d>& beacons,
                        RenderedFrame* out);
   void LightsPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker,
-                  const std::vector<Eigen::Vector3d>& beacons, const RenderedFrame& out);
+                  const std::vector<Eigen::Vector3d>& beacons, const RenderedFrame& out,
+                  double weight);
   void ReadColorPass(bool accumulate);
-  void LinearStagePass(const RenderView& view);
+  void LinearStagePass(const RenderView& view, const cv::Mat& depth);
   void SensorPass(const RenderView& view, RenderedFrame* out);
 
   std::unique_ptr<Gpu> gpu_;

@@ -656,6 +656,7 @@ void ReadImpairments(MapReader& root, MapReader& r, Scene* s) {
     o.motion_blur.exposure_s = m.Double("exposure_s", 0, 0, 1.0 / o.frame_rate_hz, most.c_str());
     o.motion_blur.samples =
         m.Int("samples", o.motion_blur.samples, 1, 31, "an odd count in [1, 31]");
+    o.motion_blur.hull = m.Bool("hull", o.motion_blur.hull);
     if (o.motion_blur.samples % 2 == 0)
       m.Fail(m.Node("samples"), "render.motion_blur.samples", "an odd count in [1, 31]",
              std::to_string(o.motion_blur.samples));
@@ -1171,7 +1172,8 @@ std::string SceneToJson(const Scene& s) {
     << ", \"min_gain\": " << Num(r.auto_exposure.min_gain)
     << ", \"max_gain\": " << Num(r.auto_exposure.max_gain)
     << "}, \"motion_blur\": {\"exposure_s\": " << Num(r.motion_blur.exposure_s)
-    << ", \"samples\": " << r.motion_blur.samples << "}, \"lights\": [";
+    << ", \"samples\": " << r.motion_blur.samples
+    << ", \"hull\": " << (r.motion_blur.hull ? "true" : "false") << "}, \"lights\": [";
   for (size_t i = 0; i < r.lights.size(); ++i) {
     const LightSpec& l = r.lights[i];
     j << (i ? ", " : "") << "{\"position\": " << Vec(l.position) << ", \"color\": " << Vec(l.color)

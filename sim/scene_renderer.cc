@@ -80,10 +80,10 @@ RenderView SceneRenderer::View(int index, const Pose& truth) const {
   const double t = index / s.render.frame_rate_hz;
   constexpr double kTwoPi = 6.283185307179586;
   for (const LightSpec& l : s.render.lights) {
-    if (l.flash_hz > 0) {
-      const double period = 1.0 / l.flash_hz;
-      const double since = t - l.phase_s;
-      if (since < 0 || since - period * std::floor(since / period) >= l.flash_s) continue;
+    if (l.flash_hz > 0) {  // on for flash_s at the start of every cycle (frame times exact)
+      const double cycles = (t - l.phase_s) * l.flash_hz;
+      const double into = std::max(0.0, cycles - std::floor(cycles + 1e-9)) / l.flash_hz;
+      if (cycles < -1e-9 || into >= l.flash_s) continue;
     }
     v.lights.push_back({l.position, l.color * l.intensity, l.radius_m});
   }

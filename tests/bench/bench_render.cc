@@ -1,20 +1,24 @@
-// Frames per second rendering the paper scene at 512x384 (llvmpipe), with and without 4x MSAA.
-// The frame counter reports frames/s; the time per iteration is one frame.
+// Frames per second rendering the paper scene at 512x384 (llvmpipe), with and without 4x MSAA,
+// and with each impairment of the renderer on its own (BM_Render/<impairment>) and all of
+// scenes/realistic_day.yaml together. The frame counter reports frames/s; the time per iteration
+// is one frame.
 #include <benchmark/benchmark.h>
+
+#include <functional>
 
 #include "sim/scene.h"
 #include "sim/scene_renderer.h"
 
 namespace {
 
-void BM_Render(benchmark::State& state) {
+void RenderFrames(benchmark::State& state, const std::string& scene_file,
+                  const std::vector<std::string>& overrides) {
   mvrp::Scene scene;
-  const std::string err = mvrp::LoadScene(MVRP_SOURCE_DIR "/scenes/paper.yaml", &scene);
+  const std::string err = mvrp::LoadScene(scene_file, &scene, overrides);
   if (!err.empty()) {
     state.SkipWithError(err.c_str());
     return;
   }
-  scene.render.msaa_samples = static_cast<int>(state.range(0));
   std::string e;
   auto r = mvrp::SceneRenderer::Create(scene, &e);
   if (!r) {
@@ -31,6 +35,44 @@ void BM_Render(benchmark::State& state) {
   state.counters["frames"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+
+const std::string kPaper = MVRP_SOURCE_DIR "/scenes/paper.yaml";
+
+void BM_Render(benchmark::State& state) {
+  RenderFrames(state, kPaper, {"render.msaa_samples=" + std::to_string(state.range(0))});
+}
 BENCHMARK(BM_Render)->ArgName("msaa")->Arg(0)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One impairment at a time on the paper scene (4x MSAA as in paper.yaml).
+const std::vector<std::pair<const char*, std::vector<std::string>>> kImpairments = {
+    {"haze", {"render.haze.visibility_m=1500"}},
+    {"motion_blur", {"render.motion_blur.exposure_s=0.01", "render.motion_blur.samples=3"}},
+    {"glare",
+     {"render.sun_azimuth_deg=8", "render.sun_elevation_deg=52", "render.glare.veil=0.5",
+      "render.glare.sun_radiance=100", "render.glare.flare=0.2"}},
+    {"vignetting", {"render.vignetting.strength=0.6"}},
+    {"bloom", {"render.bloom.spill=0.6"}},
+    {"auto_exposure", {"render.auto_exposure.enabled=true"}},
+    {"jpeg", {"render.jpeg_quality=80"}},
+    {"lights",
+     {"render.lights=[{position: [25.1, -12.3, 0.6], color: [0, 1, 0.2]}, {position: [0, 10, "
+      "-1.83], color: [1, 0, 0], flash_hz: 1}]"}},
+};
+
+[[maybe_unused]] const bool kRegistered = [] {
+  for (const auto& [name, overrides] : kImpairments)
+    benchmark::RegisterBenchmark(
+        (std::string("BM_Render/") + name).c_str(),
+        [o = overrides](benchmark::State& s) { RenderFrames(s, kPaper, o); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  benchmark::RegisterBenchmark("BM_Render/realistic_day",
+                               [](benchmark::State& s) {
+                                 RenderFrames(s, MVRP_SOURCE_DIR "/scenes/realistic_day.yaml", {});
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  return true;
+}();
 
 }  // namespace
