@@ -46,6 +46,7 @@ render:
   motion_blur:
     exposure_s: 0.004
     samples: 3
+    hull: false             # 4 ms moves the hull by well under a pixel: integrate the lights only
   vignetting:
     strength: 0.5
   bloom:
