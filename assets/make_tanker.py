@@ -18,7 +18,9 @@ pre-contact -> contact trajectory; each beacon sits 3 cm proud of the skin:
     beacons 2/3 down to the receiver pass in front of and below the wing; 27 deg of sweep keeps
     beacons 4/7 behind the leading edge;
   * two wing engines at X = +-8.5, the third engine at the base of the fin, horizontal and vertical
-    tail, and the refuelling boom under the tail (30 deg down), all clear of the lines of sight.
+    tail, and the refuelling boom under the tail (30 deg down), all clear of the lines of sight;
+  * the boom is its own chain of glTF nodes (boom > boom_telescope > boom_nozzle), pivot at
+    (0, -24, 1.3), 15 m outer tube; the telescope and nozzle sit inside it at rest.
 """
 import argparse
 import json
@@ -46,6 +48,7 @@ def fuselage_section(y):
 class Part:
     def __init__(self, name, color):
         self.name, self.color = name, color
+        self.node = "tanker"  # the glTF node that holds it
         self.pos, self.nrm, self.tri = [], [], []
 
     def add_vertex(self, p, n=(0.0, 0.0, 0.0)):
@@ -248,7 +251,38 @@ def build():
         for k in range(SEG):
             boom.tri.append((cv, ring[(k + 1) % SEG], ring[k]))
     boom.smooth_normals()
+    boom.node = "boom"
     parts.append(boom)
+
+    # The boom's telescoping tube and its nozzle: at rest (extension 0) both lie inside the outer
+    # tube's last 3.75 m (outer radius >= 0.18 m there), so the rest pose looks as the one-piece
+    # boom did. The renderer slides them out along the boom axis (sim/boom.h).
+    axis = (0.0, -math.cos(a), -math.sin(a))
+    def tube(name, color, rings):
+        t = Part(name, color)
+        rr = []
+        for s_m, r in rings:
+            c = (0.0, y0 + s_m * axis[1], z0 + s_m * axis[2])
+            ring = []
+            for k in range(SEG // 2):
+                th = 2.0 * math.pi * k / (SEG // 2)
+                ring.append(t.add_vertex(tuple(c[i] + r * (math.cos(th) * e1[i] + math.sin(th) * e2[i])
+                                               for i in range(3))))
+            rr.append((ring, c))
+        n = SEG // 2
+        for i in range(len(rr) - 1):
+            for k in range(n):
+                k2 = (k + 1) % n
+                t.quad(rr[i][0][k], rr[i][0][k2], rr[i + 1][0][k2], rr[i + 1][0][k])
+        for ring, c in (rr[0], rr[-1]):
+            cv = t.add_vertex(c)
+            for k in range(n):
+                t.tri.append((cv, ring[(k + 1) % n], ring[k]))
+        t.smooth_normals()
+        t.node = name
+        return t
+    parts.append(tube("boom_telescope", dark, [(11.25, 0.13), (14.9, 0.13)]))
+    parts.append(tube("boom_nozzle", (0.25, 0.25, 0.27, 1.0), [(14.3, 0.15), (14.6, 0.16), (14.9, 0.08)]))
     return parts
 
 
@@ -287,15 +321,23 @@ def write_glb(parts, path):
                           "pbrMetallicRoughness": {"baseColorFactor": list(part.color),
                                                    "metallicFactor": 0.1, "roughnessFactor": 0.6}})
         n = len(materials) - 1
-        meshes_prims.append({"attributes": {"POSITION": 3 * n, "NORMAL": 3 * n + 1},
-                             "indices": 3 * n + 2, "material": n, "mode": 4})
+        meshes_prims.append((part.node, {"attributes": {"POSITION": 3 * n, "NORMAL": 3 * n + 1},
+                                         "indices": 3 * n + 2, "material": n, "mode": 4}))
     while len(bin_chunks) % 4:
         bin_chunks.append(0)
     gltf = {
         "asset": {"version": "2.0", "generator": "mvrp-sim assets/make_tanker.py"},
-        "scene": 0, "scenes": [{"nodes": [0]}],
-        "nodes": [{"name": "tanker", "mesh": 0}],
-        "meshes": [{"name": "kc10_like_tanker", "primitives": meshes_prims}],
+        # The tanker (one node), and the boom as an articulated chain of named nodes: boom (pitch
+        # and roll about its pivot) > boom_telescope (extension along the axis) > boom_nozzle. Node
+        # transforms are identity: the vertices are in the tanker frame at the rest pose.
+        "scene": 0, "scenes": [{"nodes": [0, 1]}],
+        "nodes": [{"name": "tanker", "mesh": 0}, {"name": "boom", "mesh": 1, "children": [2]},
+                  {"name": "boom_telescope", "mesh": 2, "children": [3]},
+                  {"name": "boom_nozzle", "mesh": 3}],
+        "meshes": [{"name": name, "primitives": [p for node, p in meshes_prims if node == key]}
+                   for name, key in (("kc10_like_tanker", "tanker"), ("boom", "boom"),
+                                     ("boom_telescope", "boom_telescope"),
+                                     ("boom_nozzle", "boom_nozzle"))],
         "materials": materials, "accessors": accessors, "bufferViews": buffer_views,
         "buffers": [{"byteLength": len(bin_chunks)}],
     }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 namespace mvrp {
 namespace {
@@ -161,6 +162,7 @@ struct Loader {
   MeshData* mesh;
   std::string error;
   int depth = 0;
+  std::map<std::string, MeshData>* parts = nullptr;  // nodes kept apart, by name
 
   void Node(int index, const Eigen::Matrix4d& parent) {
     if (!error.empty()) return;
@@ -170,6 +172,8 @@ struct Loader {
     }
     const auto& n = model.nodes[index];
     const Eigen::Matrix4d world = parent * NodeMatrix(n);
+    MeshData* const outer = mesh;
+    if (parts && parts->count(n.name)) mesh = &(*parts)[n.name];
     if (n.mesh >= 0) {
       if (n.mesh >= static_cast<int>(model.meshes.size())) {
         error = path + ": node " + std::to_string(index) + " names a missing mesh";
@@ -180,6 +184,7 @@ struct Loader {
         Primitive(prims[i], world, n.mesh, static_cast<int>(i));
     }
     for (int c : n.children) Node(c, world);
+    mesh = outer;
     --depth;
   }
 
@@ -287,7 +292,8 @@ struct Loader {
 }  // namespace
 
 std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
-                         const std::array<float, 3>& default_color) {
+                         const std::array<float, 3>& default_color,
+                         std::map<std::string, MeshData>* parts) {
   if (std::string e = CheckFile(path, kMaxGltfBytes); !e.empty())
     return path + ": cannot open glTF file (" + e + ")";
   tinygltf::TinyGLTF gltf;
@@ -308,7 +314,10 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
     return path + ": not a valid glTF 2.0 file: " + e;
   }
   MeshData out;
-  Loader loader{model, path, default_color, &out, "", 0};
+  std::map<std::string, MeshData> part_out;
+  if (parts)
+    for (const auto& kv : *parts) part_out[kv.first];
+  Loader loader{model, path, default_color, &out, "", 0, parts ? &part_out : nullptr};
   if (!model.scenes.empty()) {
     const int s =
         model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size())
@@ -322,6 +331,7 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
   if (!loader.error.empty()) return loader.error;
   if (out.indices.empty()) return path + ": the glTF file has no triangle mesh";
   *mesh = std::move(out);
+  if (parts) *parts = std::move(part_out);
   return "";
 }
 

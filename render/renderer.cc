@@ -105,6 +105,11 @@ struct Renderer::Gpu {
   GLuint sky = 0, mesh_prog = 0, beacon = 0;
   GLuint vao = 0, empty_vao = 0, vbo[3] = {0, 0, 0}, ibo = 0;
   GLsizei index_count = 0;
+  struct Part {
+    GLuint vao = 0, vbo[3] = {0, 0, 0}, ibo = 0;
+    GLsizei index_count = 0;
+  };
+  std::vector<Part> parts;
   GLuint fbo_draw = 0, fbo_resolve = 0, rb[4] = {0, 0, 0, 0};
   bool msaa = false;
 
@@ -117,6 +122,11 @@ struct Renderer::Gpu {
     if (ibo) gl->DeleteBuffers(1, &ibo);
     if (vao) gl->DeleteVertexArrays(1, &vao);
     if (empty_vao) gl->DeleteVertexArrays(1, &empty_vao);
+    for (Part& p : parts) {
+      gl->DeleteBuffers(3, p.vbo);
+      if (p.ibo) gl->DeleteBuffers(1, &p.ibo);
+      if (p.vao) gl->DeleteVertexArrays(1, &p.vao);
+    }
     if (fbo_draw) gl->DeleteFramebuffers(1, &fbo_draw);
     if (fbo_resolve) gl->DeleteFramebuffers(1, &fbo_resolve);
     gl->DeleteRenderbuffers(4, rb);
@@ -187,7 +197,7 @@ Renderer::~Renderer() = default;
 
 std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& mesh,
                                            const RenderOptions& options, int width, int height,
-                                           std::string* error) {
+                                           std::string* error, const std::vector<MeshData>& parts) {
   if (const std::string e = options.Check(); !e.empty()) {
     *error = e;
     return nullptr;
@@ -211,24 +221,31 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
       !(g.beacon = Program(gl, kBeaconVs, kBeaconFs, error)))
     return nullptr;
 
-  gl.GenVertexArrays(1, &g.vao);
   gl.GenVertexArrays(1, &g.empty_vao);
-  gl.BindVertexArray(g.vao);
-  gl.GenBuffers(3, g.vbo);
-  const std::vector<float>* attrs[3] = {&mesh.positions, &mesh.normals, &mesh.colors};
-  for (int i = 0; i < 3; ++i) {
-    gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo[i]);
-    gl.BufferData(GL_ARRAY_BUFFER, attrs[i]->size() * sizeof(float), attrs[i]->data(),
-                  GL_STATIC_DRAW);
-    gl.VertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    gl.EnableVertexAttribArray(i);
-  }
-  gl.GenBuffers(1, &g.ibo);
-  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * sizeof(std::uint32_t),
-                mesh.indices.data(), GL_STATIC_DRAW);
-  g.index_count = static_cast<GLsizei>(mesh.indices.size());
-  gl.BindVertexArray(0);
+  const auto upload = [&](const MeshData& m, GLuint* vao, GLuint* vbo, GLuint* ibo,
+                          GLsizei* count) {
+    gl.GenVertexArrays(1, vao);
+    gl.BindVertexArray(*vao);
+    gl.GenBuffers(3, vbo);
+    const std::vector<float>* attrs[3] = {&m.positions, &m.normals, &m.colors};
+    for (int i = 0; i < 3; ++i) {
+      gl.BindBuffer(GL_ARRAY_BUFFER, vbo[i]);
+      gl.BufferData(GL_ARRAY_BUFFER, attrs[i]->size() * sizeof(float), attrs[i]->data(),
+                    GL_STATIC_DRAW);
+      gl.VertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+      gl.EnableVertexAttribArray(i);
+    }
+    gl.GenBuffers(1, ibo);
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, *ibo);
+    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, m.indices.size() * sizeof(std::uint32_t),
+                  m.indices.data(), GL_STATIC_DRAW);
+    *count = static_cast<GLsizei>(m.indices.size());
+    gl.BindVertexArray(0);
+  };
+  upload(mesh, &g.vao, g.vbo, &g.ibo, &g.index_count);
+  g.parts.resize(parts.size());
+  for (size_t i = 0; i < parts.size(); ++i)
+    upload(parts[i], &g.parts[i].vao, g.parts[i].vbo, &g.parts[i].ibo, &g.parts[i].index_count);
 
   // Framebuffers: linear float colour and 32-bit float depth; multisampled draw target plus a
   // single-sample resolve target when MSAA is on.
@@ -285,6 +302,10 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
   MeshPass(view, view.camera_from_tanker);
   DepthPass(out);
   BeaconTruthPass(view, beacons, out);
+  if (!gpu_->parts.empty()) {  // the boom, after the beacon truth; the depth output includes it
+    PartsPass(view, view.camera_from_tanker);
+    DepthPass(out);
+  }
   const auto& subframes = view.subframe_camera_from_tanker;  // motion blur
   if (subframes.empty() || options_.motion_blur.hull) {
     LightsPass(view, view.camera_from_tanker, beacons, *out, 1.0);
@@ -292,6 +313,7 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
     for (const Eigen::Matrix4d& sub : subframes) {
       SkyPass(view);
       MeshPass(view, sub);
+      PartsPass(view, sub);
       LightsPass(view, sub, beacons, *out, 1.0);
       ReadColorPass(/*accumulate=*/true);
     }
@@ -344,6 +366,27 @@ void Renderer::MeshPass(const RenderView& view, const Eigen::Matrix4d& camera_fr
   SetVec(gl, g.U(g.mesh_prog, "u_airlight"), options_.haze.color);
   gl.BindVertexArray(g.vao);
   gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+}
+
+// The movable parts, each at its transform (the mesh pass's programme and uniforms).
+void Renderer::PartsPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker) {
+  const GlApi& gl = context_->gl();
+  Gpu& g = *gpu_;
+  if (g.parts.empty()) return;
+  gl.BindFramebuffer(GL_FRAMEBUFFER, g.fbo_draw);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LESS);
+  gl.UseProgram(g.mesh_prog);
+  for (size_t i = 0; i < g.parts.size(); ++i) {
+    const Eigen::Matrix4d camera_from_part =
+        i < view.part_tanker_from_rest.size()
+            ? Eigen::Matrix4d(camera_from_tanker * view.part_tanker_from_rest[i])
+            : camera_from_tanker;
+    SetMat(gl, g.U(g.mesh_prog, "u_clip_from_tanker"), clip_from_camera_ * camera_from_part);
+    SetMat(gl, g.U(g.mesh_prog, "u_camera_from_tanker"), camera_from_part);
+    gl.BindVertexArray(g.parts[i].vao);
+    gl.DrawElements(GL_TRIANGLES, g.parts[i].index_count, GL_UNSIGNED_INT, nullptr);
+  }
 }
 
 // Depth of the mesh: resolve (one sample per pixel) and read back, bottom row first.
@@ -405,7 +448,8 @@ void Renderer::BeaconTruthPass(const RenderView& view, const std::vector<Eigen::
     if (!Project(view, view.camera_from_tanker, beacons[i], &out->beacon_uv[i],
                  &out->beacon_depth[i]))
       continue;
-    const bool lit = view.beacon_gain.size() != nb || view.beacon_gain[i] > 0;
+    const bool lit = (view.beacon_gain.size() != nb || view.beacon_gain[i] > 0) &&
+                     (view.beacon_occluded.size() != nb || !view.beacon_occluded[i]);
     out->beacon_visible[i] = lit && Unoccluded(out->depth, out->beacon_uv[i], out->beacon_depth[i]);
   }
   light_visible_.assign(view.lights.size(), false);

@@ -66,6 +66,11 @@ struct RenderView {
   std::vector<double> beacon_gain;  // radiance scale per beacon (0 = failed); empty = all 1
   std::vector<RenderLight> lights;  // distractor lights lit in this frame
   double exposure_gain = 1.0;       // auto-exposure's gain on top of sensor.exposure
+  // Movable parts (the boom, see Create): tanker_from_rest of each part, in Create's order; empty
+  // = the rest pose. Which beacons they hide is the caller's geometric truth, beacon_occluded
+  // (empty = none): the beacon truth's depth test sees the tanker alone, the parts are drawn after.
+  std::vector<Eigen::Matrix4d> part_tanker_from_rest;
+  std::vector<bool> beacon_occluded;
 };
 
 struct RenderedFrame {
@@ -81,9 +86,11 @@ class Renderer {
  public:
   // The context must be current and stay alive as long as the renderer. nullptr and *error on
   // failure (bad options, shader or framebuffer errors).
+  // `parts`: meshes drawn with their own transform (RenderView::part_tanker_from_rest).
   static std::unique_ptr<Renderer> Create(GlContext* context, const MeshData& mesh,
                                           const RenderOptions& options, int width, int height,
-                                          std::string* error);
+                                          std::string* error,
+                                          const std::vector<MeshData>& parts = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -102,6 +109,7 @@ class Renderer {
   // The passes of Render, in order.
   void SkyPass(const RenderView& view);
   void MeshPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker);
+  void PartsPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker);
   void DepthPass(RenderedFrame* out);
   void BeaconTruthPass(const RenderView& view, const std::vector<Eigen::Vector3d>& beacons,
                        RenderedFrame* out);

@@ -602,6 +602,42 @@ void ReadPrior(MapReader& root, Scene* s) {
   p.RejectUnknown();
 }
 
+// The boom section (sim/boom.h): present = the boom moves and hides beacons.
+void ReadBoom(MapReader& root, Scene* s) {
+  if (!root.Has("boom")) return;
+  MapReader m(root.file(), root.Node("boom"), "boom");
+  BoomOptions& o = s->boom;
+  o.enabled = m.Bool("enabled", true);
+  o.follow = m.Bool("follow", o.follow);
+  if (m.Has("receptacle")) {
+    const auto v = m.Numbers(m.Key("receptacle"), m.Node("receptacle"), 3);
+    for (int k = 0; k < 3; ++k)
+      m.Number(m.Key("receptacle") + "[" + std::to_string(k) + "]", m.Node("receptacle")[k], -100,
+               100, "a coordinate within ±100 m (UAV frame)");
+    o.receptacle_uav = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  o.max_pitch_deg = m.Double("max_pitch_deg", o.max_pitch_deg, 0, 90, "degrees in [0, 90]");
+  o.min_pitch_deg = m.Double("min_pitch_deg", o.min_pitch_deg, 0, o.max_pitch_deg,
+                             "degrees in [0, max_pitch_deg]");
+  o.max_roll_deg = m.Double("max_roll_deg", o.max_roll_deg, 0, 90, "degrees in [0, 90]");
+  o.max_extension_m = m.Double("max_extension_m", o.max_extension_m, 0, 12, "metres in [0, 12]");
+  const auto pose = [&](const char* key, BoomPose* p) {
+    if (!m.Has(key)) return;
+    const std::string k = m.Key(key);
+    const auto v = m.Numbers(k, m.Node(key), 3);
+    p->pitch_deg = m.Number(k + "[0]", m.Node(key)[0], o.min_pitch_deg, o.max_pitch_deg,
+                            "a pitch within [min_pitch_deg, max_pitch_deg]");
+    p->roll_deg = m.Number(k + "[1]", m.Node(key)[1], -o.max_roll_deg, o.max_roll_deg,
+                           "a roll within ±max_roll_deg");
+    p->extension_m = m.Number(k + "[2]", m.Node(key)[2], 0, o.max_extension_m,
+                              "an extension within [0, max_extension_m]");
+    (void)v;
+  };
+  pose("from", &o.from);
+  pose("to", &o.to);
+  m.RejectUnknown();
+}
+
 // The impairments of render: (README "Renderer"); every key has its range, all off by default.
 void ReadImpairments(MapReader& root, MapReader& r, Scene* s) {
   RenderOptions& o = s->render;
@@ -826,6 +862,7 @@ std::string ParseScene(const YAML::Node& root, const std::string& path, Scene* s
     ReadTrajectory(r, dir.empty() ? "." : dir, &s, file_alone);
     ReadPrior(r, &s);
     ReadRender(r, dir.empty() ? "." : dir, &s);
+    ReadBoom(r, &s);
     ReadParamSections(r, &s);
     r.RejectUnknown();
     const std::string k = s.intrinsics.Check();
@@ -1188,7 +1225,16 @@ std::string SceneToJson(const Scene& s) {
       << (f.failed ? "failed" : "flicker") << "\", \"flicker_hz\": " << Num(f.flicker_hz)
       << ", \"depth\": " << Num(f.depth) << "}";
   }
-  j << "]}\n}\n";
+  j << "]},\n  \"boom\": {\"enabled\": " << (s.boom.enabled ? "true" : "false")
+    << ", \"follow\": " << (s.boom.follow ? "true" : "false")
+    << ", \"receptacle\": " << Vec(s.boom.receptacle_uav) << ", \"from\": ["
+    << Num(s.boom.from.pitch_deg) << ", " << Num(s.boom.from.roll_deg) << ", "
+    << Num(s.boom.from.extension_m) << "], \"to\": [" << Num(s.boom.to.pitch_deg) << ", "
+    << Num(s.boom.to.roll_deg) << ", " << Num(s.boom.to.extension_m)
+    << "], \"min_pitch_deg\": " << Num(s.boom.min_pitch_deg)
+    << ", \"max_pitch_deg\": " << Num(s.boom.max_pitch_deg)
+    << ", \"max_roll_deg\": " << Num(s.boom.max_roll_deg)
+    << ", \"max_extension_m\": " << Num(s.boom.max_extension_m) << "}\n}\n";
   return j.str();
 }
 

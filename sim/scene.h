@@ -18,6 +18,7 @@
 
 #include "estimator/imaging_model.h"
 #include "render/render_options.h"
+#include "sim/boom.h"
 
 namespace mvrp {
 
@@ -65,6 +66,8 @@ struct Scene {
 
   // Render section; render.mesh is resolved relative to the scene file.
   RenderOptions render;
+  // Boom section (sim/boom.h): the boom's pose along the trajectory; off when absent.
+  BoomOptions boom;
 
   // Where keys that later stages check were given: "camera.width" -> "FILE:LINE:COL" (keys that
   // were not given map to the file alone). See Locate.

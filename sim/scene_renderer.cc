@@ -29,8 +29,12 @@ std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene,
   std::unique_ptr<SceneRenderer> r(new SceneRenderer);
   r->scene_ = &scene;
   const auto& hc = scene.render.hull_color;
+  std::map<std::string, MeshData> parts;
+  if (scene.boom.enabled)
+    for (const char* name : BoomPartNames()) parts[name];
   if (std::string e =
-          LoadGltfMesh(scene.render.mesh, &r->mesh_, {float(hc.x()), float(hc.y()), float(hc.z())});
+          LoadGltfMesh(scene.render.mesh, &r->mesh_, {float(hc.x()), float(hc.y()), float(hc.z())},
+                       scene.boom.enabled ? &parts : nullptr);
       !e.empty()) {
     *error = scene.Locate("render.mesh") + ": " + e;
     return nullptr;
@@ -51,9 +55,19 @@ std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene,
       (scene.render.msaa_samples >= 2 &&
        limit("render.msaa_samples", scene.render.msaa_samples, max_samples, "GL_MAX_SAMPLES")))
     return nullptr;
+  if (scene.boom.enabled) {
+    for (const char* name : BoomPartNames())
+      if (parts[name].indices.empty()) {
+        *error = scene.Locate("render.mesh") + ": the mesh has no node '" + name +
+                 "' (the boom section needs the boom's nodes; see assets/make_tanker.py)";
+        return nullptr;
+      } else {
+        r->boom_parts_.push_back(std::move(parts[name]));
+      }
+  }
   r->context_ = std::move(context);
   r->renderer_ = Renderer::Create(r->context_.get(), r->mesh_, scene.render, scene.intrinsics.width,
-                                  scene.intrinsics.height, error);
+                                  scene.intrinsics.height, error, r->boom_parts_);
   if (!r->renderer_) return nullptr;
   return r;
 }
@@ -86,6 +100,13 @@ RenderView SceneRenderer::View(int index, const Pose& truth) const {
       if (cycles < -1e-9 || into >= l.flash_s) continue;
     }
     v.lights.push_back({l.position, l.color * l.intensity, l.radius_m});
+  }
+  if (s.boom.enabled) {
+    const BoomPose bp =
+        BoomPoseAt(s.boom, index, static_cast<int>(s.trajectory.size()), UavFromTanker(truth));
+    v.part_tanker_from_rest = BoomTransforms(bp);
+    v.beacon_occluded =
+        BeaconsBehindBoom(boom_parts_, v.part_tanker_from_rest, v.camera_from_tanker, s.beacons);
   }
   if (!s.render.beacon_faults.empty()) {
     v.beacon_gain.assign(s.beacons.size(), 1.0);

@@ -41,6 +41,7 @@ class SceneRenderer {
   const Scene* scene_ = nullptr;
   std::unique_ptr<GlContext> context_;
   MeshData mesh_;
+  std::vector<MeshData> boom_parts_;  // sim/boom.h, when the scene has a boom
   std::unique_ptr<Renderer> renderer_;
   int ae_next_ = 0;       // the frame whose gain ae_gain_ is
   double ae_gain_ = 1.0;  // auto-exposure gain for frame ae_next_

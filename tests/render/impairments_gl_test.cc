@@ -195,5 +195,43 @@ TEST(ImpairmentsGl, RealisticDaySameSeedSameBytesOtherSeedDiffers) {
   EXPECT_GT(cv::norm(fa.rgb, fc.rgb, cv::NORM_INF), 0.0);
 }
 
+TEST(ImpairmentsGl, ABeaconBehindTheBoomIsInvisibleAndUndrawn) {
+  Scene s = Load(std::string(MVRP_SOURCE_DIR) + "/scenes/contact_boom.yaml",
+                 {"render.beacon.intensity=0.3"});
+  ASSERT_TRUE(s.boom.enabled);
+  Frames fr(s);
+  int hidden = 0;
+  for (int k = 0; k < static_cast<int>(s.trajectory.size()); ++k) {
+    fr.Render(k);
+    const auto truth = FrameTruth(s, s.trajectory[k], &fr.f_lit.beacon_visible);
+    const Pose& pose = s.trajectory[k];
+    const auto parts =
+        BoomTransforms(BoomPoseAt(s.boom, k, s.trajectory.size(), UavFromTanker(pose)));
+    for (size_t b = 0; b < s.beacons.size(); ++b) {
+      if (!truth[b].in_view || truth[b].visible) continue;
+      ++hidden;
+      // Hidden by the boom (the hull hides none along this trajectory), and no light drawn.
+      EXPECT_EQ(Mass(fr.f_lit.rgb, fr.f_dark.rgb, fr.f_lit.beacon_uv[b], 3), 0.0) << k;
+    }
+    (void)parts;
+  }
+  EXPECT_GE(hidden, 2);  // the scene's sweep of the boom crosses beacons
+}
+
+TEST(ImpairmentsGl, TheBoomAtRestRendersAsTheOnePieceTanker) {
+  Scene flat = Load(kPaper), boom = Load(kPaper, {"boom.follow=false"});
+  ASSERT_TRUE(boom.boom.enabled);
+  std::string e;
+  auto a = SceneRenderer::Create(flat, &e), b = SceneRenderer::Create(boom, &e);
+  ASSERT_TRUE(a && b) << e;
+  RenderedFrame fa, fb;
+  for (int k : {0, 70}) {
+    a->Render(k, flat.trajectory[k], &fa);
+    b->Render(k, boom.trajectory[k], &fb);
+    EXPECT_EQ(cv::norm(fa.rgb, fb.rgb, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(fa.depth, fb.depth, cv::NORM_INF), 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace mvrp
