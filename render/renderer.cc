@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "render/auto_exposure.h"
 #include "render/haze.h"
@@ -566,16 +567,37 @@ void Renderer::SensorPass(const RenderView& view, RenderedFrame* out) {
   std::mt19937_64 rng(view.noise_seed);
   std::normal_distribution<double> noise(0.0, s.noise_sigma > 0 ? s.noise_sigma : 1.0);
   out->rgb.create(H, W, CV_8UC3);
-  for (int r = 0; r < H; ++r) {
-    const float* src = linear_.ptr<float>(r);
-    uchar* dst = out->rgb.ptr<uchar>(r);
-    for (int c = 0; c < W; ++c) {
-      for (int k = 0; k < 3; ++k) {
-        double x = std::max(0.0, gain * src[3 * c + k]);
-        if (s.gamma != 1.0) x = std::pow(x, inv_gamma);
-        x *= 255.0;
+  // With both a gamma curve and noise, the curve (pow per sample) runs on a second thread while
+  // this one draws the noise in its fixed order: the same operations, so the same bytes.
+  const size_t n = static_cast<size_t>(W) * H * 3;
+  const auto level = [&](double v) {
+    double x = std::max(0.0, gain * v);
+    if (s.gamma != 1.0) x = std::pow(x, inv_gamma);
+    return x * 255.0;
+  };
+  if (s.gamma != 1.0 && s.noise_sigma > 0) {
+    levels_.resize(n);
+    noise_.resize(n);
+    std::thread curve([&] {
+      for (int r = 0; r < H; ++r) {
+        const float* src = linear_.ptr<float>(r);
+        double* dst = levels_.data() + static_cast<size_t>(r) * W * 3;
+        for (int i = 0; i < 3 * W; ++i) dst[i] = level(src[i]);
+      }
+    });
+    for (size_t i = 0; i < n; ++i) noise_[i] = noise(rng);
+    curve.join();
+    uchar* dst = out->rgb.ptr<uchar>(0);  // continuous
+    for (size_t i = 0; i < n; ++i)
+      dst[i] = static_cast<uchar>(std::clamp(std::lround(levels_[i] + noise_[i]), 0L, 255L));
+  } else {
+    for (int r = 0; r < H; ++r) {
+      const float* src = linear_.ptr<float>(r);
+      uchar* dst = out->rgb.ptr<uchar>(r);
+      for (int i = 0; i < 3 * W; ++i) {
+        double x = level(src[i]);
         if (s.noise_sigma > 0) x += noise(rng);
-        dst[3 * c + k] = static_cast<uchar>(std::clamp(std::lround(x), 0L, 255L));
+        dst[i] = static_cast<uchar>(std::clamp(std::lround(x), 0L, 255L));
       }
     }
   }

@@ -127,6 +127,7 @@ class Renderer {
   cv::Mat vignette_, scratch_;  // reused buffers of the linear stage
   std::vector<bool> light_visible_;
   std::vector<uchar> jpeg_buf_;
+  std::vector<double> levels_, noise_;  // the sensor's curve and noise, per sample
 };
 
 // Linear depth from a GL depth-buffer value d in [0, 1] for near/far planes (0 for d = 1).
