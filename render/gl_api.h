@@ -14,6 +14,7 @@ namespace mvrp {
   X(PFNGLGETERRORPROC, GetError) \
   X(PFNGLGETSTRINGPROC, GetString) \
   X(PFNGLVIEWPORTPROC, Viewport) \
+  X(PFNGLSCISSORPROC, Scissor) \
   X(PFNGLCLEARCOLORPROC, ClearColor) \
   X(PFNGLCLEARPROC, Clear) \
   X(PFNGLENABLEPROC, Enable) \

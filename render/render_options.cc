@@ -38,6 +38,8 @@ std::string RenderOptions::Check() const {
          "max_gain";
   else if (motion_blur.exposure_s < 0 || motion_blur.samples < 1 || motion_blur.samples % 2 == 0)
     e << "render.motion_blur: expected exposure_s >= 0 and an odd number of samples";
+  else if (rolling_shutter.readout_s < 0 || rolling_shutter.bands < 1)
+    e << "render.rolling_shutter: expected readout_s >= 0 and at least 1 band";
   else if (jpeg_quality < 0 || jpeg_quality > 100)
     e << "render.jpeg_quality: expected 0 (off) or a quality in [1, 100]";
   return e.str();

@@ -75,6 +75,11 @@ struct BeaconFault {
   double depth = 1.0;
 };
 
+struct RollingShutterOptions {  // rows are read out one after another over readout_s
+  double readout_s = 0;         // top row to bottom row; 0 = global shutter
+  int bands = 32;  // rows are grouped in this many bands, each rendered at its own pose
+};
+
 struct RenderOptions {
   std::string mesh;                 // glTF 2.0 file of the tanker (.glb or .gltf)
   int msaa_samples = 4;             // 0/1 = off, else 2 or 4 (llvmpipe offers 4 at most)
@@ -94,6 +99,7 @@ struct RenderOptions {
   BloomOptions bloom;
   AutoExposureOptions auto_exposure;
   MotionBlurOptions motion_blur;
+  RollingShutterOptions rolling_shutter;
   int jpeg_quality = 0;         // render/jpeg.h: JPEG compression at this quality (1..100); 0 = off
   double frame_rate_hz = 25.0;  // frame k is taken at t = k / frame_rate_hz (blur, strobes, AE)
   std::vector<LightSpec> lights;

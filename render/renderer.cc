@@ -308,7 +308,10 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
     DepthPass(out);
   }
   const auto& subframes = view.subframe_camera_from_tanker;  // motion blur
-  if (subframes.empty() || options_.motion_blur.hull) {
+  if (!view.band_camera_from_tanker.empty()) {
+    RollingShutterPass(view, beacons, *out);
+    ReadColorPass(/*accumulate=*/false);
+  } else if (subframes.empty() || options_.motion_blur.hull) {
     LightsPass(view, view.camera_from_tanker, beacons, *out, 1.0);
     ReadColorPass(/*accumulate=*/false);
     for (const Eigen::Matrix4d& sub : subframes) {
@@ -367,6 +370,28 @@ void Renderer::MeshPass(const RenderView& view, const Eigen::Matrix4d& camera_fr
   SetVec(gl, g.U(g.mesh_prog, "u_airlight"), options_.haze.color);
   gl.BindVertexArray(g.vao);
   gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+}
+
+// Rolling shutter: the sky once, then each band of rows at its own pose (scissored).
+void Renderer::RollingShutterPass(const RenderView& view,
+                                  const std::vector<Eigen::Vector3d>& beacons,
+                                  const RenderedFrame& out) {
+  const GlApi& gl = context_->gl();
+  const int W = width_, H = height_;
+  const int n = static_cast<int>(view.band_camera_from_tanker.size());
+  SkyPass(view);
+  gl.Enable(GL_SCISSOR_TEST);
+  for (int b = 0; b < n; ++b) {
+    const int top = b * H / n, bottom = (b + 1) * H / n;  // rows [top, bottom), top row first
+    if (bottom <= top) continue;
+    gl.Scissor(0, H - bottom, W, bottom - top);
+    gl.Clear(GL_DEPTH_BUFFER_BIT);
+    const Eigen::Matrix4d& pose = view.band_camera_from_tanker[b];
+    MeshPass(view, pose);
+    PartsPass(view, pose);
+    LightsPass(view, pose, beacons, out, 1.0);
+  }
+  gl.Disable(GL_SCISSOR_TEST);
 }
 
 // The movable parts, each at its transform (the mesh pass's programme and uniforms).

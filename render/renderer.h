@@ -22,9 +22,11 @@
 // for motion blur the sky, mesh and lights passes repeat for each extra sub-frame pose and the
 // linear images are averaged (or, with motion_blur.hull off, only the lights are drawn at every
 // sub-frame pose, each with weight 1 / samples, on the centre pose's hull: cheaper, and exact for
-// the lights). Then the linear-radiance stage (render/optics.h: glare, vignetting;
-// a lens remap belongs at its end), and the sensor (gain incl. auto-exposure, blooming
-// (render/optics.h), gamma, noise, quantisation) and JPEG (render/jpeg.h).
+// the lights). A rolling shutter redraws the mesh, parts and lights band by band of rows
+// (scissored), each band at its own pose, over the sky; truth and depth stay the centre pose's.
+// Then the linear-radiance stage (render/optics.h: glare, vignetting; a lens remap belongs at its
+// end), and the sensor (gain incl. auto-exposure, blooming (render/optics.h), gamma, noise,
+// quantisation) and JPEG (render/jpeg.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -71,6 +73,9 @@ struct RenderView {
   // (empty = none): the beacon truth's depth test sees the tanker alone, the parts are drawn after.
   std::vector<Eigen::Matrix4d> part_tanker_from_rest;
   std::vector<bool> beacon_occluded;
+  // Rolling shutter: camera_from_tanker of each band of rows, top band first (the rows of band b
+  // are [b H / n, (b + 1) H / n)); empty = global shutter. Replaces motion blur's sub-frames.
+  std::vector<Eigen::Matrix4d> band_camera_from_tanker;
 };
 
 struct RenderedFrame {
@@ -116,6 +121,8 @@ class Renderer {
   void LightsPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker,
                   const std::vector<Eigen::Vector3d>& beacons, const RenderedFrame& out,
                   double weight);
+  void RollingShutterPass(const RenderView& view, const std::vector<Eigen::Vector3d>& beacons,
+                          const RenderedFrame& out);
   void ReadColorPass(bool accumulate);
   void LinearStagePass(const RenderView& view, const cv::Mat& depth);
   void SensorPass(const RenderView& view, RenderedFrame* out);

@@ -697,6 +697,15 @@ void ReadImpairments(MapReader& root, MapReader& r, Scene* s) {
       m.Fail(m.Node("samples"), "render.motion_blur.samples", "an odd count in [1, 31]",
              std::to_string(o.motion_blur.samples));
   });
+  section("rolling_shutter", [&](MapReader& m) {
+    const std::string most = "a time in [0, 1 / frame_rate_hz = " + Num(1.0 / o.frame_rate_hz) +
+                             "] s (the readout fits in one frame)";
+    o.rolling_shutter.readout_s = m.Double("readout_s", 0, 0, 1.0 / o.frame_rate_hz, most.c_str());
+    const int h = s->intrinsics.height;
+    o.rolling_shutter.bands =
+        m.Int("bands", std::min(o.rolling_shutter.bands, h), 1, h,
+              ("a band count in [1, camera.height = " + std::to_string(h) + "]").c_str());
+  });
   const auto list = [&](const char* key, size_t most, const auto& read) {
     if (!r.Has(key)) return;
     YAML::Node l = r.Node(key);
@@ -1210,7 +1219,9 @@ std::string SceneToJson(const Scene& s) {
     << ", \"max_gain\": " << Num(r.auto_exposure.max_gain)
     << "}, \"motion_blur\": {\"exposure_s\": " << Num(r.motion_blur.exposure_s)
     << ", \"samples\": " << r.motion_blur.samples
-    << ", \"hull\": " << (r.motion_blur.hull ? "true" : "false") << "}, \"lights\": [";
+    << ", \"hull\": " << (r.motion_blur.hull ? "true" : "false")
+    << "}, \"rolling_shutter\": {\"readout_s\": " << Num(r.rolling_shutter.readout_s)
+    << ", \"bands\": " << r.rolling_shutter.bands << "}, \"lights\": [";
   for (size_t i = 0; i < r.lights.size(); ++i) {
     const LightSpec& l = r.lights[i];
     j << (i ? ", " : "") << "{\"position\": " << Vec(l.position) << ", \"color\": " << Vec(l.color)

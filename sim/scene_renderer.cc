@@ -1,5 +1,6 @@
 #include "sim/scene_renderer.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "render/auto_exposure.h"
@@ -91,6 +92,8 @@ RenderView SceneRenderer::View(int index, const Pose& truth) const {
   v.noise_seed = DeriveSeed(s.sensor_seed, /*stream=*/1, static_cast<std::uint64_t>(index));
   for (const Pose& p : SubframePoses(s, index, truth))
     v.subframe_camera_from_tanker.push_back(CameraFromTanker(p, s.pitch_deg));
+  for (const Pose& p : RollingShutterPoses(s, index, truth))
+    v.band_camera_from_tanker.push_back(CameraFromTanker(p, s.pitch_deg));
   const double t = index / s.render.frame_rate_hz;
   constexpr double kTwoPi = 6.283185307179586;
   for (const LightSpec& l : s.render.lights) {
@@ -117,19 +120,40 @@ RenderView SceneRenderer::View(int index, const Pose& truth) const {
   return v;
 }
 
+namespace {
+
+// The trajectory's rate (per second) at frame `index`, by central differences (one-sided at the
+// ends); zero for a single frame.
+Eigen::Matrix<double, 6, 1> TrajectoryRate(const Scene& s, int index) {
+  const int n = static_cast<int>(s.trajectory.size());
+  if (n < 2) return Eigen::Matrix<double, 6, 1>::Zero();
+  const int lo = std::clamp(index - 1, 0, n - 1), hi = std::clamp(index + 1, 0, n - 1);
+  return (s.trajectory[hi].Vector() - s.trajectory[lo].Vector()) *
+         (s.render.frame_rate_hz / std::max(1, hi - lo));
+}
+
+}  // namespace
+
 std::vector<Pose> SubframePoses(const Scene& s, int index, const Pose& truth) {
   const MotionBlurOptions& b = s.render.motion_blur;
   std::vector<Pose> poses;
-  const int n = static_cast<int>(s.trajectory.size());
-  if (b.exposure_s <= 0 || b.samples <= 1 || n < 2) return poses;
-  // Rate (per second) by central differences, one-sided at the ends.
-  const int lo = std::max(0, index - 1), hi = std::min(n - 1, index + 1);
-  const Eigen::Matrix<double, 6, 1> rate = (s.trajectory[hi].Vector() - s.trajectory[lo].Vector()) *
-                                           (s.render.frame_rate_hz / std::max(1, hi - lo));
+  if (b.exposure_s <= 0 || b.samples <= 1 || s.trajectory.size() < 2) return poses;
+  const Eigen::Matrix<double, 6, 1> rate = TrajectoryRate(s, index);
   const int half = (b.samples - 1) / 2;
   for (int j = -half; j <= half; ++j)
     if (j != 0)
       poses.push_back(Pose::FromVector(truth.Vector() + rate * (b.exposure_s * j / b.samples)));
+  return poses;
+}
+
+std::vector<Pose> RollingShutterPoses(const Scene& s, int index, const Pose& truth) {
+  const RollingShutterOptions& o = s.render.rolling_shutter;
+  std::vector<Pose> poses;
+  if (o.readout_s <= 0) return poses;
+  const Eigen::Matrix<double, 6, 1> rate = TrajectoryRate(s, index);
+  for (int b = 0; b < o.bands; ++b)
+    poses.push_back(
+        Pose::FromVector(truth.Vector() + rate * (o.readout_s * ((b + 0.5) / o.bands - 0.5))));
   return poses;
 }
 

@@ -52,6 +52,11 @@ class SceneRenderer {
 // exposure. Empty when blur is off.
 std::vector<Pose> SubframePoses(const Scene& scene, int index, const Pose& truth);
 
+// The poses of a rolling shutter's bands of rows at frame `index`, top band first: `truth` plus the
+// trajectory's rate times readout ((b + 0.5) / bands - 0.5), the time at which band b is read
+// relative to the frame's. Empty for a global shutter.
+std::vector<Pose> RollingShutterPoses(const Scene& scene, int index, const Pose& truth);
+
 // Seed of one noise source for one frame, derived from the scene's master seed (SplitMix64), so
 // that every source has its own generator and the same scene and seed give the same bytes.
 std::uint64_t DeriveSeed(std::uint64_t master, std::uint64_t stream, std::uint64_t index);

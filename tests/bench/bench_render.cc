@@ -54,6 +54,7 @@ const std::vector<std::pair<const char*, std::vector<std::string>>> kImpairments
     {"bloom", {"render.bloom.spill=0.6"}},
     {"auto_exposure", {"render.auto_exposure.enabled=true"}},
     {"jpeg", {"render.jpeg_quality=80"}},
+    {"rolling_shutter", {"render.rolling_shutter.readout_s=0.03"}},
     {"boom", {"boom.follow=false", "boom.from=[80, -20, 6]", "boom.to=[80, 20, 6]"}},
     {"lights",
      {"render.lights=[{position: [25.1, -12.3, 0.6], color: [0, 1, 0.2]}, {position: [0, 10, "

@@ -195,6 +195,53 @@ TEST(ImpairmentsGl, RealisticDaySameSeedSameBytesOtherSeedDiffers) {
   EXPECT_GT(cv::norm(fa.rgb, fc.rgb, cv::NORM_INF), 0.0);
 }
 
+// Centroid of (with - without) in a window, over the three channels.
+Eigen::Vector2d Centroid(const cv::Mat& with, const cv::Mat& without, const Eigen::Vector2d& at,
+                         int half) {
+  double sw = 0, su = 0, sv = 0;
+  const int u0 = static_cast<int>(std::lround(at.x())), v0 = static_cast<int>(std::lround(at.y()));
+  for (int v = v0 - half; v <= v0 + half; ++v)
+    for (int u = u0 - half; u <= u0 + half; ++u)
+      for (int k = 0; k < 3; ++k) {
+        const double w = double(with.at<cv::Vec3b>(v, u)[k]) - without.at<cv::Vec3b>(v, u)[k];
+        sw += w, su += w * u, sv += w * v;
+      }
+  return {su / sw, sv / sw};
+}
+
+TEST(ImpairmentsGl, RollingShutterDrawsEachRowAtItsReadoutTime) {
+  // The tanker yawing 4 degrees per frame (100 deg/s) at 25 frames/s.
+  const int k = 5;
+  Scene s = Load(kPaper, {"render.beacon.intensity=0.4", "render.rolling_shutter.readout_s=0.04",
+                          "render.rolling_shutter.bands=384",
+                          "trajectory={segments: [{from: [0, 60, 40, 0, 0, 0], to: [0, 60, 40, 40, "
+                          "0, 0], step: [0, 0, 0, 4, 0, 0]}]}"});
+  Frames fr(s);
+  fr.Render(k);
+  const auto bands = RollingShutterPoses(s, k, s.trajectory[k]);
+  ASSERT_EQ(bands.size(), 384u);
+  const Intrinsics& K = s.intrinsics;
+  int checked = 0;
+  double max_shift = 0;
+  for (size_t b = 0; b < s.beacons.size(); ++b) {
+    if (!fr.f_lit.beacon_visible[b]) continue;
+    // The projection at the pose of the row it lands on (two fixed-point steps).
+    Eigen::Vector2d uv = fr.f_lit.beacon_uv[b];
+    for (int it = 0; it < 3; ++it) {
+      const int row = std::clamp(static_cast<int>(std::lround(uv.y())), 0, K.height - 1);
+      const Eigen::Vector3d pc =
+          (CameraFromTanker(bands[row], s.pitch_deg) * s.beacons[b].homogeneous()).head<3>();
+      uv = Eigen::Vector2d(K.fx * pc.x() / pc.z() + K.cx, K.fy * pc.y() / pc.z() + K.cy);
+    }
+    const Eigen::Vector2d c = Centroid(fr.f_lit.rgb, fr.f_dark.rgb, uv, 7);
+    EXPECT_LT((c - uv).norm(), 0.2) << "beacon " << b;
+    max_shift = std::max(max_shift, (uv - fr.f_lit.beacon_uv[b]).norm());
+    ++checked;
+  }
+  EXPECT_GE(checked, 5);
+  EXPECT_GT(max_shift, 1.0);  // rows far from the middle moved (the middle row is the frame's)
+}
+
 TEST(ImpairmentsGl, ABeaconBehindTheBoomIsInvisibleAndUndrawn) {
   Scene s = Load(std::string(MVRP_SOURCE_DIR) + "/scenes/contact_boom.yaml",
                  {"render.beacon.intensity=0.3"});

@@ -26,6 +26,7 @@ TEST(ImpairmentScene, DefaultsAreOff) {
   EXPECT_FALSE(r.auto_exposure.enabled);
   EXPECT_EQ(r.motion_blur.exposure_s, 0);
   EXPECT_EQ(r.jpeg_quality, 0);
+  EXPECT_EQ(r.rolling_shutter.readout_s, 0);
   EXPECT_TRUE(r.lights.empty());
   EXPECT_TRUE(r.beacon_faults.empty());
 }
@@ -35,6 +36,8 @@ TEST(ImpairmentScene, OutOfRangeValuesNameTheirKey) {
       {"render.motion_blur={exposure_s: 0.01, samples: 4}", "render.motion_blur.samples"},
       {"render.motion_blur={exposure_s: 0.5}", "render.motion_blur.exposure_s"},
       {"render.jpeg_quality=101", "render.jpeg_quality"},
+      {"render.rolling_shutter={readout_s: 0.1}", "render.rolling_shutter.readout_s"},
+      {"render.rolling_shutter={readout_s: 0.01, bands: 385}", "render.rolling_shutter.bands"},
       {"render.bloom={spill: 1.5}", "render.bloom.spill"},
       {"render.vignetting={strength: -0.1}", "render.vignetting.strength"},
       {"render.haze={visibility_m: -1}", "render.haze.visibility_m"},
