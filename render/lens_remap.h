@@ -18,7 +18,5 @@ struct LensRemap {
 // dst (output size) = src resampled through the map, bilinear in linear radiance (or nearest, for
 // depth); pixels whose ray falls outside src are 0.
 void ApplyLensRemap(const LensRemap& remap, const cv::Mat& src, bool nearest, cv::Mat* dst);
-// The same map for a source of `source_rows` rows stored bottom row first (as GL reads back).
-LensRemap FlippedSource(const LensRemap& remap, int source_rows);
 
 }  // namespace mvrp

@@ -1,5 +1,9 @@
 #include "sim/scene_renderer.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include "render/auto_exposure.h"
 #include "render/gltf_loader.h"
 
 #include <algorithm>
@@ -77,8 +81,12 @@ std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene,
   std::unique_ptr<SceneRenderer> r(new SceneRenderer);
   r->scene_ = &scene;
   const auto& hc = scene.render.hull_color;
+  std::map<std::string, MeshData> parts;
+  if (scene.boom.enabled)
+    for (const char* name : BoomPartNames()) parts[name];
   if (std::string e =
-          LoadGltfMesh(scene.render.mesh, &r->mesh_, {float(hc.x()), float(hc.y()), float(hc.z())});
+          LoadGltfMesh(scene.render.mesh, &r->mesh_, {float(hc.x()), float(hc.y()), float(hc.z())},
+                       scene.boom.enabled ? &parts : nullptr);
       !e.empty()) {
     *error = scene.Locate("render.mesh") + ": " + e;
     return nullptr;
@@ -99,6 +107,16 @@ std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene,
       (scene.render.msaa_samples >= 2 &&
        limit("render.msaa_samples", scene.render.msaa_samples, max_samples, "GL_MAX_SAMPLES")))
     return nullptr;
+  if (scene.boom.enabled) {
+    for (const char* name : BoomPartNames())
+      if (parts[name].indices.empty()) {
+        *error = scene.Locate("render.mesh") + ": the mesh has no node '" + name +
+                 "' (the boom section needs the boom's nodes; see assets/make_tanker.py)";
+        return nullptr;
+      } else {
+        r->boom_parts_.push_back(std::move(parts[name]));
+      }
+  }
   LensRemap remap;
   if (std::string e = LensFor(scene.intrinsics, &r->pinhole_, &remap); !e.empty()) {
     *error = scene.Locate("camera.k1") + ": camera: " + e;
@@ -109,7 +127,7 @@ std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene,
     return nullptr;
   r->context_ = std::move(context);
   r->renderer_ = Renderer::Create(r->context_.get(), r->mesh_, scene.render, r->pinhole_.width,
-                                  r->pinhole_.height, error, remap);
+                                  r->pinhole_.height, error, r->boom_parts_, remap);
   if (!r->renderer_) return nullptr;
   return r;
 }
@@ -131,11 +149,95 @@ RenderView SceneRenderer::View(int index, const Pose& truth) const {
   v.sun_camera = c_from_u * Eigen::Vector3d(std::sin(az) * std::cos(el),
                                             std::cos(az) * std::cos(el), std::sin(el));
   v.noise_seed = DeriveSeed(s.sensor_seed, /*stream=*/1, static_cast<std::uint64_t>(index));
+  for (const Pose& p : SubframePoses(s, index, truth))
+    v.subframe_camera_from_tanker.push_back(CameraFromTanker(p, s.pitch_deg));
+  for (const Pose& p : RollingShutterPoses(s, index, truth))
+    v.band_camera_from_tanker.push_back(CameraFromTanker(p, s.pitch_deg));
+  const double t = index / s.render.frame_rate_hz;
+  constexpr double kTwoPi = 6.283185307179586;
+  for (const LightSpec& l : s.render.lights) {
+    if (l.flash_hz > 0) {  // on for flash_s at the start of every cycle (frame times exact)
+      const double cycles = (t - l.phase_s) * l.flash_hz;
+      const double into = std::max(0.0, cycles - std::floor(cycles + 1e-9)) / l.flash_hz;
+      if (cycles < -1e-9 || into >= l.flash_s) continue;
+    }
+    v.lights.push_back({l.position, l.color * l.intensity, l.radius_m});
+  }
+  if (s.boom.enabled) {
+    const BoomPose bp =
+        BoomPoseAt(s.boom, index, static_cast<int>(s.trajectory.size()), UavFromTanker(truth));
+    v.part_tanker_from_rest = BoomTransforms(bp);
+    v.beacon_occluded =
+        BeaconsBehindBoom(boom_parts_, v.part_tanker_from_rest, v.camera_from_tanker, s.beacons);
+  }
+  if (!s.render.beacon_faults.empty()) {
+    v.beacon_gain.assign(s.beacons.size(), 1.0);
+    for (const BeaconFault& f : s.render.beacon_faults)
+      v.beacon_gain[f.beacon] =
+          f.failed ? 0.0 : 1.0 - f.depth * (0.5 + 0.5 * std::sin(kTwoPi * f.flicker_hz * t));
+  }
   return v;
 }
 
+namespace {
+
+// The trajectory's rate (per second) at frame `index`, by central differences (one-sided at the
+// ends); zero for a single frame.
+Eigen::Matrix<double, 6, 1> TrajectoryRate(const Scene& s, int index) {
+  const int n = static_cast<int>(s.trajectory.size());
+  if (n < 2) return Eigen::Matrix<double, 6, 1>::Zero();
+  const int lo = std::clamp(index - 1, 0, n - 1), hi = std::clamp(index + 1, 0, n - 1);
+  return (s.trajectory[hi].Vector() - s.trajectory[lo].Vector()) *
+         (s.render.frame_rate_hz / std::max(1, hi - lo));
+}
+
+}  // namespace
+
+std::vector<Pose> SubframePoses(const Scene& s, int index, const Pose& truth) {
+  const MotionBlurOptions& b = s.render.motion_blur;
+  std::vector<Pose> poses;
+  if (b.exposure_s <= 0 || b.samples <= 1 || s.trajectory.size() < 2) return poses;
+  const Eigen::Matrix<double, 6, 1> rate = TrajectoryRate(s, index);
+  const int half = (b.samples - 1) / 2;
+  for (int j = -half; j <= half; ++j)
+    if (j != 0)
+      poses.push_back(Pose::FromVector(truth.Vector() + rate * (b.exposure_s * j / b.samples)));
+  return poses;
+}
+
+std::vector<Pose> RollingShutterPoses(const Scene& s, int index, const Pose& truth) {
+  const RollingShutterOptions& o = s.render.rolling_shutter;
+  std::vector<Pose> poses;
+  if (o.readout_s <= 0) return poses;
+  const Eigen::Matrix<double, 6, 1> rate = TrajectoryRate(s, index);
+  for (int b = 0; b < o.bands; ++b)
+    poses.push_back(
+        Pose::FromVector(truth.Vector() + rate * (o.readout_s * ((b + 0.5) / o.bands - 0.5))));
+  return poses;
+}
+
 void SceneRenderer::Render(int index, const Pose& truth, RenderedFrame* out) {
-  renderer_->Render(View(index, truth), scene_->beacons, out);
+  const Scene& s = *scene_;
+  const AutoExposureOptions& ae = s.render.auto_exposure;
+  if (!ae.enabled) {
+    renderer_->Render(View(index, truth), s.beacons, out);
+    return;
+  }
+  // Run the loop from frame 0 up to `index` when frames come out of order.
+  const int n = static_cast<int>(s.trajectory.size());
+  if (index < ae_next_) {
+    ae_next_ = 0;
+    ae_gain_ = 1.0;
+  }
+  const double dt = 1.0 / s.render.frame_rate_hz;
+  while (ae_next_ <= index) {
+    const int f = ae_next_;
+    RenderView v = View(f, f == index || f >= n ? truth : s.trajectory[f]);
+    v.exposure_gain = ae_gain_;
+    renderer_->Render(v, s.beacons, out);
+    ae_gain_ = NextExposureGain(ae, s.render.sensor.exposure, ae_gain_, out->metered, dt);
+    ++ae_next_;
+  }
 }
 
 }  // namespace mvrp
