@@ -8,28 +8,12 @@
 #include <filesystem>
 #include <map>
 
+#include "render/file_kind.h"
+
 namespace mvrp {
 namespace {
 
 namespace fs = std::filesystem;
-
-// "a FIFO", "a character device", ... for a file that is not a regular one.
-std::string KindOf(const fs::file_status& st) {
-  switch (st.type()) {
-    case fs::file_type::directory:
-      return "a directory";
-    case fs::file_type::fifo:
-      return "a FIFO";
-    case fs::file_type::character:
-      return "a character device";
-    case fs::file_type::block:
-      return "a block device";
-    case fs::file_type::socket:
-      return "a socket";
-    default:
-      return "not a plain file";
-  }
-}
 
 // "" when `path` is a regular file of at most `max_bytes`, else why not.
 std::string CheckFile(const std::string& path, std::uintmax_t max_bytes) {
@@ -38,7 +22,7 @@ std::string CheckFile(const std::string& path, std::uintmax_t max_bytes) {
   if (ec || st.type() == fs::file_type::not_found)
     return ec && ec != std::errc::no_such_file_or_directory ? ec.message() : "no such file";
   if (st.type() == fs::file_type::directory) return "it is a directory";
-  if (st.type() != fs::file_type::regular) return "it is not a regular file (" + KindOf(st) + ")";
+  if (st.type() != fs::file_type::regular) return "it is not a regular file (" + FileKind(st) + ")";
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) return ec.message();
   if (size > max_bytes)

@@ -1,4 +1,5 @@
 #include "sim/calibration.h"
+#include "sim/format.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -15,10 +16,6 @@
 
 namespace mvrp {
 namespace {
-
-std::string At(const std::string& path, int line, int col, const std::string& what) {
-  return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what;
-}
 
 // Where `key:` starts a line (after indentation) in text; (1, 1) when it does not.
 std::pair<int, int> KeyPosition(const std::string& text, const std::string& key) {
@@ -53,16 +50,16 @@ std::string ReadOpenCvCalibration(const std::string& path, const std::string& te
                                   Calibration* out) {
   auto fail = [&](const std::string& key, const std::string& what) {
     const auto [l, c] = KeyPosition(text, key);
-    return At(path, l, c, key + ": " + what);
+    return Located(path, l, c, key + ": " + what);
   };
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ))
-      return At(path, 1, 1, "expected an OpenCV FileStorage YAML file (cannot open it)");
+      return Located(path, 1, 1, "expected an OpenCV FileStorage YAML file (cannot open it)");
   } catch (const cv::Exception& e) {
     std::string msg = e.what();
     std::replace(msg.begin(), msg.end(), '\n', ' ');
-    return At(path, 1, 1, "expected an OpenCV FileStorage YAML file (" + msg + ")");
+    return Located(path, 1, 1, "expected an OpenCV FileStorage YAML file (" + msg + ")");
   }
   int size[2] = {0, 0};
   const char* size_keys[2] = {"image_width", "image_height"};
@@ -103,17 +100,17 @@ std::string ReadRosCalibration(const std::string& path, Calibration* out) {
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::ParserException& e) {
-    return At(path, e.mark.line + 1, e.mark.column + 1, "malformed YAML: " + e.msg);
+    return Located(path, e.mark.line + 1, e.mark.column + 1, "malformed YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
     return path + ": cannot read (" + e.msg + ")";
   }
   auto at = [&](const YAML::Node& n, const std::string& key, const std::string& what) {
     const YAML::Mark m = n.IsDefined() && !n.IsNull() ? n.Mark() : root.Mark();
-    return At(path, std::max(0, m.line) + 1, std::max(0, m.column) + 1, key + ": " + what);
+    return Located(path, std::max(0, m.line) + 1, std::max(0, m.column) + 1, key + ": " + what);
   };
   if (!root.IsMap())
-    return At(path, 1, 1,
-              "expected a camera calibration (OpenCV FileStorage YAML or ROS camera_info)");
+    return Located(path, 1, 1,
+                   "expected a camera calibration (OpenCV FileStorage YAML or ROS camera_info)");
   int size[2] = {0, 0};
   const char* size_keys[2] = {"image_width", "image_height"};
   for (int i = 0; i < 2; ++i) {

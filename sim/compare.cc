@@ -1,4 +1,6 @@
 #include "sim/compare.h"
+#include "sim/format.h"
+#include "sim/scene.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -28,14 +30,6 @@ int Column(const std::vector<std::string>& fields, size_t i) {
   return c;
 }
 
-bool ParseDouble(const std::string& s, double* v) {
-  if (s.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  *v = std::strtod(s.c_str(), &end);
-  return errno == 0 && end == s.c_str() + s.size() && std::isfinite(*v);
-}
-
 std::string ReadLines(const std::string& path, std::vector<std::string>* lines) {
   std::ifstream in(path);
   if (!in) return path + ": cannot read (" + std::strerror(errno) + ")";
@@ -45,10 +39,6 @@ std::string ReadLines(const std::string& path, std::vector<std::string>* lines) 
     lines->push_back(line);
   }
   return "";
-}
-
-std::string At(const std::string& path, int line, int col, const std::string& what) {
-  return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what;
 }
 
 bool Matches(const std::string& pattern, const std::string& value) {
@@ -120,30 +110,32 @@ std::string ReadTolerancesCsv(const std::string& path, std::vector<Tolerance>* o
   std::vector<std::string> lines;
   if (std::string e = ReadLines(path, &lines); !e.empty()) return e;
   if (lines.empty() || lines[0].rfind("detector,estimator,metric,abs,rel", 0) != 0)
-    return At(path, 1, 1, "expected the header detector,estimator,metric,abs,rel[,better]");
+    return Located(path, 1, 1, "expected the header detector,estimator,metric,abs,rel[,better]");
   for (size_t i = 1; i < lines.size(); ++i) {
     const int ln = static_cast<int>(i) + 1;
     if (lines[i].empty() || lines[i][0] == '#') continue;
     const auto f = Split(lines[i]);
     if (f.size() < 5 || f.size() > 6)
-      return At(path, ln, 1, "expected 5 or 6 columns, got " + std::to_string(f.size()));
+      return Located(path, ln, 1, "expected 5 or 6 columns, got " + std::to_string(f.size()));
     Tolerance t;
     t.detector = f[0];
     t.estimator = f[1];
     t.metric = f[2];
     if (t.detector.empty() || t.estimator.empty() || t.metric.empty())
-      return At(path, ln, 1, "detector, estimator, metric: expected a name or *, got ''");
+      return Located(path, ln, 1, "detector, estimator, metric: expected a name or *, got ''");
     if (f[3] == "off") {
       t.off = true;
-    } else if (!ParseDouble(f[3], &t.abs) || t.abs < 0) {
-      return At(path, ln, Column(f, 3),
-                "abs: expected a non-negative number or off, got '" + f[3] + "'");
+    } else if (!ParseDecimal(f[3], &t.abs) || t.abs < 0) {
+      return Located(path, ln, Column(f, 3),
+                     "abs: expected a non-negative number or off, got '" + f[3] + "'");
     }
-    if (!t.off && (!ParseDouble(f[4], &t.rel) || t.rel < 0))
-      return At(path, ln, Column(f, 4), "rel: expected a non-negative number, got '" + f[4] + "'");
+    if (!t.off && (!ParseDecimal(f[4], &t.rel) || t.rel < 0))
+      return Located(path, ln, Column(f, 4),
+                     "rel: expected a non-negative number, got '" + f[4] + "'");
     if (f.size() == 6) {
       if (f[5] != "lower" && f[5] != "higher")
-        return At(path, ln, Column(f, 5), "better: expected lower or higher, got '" + f[5] + "'");
+        return Located(path, ln, Column(f, 5),
+                       "better: expected lower or higher, got '" + f[5] + "'");
       t.higher_is_better = f[5] == "higher";
     }
     out->push_back(t);
@@ -158,16 +150,16 @@ std::string ReadSummaryCsv(const std::string& dir, SummaryTable* out) {
   if (std::string e = ReadLines(path, &lines); !e.empty())
     return e + " (expected a sweep directory)";
   if (lines.empty() || lines[0].rfind("detector,estimator,", 0) != 0)
-    return At(path, 1, 1, "expected a summary.csv header starting detector,estimator,");
+    return Located(path, 1, 1, "expected a summary.csv header starting detector,estimator,");
   out->columns = Split(lines[0]);
   for (size_t i = 1; i < lines.size(); ++i) {
     const int ln = static_cast<int>(i) + 1;
     if (lines[i].empty()) continue;
     const auto f = Split(lines[i]);
     if (f.size() != out->columns.size())
-      return At(path, ln, 1,
-                "expected " + std::to_string(out->columns.size()) + " columns, got " +
-                    std::to_string(f.size()));
+      return Located(path, ln, 1,
+                     "expected " + std::to_string(out->columns.size()) + " columns, got " +
+                         std::to_string(f.size()));
     if (f[1] == "paper") continue;  // the paper's reference rows
     const auto key = std::make_pair(f[0], f[1]);
     auto& values = out->values[key];
@@ -175,9 +167,9 @@ std::string ReadSummaryCsv(const std::string& dir, SummaryTable* out) {
     for (size_t k = 2; k < f.size(); ++k) {
       double v = 0;
       if (f[k].empty()) continue;
-      if (!ParseDouble(f[k], &v))
-        return At(path, ln, Column(f, k),
-                  out->columns[k] + ": expected a number, got '" + f[k] + "'");
+      if (!ParseDecimal(f[k], &v))
+        return Located(path, ln, Column(f, k),
+                       out->columns[k] + ": expected a number, got '" + f[k] + "'");
       values[out->columns[k]] = v;
     }
   }

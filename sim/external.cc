@@ -1,4 +1,5 @@
 #include "sim/external.h"
+#include "sim/scene.h"
 
 #include <cctype>
 #include <cerrno>
@@ -41,14 +42,6 @@ std::vector<Field> SplitCsv(const std::string& line) {
     start = comma + 1;
   }
   return out;
-}
-
-bool ParseDouble(const std::string& s, double* v) {
-  if (s.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  *v = std::strtod(s.c_str(), &end);
-  return errno == 0 && end == s.c_str() + s.size() && std::isfinite(*v);
 }
 
 bool ParseWhole(const std::string& s, long* v) {
@@ -101,7 +94,7 @@ std::string ReadPointsCsv(const std::string& path, int n_frames,
     ExternalPoint p;
     double v[3] = {0, 0, 0};
     for (size_t k = 1; k < fields.size(); ++k)
-      if (!ParseDouble(fields[k].text, &v[k - 1]))
+      if (!ParseDecimal(fields[k].text, &v[k - 1]))
         return Located(
             path, ln, fields[k].column,
             std::string(keys[k]) + ": expected a finite number, got '" + fields[k].text + "'");

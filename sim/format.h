@@ -8,6 +8,11 @@
 
 namespace mvrp {
 
+// "FILE:LINE:COL: what", the located one-line error of every reader.
+inline std::string Located(const std::string& path, int line, int col, const std::string& what) {
+  return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what;
+}
+
 // Appends the formatted text to *out, whatever its length.
 __attribute__((format(printf, 2, 3))) inline void AppendFormat(std::string* out, const char* fmt,
                                                                ...) {

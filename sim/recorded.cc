@@ -1,4 +1,5 @@
 #include "sim/recorded.h"
+#include "sim/format.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -30,10 +31,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-std::string At(const std::string& path, int line, int col, const std::string& what) {
-  return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what;
-}
 
 bool ParseNumber(const std::string& s, double* v) {
   if (s.empty()) return false;
@@ -147,16 +144,17 @@ std::string ReadTruthPoses(const std::string& path, std::vector<Pose>* poses) {
     const size_t want = tum ? 8 : 6;
     if (!tum && poses->empty() && !f.empty() && !ParseNumber(f[0].first, v)) continue;  // header
     if (f.size() != want)
-      return At(path, ln, 1,
-                tum ? "expected 8 fields (t tx ty tz qx qy qz qw), got " + std::to_string(f.size())
-                    : "expected 6 columns (x,y,z,psi,theta,phi), got " + std::to_string(f.size()));
+      return Located(
+          path, ln, 1,
+          tum ? "expected 8 fields (t tx ty tz qx qy qz qw), got " + std::to_string(f.size())
+              : "expected 6 columns (x,y,z,psi,theta,phi), got " + std::to_string(f.size()));
     const char* tum_keys[8] = {"t", "tx", "ty", "tz", "qx", "qy", "qz", "qw"};
     const char* csv_keys[6] = {"x", "y", "z", "psi", "theta", "phi"};
     for (size_t i = 0; i < want; ++i)
       if (!ParseNumber(f[i].first, &v[i]))
-        return At(path, ln, f[i].second,
-                  std::string(tum ? tum_keys[i] : csv_keys[i]) +
-                      ": expected a finite number, got '" + f[i].first + "'");
+        return Located(path, ln, f[i].second,
+                       std::string(tum ? tum_keys[i] : csv_keys[i]) +
+                           ": expected a finite number, got '" + f[i].first + "'");
     if (!tum) {
       Eigen::Matrix<double, 6, 1> x;
       for (int i = 0; i < 6; ++i) x[i] = v[i];
@@ -165,8 +163,9 @@ std::string ReadTruthPoses(const std::string& path, std::vector<Pose>* poses) {
     }
     Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (std::fabs(q.norm() - 1) > 1e-3)
-      return At(path, ln, f[4].second,
-                "qx qy qz qw: expected a unit quaternion, got norm " + std::to_string(q.norm()));
+      return Located(
+          path, ln, f[4].second,
+          "qx qy qz qw: expected a unit quaternion, got norm " + std::to_string(q.norm()));
     Eigen::Matrix4d uav_from_tanker = Eigen::Matrix4d::Identity();
     uav_from_tanker.block<3, 3>(0, 0) = q.normalized().toRotationMatrix();
     uav_from_tanker.block<3, 1>(0, 3) = Eigen::Vector3d(v[1], v[2], v[3]);

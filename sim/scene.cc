@@ -19,6 +19,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "render/file_kind.h"
+
 namespace mvrp {
 namespace {
 
@@ -419,24 +421,6 @@ void AppendSegment(const Segment& seg, Scene* s) {
         (s->trajectory.back().Vector() - p.Vector()).norm() < 1e-9)
       continue;  // a segment starting where the last one ended
     s->trajectory.push_back(p);
-  }
-}
-
-// "a FIFO", "a character device", ... for messages about special files.
-std::string FileKind(const fs::file_status& st) {
-  switch (st.type()) {
-    case fs::file_type::directory:
-      return "a directory";
-    case fs::file_type::fifo:
-      return "a FIFO";
-    case fs::file_type::character:
-      return "a character device";
-    case fs::file_type::block:
-      return "a block device";
-    case fs::file_type::socket:
-      return "a socket";
-    default:
-      return "not a plain file";
   }
 }
 
