@@ -8,28 +8,12 @@
 #include <filesystem>
 #include <map>
 
-#include "render/file_kind.h"
+#include "render/input_file.h"
 
 namespace mvrp {
 namespace {
 
 namespace fs = std::filesystem;
-
-// "" when `path` is a regular file of at most `max_bytes`, else why not.
-std::string CheckFile(const std::string& path, std::uintmax_t max_bytes) {
-  std::error_code ec;
-  const auto st = fs::status(path, ec);
-  if (ec || st.type() == fs::file_type::not_found)
-    return ec && ec != std::errc::no_such_file_or_directory ? ec.message() : "no such file";
-  if (st.type() == fs::file_type::directory) return "it is a directory";
-  if (st.type() != fs::file_type::regular) return "it is not a regular file (" + FileKind(st) + ")";
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) return ec.message();
-  if (size > max_bytes)
-    return "it is " + std::to_string(size >> 20) + " MiB, more than the " +
-           std::to_string(max_bytes >> 20) + " MiB limit";
-  return "";
-}
 
 // Every file tinygltf reads (the .gltf/.glb and the buffers it names) goes through here: regular
 // files only, and all of them together at most kMaxGltfBytes.
@@ -39,7 +23,7 @@ struct ReadBudget {
 bool ReadWholeFileBounded(std::vector<unsigned char>* out, std::string* err,
                           const std::string& path, void* user) {
   auto* budget = static_cast<ReadBudget*>(user);
-  if (std::string e = CheckFile(path, budget->left); !e.empty()) {
+  if (std::string e = CheckInputFile(path, budget->left); !e.empty()) {
     if (err) *err += "'" + path + "' " + e;
     return false;
   }
@@ -294,7 +278,7 @@ struct Loader {
 std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
                          const std::array<float, 3>& default_color,
                          std::map<std::string, MeshData>* parts) {
-  if (std::string e = CheckFile(path, kMaxGltfBytes); !e.empty())
+  if (std::string e = CheckInputFile(path, kMaxGltfBytes); !e.empty())
     return path + ": cannot open glTF file (" + e + ")";
   tinygltf::TinyGLTF gltf;
   ReadBudget budget;

@@ -19,8 +19,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "render/file_kind.h"
-
 namespace mvrp {
 namespace {
 
@@ -422,10 +420,6 @@ void AppendSegment(const Segment& seg, Scene* s) {
       continue;  // a segment starting where the last one ended
     s->trajectory.push_back(p);
   }
-}
-
-std::string Mib(std::uintmax_t bytes) {
-  return Num(std::round(static_cast<double>(bytes) / (1 << 20) * 10) / 10) + " MiB";
 }
 
 // Reads a regular file of at most `max_bytes` (bounded even if it grows while being read).
@@ -1122,20 +1116,6 @@ bool ParseDecimal(const std::string& t, double* value) {
   if (!std::isfinite(v)) return false;  // 1e999
   *value = v;
   return true;
-}
-
-std::string CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
-  std::error_code ec;
-  const auto st = fs::status(path, ec);
-  if (ec || st.type() == fs::file_type::not_found)
-    return ec && ec != std::errc::no_such_file_or_directory ? ec.message() : "no such file";
-  if (st.type() == fs::file_type::directory) return "it is a directory";
-  if (st.type() != fs::file_type::regular) return "it is not a regular file (" + FileKind(st) + ")";
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) return ec.message();
-  if (size > max_bytes)
-    return "it is " + Mib(size) + ", more than the " + Mib(max_bytes) + " limit for this input";
-  return "";
 }
 
 std::string Scene::Locate(const std::string& key) const {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "estimator/imaging_model.h"
+#include "render/input_file.h"
 #include "render/render_options.h"
 #include "sim/boom.h"
 
@@ -109,11 +110,6 @@ bool IsUtf8(const std::string& s);
 // The one number syntax of scene files and trajectory CSVs: optional sign, decimal digits with an
 // optional fraction and exponent (1, -2.5, .5, 3e-2). No hex, inf, nan, or surrounding spaces.
 bool ParseDecimal(const std::string& text, double* value);
-
-// "" when `path` is a regular file of at most `max_bytes`, else why not: "no such file",
-// "it is a directory", "it is not a regular file (a FIFO)", "it is 300 MiB, more than the 256 MiB
-// limit for this input".
-std::string CheckInputFile(const std::string& path, std::uintmax_t max_bytes);
 
 // The estimator's options: defaults overridden by the `estimator:` section (validated on load).
 struct MvrpOptions;
