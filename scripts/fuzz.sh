@@ -35,7 +35,10 @@ for t in "${targets[@]}"; do
   log=$work/$t.log
   echo "fuzz: $t for ${seconds} s" >&2
   rc=0
-  TMPDIR=$work/tmp_$t build-fuzz/tests/fuzz/"$t" "${dict[@]}" -max_total_time="$seconds" \
+  # The outer timeout bounds the run even when the sanitizer's own reporting hangs (LeakSanitizer
+  # scanning a 2 GB heap after an out-of-memory): a run that needs it has failed.
+  TMPDIR=$work/tmp_$t timeout --kill-after=10 $((seconds + 120)) \
+    build-fuzz/tests/fuzz/"$t" "${dict[@]}" -max_total_time="$seconds" \
     -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 -detect_leaks=1 -print_final_stats=1 \
     -artifact_prefix="$artifacts/$t-" "$corpus" >"$log" 2>&1 || rc=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *\([0-9]*\).*/\1/p' "$log" | tail -1)

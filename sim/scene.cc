@@ -568,7 +568,10 @@ void ReadTrajectory(MapReader& root, const std::string& scene_dir, Scene* s, boo
         t.Fail(segs[i], "trajectory.segments", FrameCapText(s->max_frames),
                "at least " + std::to_string(frames) + " by " + parsed.back().key);
     }
-    for (const auto& seg : parsed) AppendSegment(seg, s);
+    // The file alone is only checked (its frames are counted against the largest cap): making up
+    // to 1e7 poses of a scene that is thrown away would cost seconds and a gigabyte (fuzz_scene).
+    if (!file_alone)
+      for (const auto& seg : parsed) AppendSegment(seg, s);
   } else if (t.Has("poses")) {
     YAML::Node poses = t.Node("poses");
     if (!poses.IsSequence() || poses.size() == 0)
