@@ -1,5 +1,6 @@
 #include "sim/scene.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include "estimator/mvrp.h"
@@ -942,6 +943,43 @@ std::string ApplyOverride(YAML::Node root, const std::string& assignment) {
 
 }  // namespace
 
+namespace {
+
+// Counts document starts (the parse events of yaml-cpp's parser, nothing built).
+struct DocumentCounter : YAML::EventHandler {
+  int documents = 0;
+  YAML::Mark second;
+  void OnDocumentStart(const YAML::Mark& m) override {
+    if (++documents == 2) second = m;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// True (and where) when the text holds more than one YAML document. Two documents at most are
+// parsed: YAML::LoadAll never returns on some malformed inputs (yaml-cpp 0.7; found by fuzz_scene).
+bool SecondDocument(const std::string& text, YAML::Mark* at) {
+  std::stringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  for (int i = 0; i < 2 && parser.HandleNextDocument(counter); ++i) {
+  }
+  if (counter.documents < 2) return false;
+  *at = counter.second;
+  return true;
+}
+
+}  // namespace
+
 std::string LoadScene(const std::string& path, Scene* scene,
                       const std::vector<std::string>& overrides) {
   try {
@@ -950,11 +988,11 @@ std::string LoadScene(const std::string& path, Scene* scene,
       return path + ": cannot open scene file (" + why + ")";
     YAML::Node root;
     try {
-      const std::vector<YAML::Node> docs = YAML::LoadAll(text);
-      if (docs.size() > 1)
-        return Where(path, docs[1].Mark()) +
+      root = YAML::Load(text);
+      YAML::Mark second;
+      if (SecondDocument(text, &second))
+        return Where(path, second) +
                ": a second YAML document (after ---): a scene file holds exactly one";
-      if (!docs.empty()) root = docs[0];
     } catch (const YAML::ParserException& e) {
       return Where(path, e.mark) + ": malformed YAML: " + ShownText(e.msg, 200);
     }

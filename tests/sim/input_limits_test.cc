@@ -224,7 +224,7 @@ TEST_F(InputLimits, AmbiguousInputIsRejected) {
              "beacons[2]: expected a beacon at least 1 mm from every other, got the position of "
              "beacons[0]");
   EXPECT_HAS(Error(m + "---\nname: other\n"),
-             "s.yaml:13:1: a second YAML document (after ---): a scene file holds exactly one");
+             "s.yaml:12:1: a second YAML document (after ---): a scene file holds exactly one");
   EXPECT_HAS(Error(m + "name: \xff\xfe\n"),
              "s.yaml:12:7: name: expected UTF-8 text, got '\\xff\\xfe'");
   EXPECT_EQ(JsonString("a\xff\x7f\xc3\xa9"), "\"a\\ufffd\\u007f\xc3\xa9\"");
@@ -353,6 +353,15 @@ TEST_F(InputLimits, UnknownCommandIsNamed) {
   EXPECT_EQ(err,
             "mvrp: unknown command 'bogus' (expected one of scene, truth, render, sweep, estimate, "
             "run, compare, view; see mvrp --help)\n");
+}
+
+// Found by fuzz_scene: yaml-cpp's LoadAll never returns on this malformed file (it builds null
+// documents without end); the loader parses two documents at most.
+TEST(YamlDocuments, MalformedDocumentsEndTheLoad) {
+  Scene s;
+  const std::string e = LoadScene(
+      std::string(MVRP_SOURCE_DIR) + "/tests/fuzz/corpus/fuzz_scene/regress_loadall_loop.yaml", &s);
+  EXPECT_NE(e.find("a second YAML document"), std::string::npos) << e;
 }
 
 }  // namespace
