@@ -205,7 +205,7 @@ def run_task(d, t, mvrp):
     os.makedirs(os.path.join(d, "failed"), exist_ok=True)
     out = os.path.join(d, "runs", t["id"])
     cmd = [mvrp, "sweep", t["scene"], "--out", out, "--seed", t["seed"], "--detectors",
-           t["detectors"], "--quiet", "--no-plots", "--force"]
+           t["detectors"], "--quiet", "--no-plots", "--force", "--jobs", "1"]  # one core a task
     if t["frames"]:
         cmd += ["--frames", t["frames"]]
     for kv in json.loads(t["settings"]):
