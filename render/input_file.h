@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <system_error>
+#include <vector>
 
 namespace mvrp {
 
@@ -52,6 +54,24 @@ inline std::string CheckInputFile(const std::string& path, std::uintmax_t max_by
   if (ec) return ec.message();
   if (size > max_bytes)
     return "it is " + Mib(size) + ", more than the " + Mib(max_bytes) + " limit for this input";
+  return "";
+}
+
+// The lines of a text input file (a CSV of points, of tolerances, of poses): checked as above first
+// (so /dev/zero or a FIFO is refused, not read), "\r" at line ends dropped. "" or the error,
+// naming the file.
+inline std::string ReadInputLines(const std::string& path, std::uintmax_t max_bytes,
+                                  std::vector<std::string>* lines) {
+  if (std::string e = CheckInputFile(path, max_bytes); !e.empty())
+    return path + ": cannot read (" + e + ")";
+  std::ifstream in(path);
+  if (!in) return path + ": cannot read";
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    lines->push_back(line);
+  }
+  if (in.bad()) return path + ": read error";
   return "";
 }
 

@@ -1,4 +1,5 @@
 #include "sim/compare.h"
+#include "render/input_file.h"
 #include "sim/format.h"
 #include "sim/scene.h"
 
@@ -28,17 +29,6 @@ int Column(const std::vector<std::string>& fields, size_t i) {
   int c = 1;
   for (size_t k = 0; k < i; ++k) c += static_cast<int>(fields[k].size()) + 1;
   return c;
-}
-
-std::string ReadLines(const std::string& path, std::vector<std::string>* lines) {
-  std::ifstream in(path);
-  if (!in) return path + ": cannot read (" + std::strerror(errno) + ")";
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines->push_back(line);
-  }
-  return "";
 }
 
 bool Matches(const std::string& pattern, const std::string& value) {
@@ -108,7 +98,7 @@ std::vector<Tolerance> DefaultTolerances() {
 
 std::string ReadTolerancesCsv(const std::string& path, std::vector<Tolerance>* out) {
   std::vector<std::string> lines;
-  if (std::string e = ReadLines(path, &lines); !e.empty()) return e;
+  if (std::string e = ReadInputLines(path, 256u << 20, &lines); !e.empty()) return e;
   if (lines.empty() || lines[0].rfind("detector,estimator,metric,abs,rel", 0) != 0)
     return Located(path, 1, 1, "expected the header detector,estimator,metric,abs,rel[,better]");
   for (size_t i = 1; i < lines.size(); ++i) {
@@ -147,7 +137,7 @@ std::string ReadSummaryCsv(const std::string& dir, SummaryTable* out) {
   const std::string path = dir + "/summary.csv";
   *out = SummaryTable();
   std::vector<std::string> lines;
-  if (std::string e = ReadLines(path, &lines); !e.empty())
+  if (std::string e = ReadInputLines(path, 256u << 20, &lines); !e.empty())
     return e + " (expected a sweep directory)";
   if (lines.empty() || lines[0].rfind("detector,estimator,", 0) != 0)
     return Located(path, 1, 1, "expected a summary.csv header starting detector,estimator,");

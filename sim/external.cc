@@ -1,4 +1,5 @@
 #include "sim/external.h"
+#include "render/input_file.h"
 #include "sim/scene.h"
 
 #include <cctype>
@@ -55,26 +56,13 @@ std::string Located(const std::string& path, int line, int col, const std::strin
   return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what;
 }
 
-// Reads the lines of a file, "" or the error.
-std::string ReadLines(const std::string& path, std::vector<std::string>* lines) {
-  std::ifstream in(path);
-  if (!in) return path + ": cannot read (" + std::strerror(errno) + ")";
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines->push_back(line);
-  }
-  if (in.bad()) return path + ": read error";
-  return "";
-}
-
 }  // namespace
 
 std::string ReadPointsCsv(const std::string& path, int n_frames,
                           std::map<int, std::vector<ExternalPoint>>* points) {
   points->clear();
   std::vector<std::string> lines;
-  if (std::string err = ReadLines(path, &lines); !err.empty()) return err;
+  if (std::string err = ReadInputLines(path, 256u << 20, &lines); !err.empty()) return err;
   const char* keys[4] = {"frame", "u", "v", "score"};
   for (size_t i = 0; i < lines.size(); ++i) {
     const int ln = static_cast<int>(i) + 1;
@@ -109,7 +97,7 @@ std::string ReadVisibilityCsv(const std::string& path, int n_beacons, Visibility
   visible->clear();
   std::map<int, int> count;
   std::vector<std::string> lines;
-  if (std::string err = ReadLines(path, &lines); !err.empty()) return err;
+  if (std::string err = ReadInputLines(path, 256u << 20, &lines); !err.empty()) return err;
   if (lines.empty() || lines[0].rfind("frame,beacon,u,v,depth,visible", 0) != 0)
     return Located(path, 1, 1,
                    "expected the header frame,beacon,u,v,depth,visible (a truth.csv of "
