@@ -13,23 +13,15 @@ inline std::string Located(const std::string& path, int line, int col, const std
   return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what;
 }
 
-// Appends the formatted text to *out, whatever its length.
-__attribute__((format(printf, 2, 3))) inline void AppendFormat(std::string* out, const char* fmt,
-                                                               ...) {
+// Appends the formatted text to *out, whatever its length (the one implementation of both below).
+inline void AppendFormatV(std::string* out, const char* fmt, va_list args) {
   char small[256];
-  va_list args;
-  va_start(args, fmt);
   va_list again;
   va_copy(again, args);
   const int n = std::vsnprintf(small, sizeof small, fmt, args);
-  va_end(args);
-  if (n < 0) {
-    va_end(again);
-    return;
-  }
-  if (static_cast<size_t>(n) < sizeof small) {
+  if (n >= 0 && static_cast<size_t>(n) < sizeof small) {
     out->append(small, static_cast<size_t>(n));
-  } else {
+  } else if (n >= 0) {
     const size_t at = out->size();
     out->resize(at + static_cast<size_t>(n) + 1);
     std::vsnprintf(&(*out)[at], static_cast<size_t>(n) + 1, fmt, again);
@@ -38,24 +30,22 @@ __attribute__((format(printf, 2, 3))) inline void AppendFormat(std::string* out,
   va_end(again);
 }
 
+// Appends the formatted text to *out, whatever its length.
+__attribute__((format(printf, 2, 3))) inline void AppendFormat(std::string* out, const char* fmt,
+                                                               ...) {
+  va_list args;
+  va_start(args, fmt);
+  AppendFormatV(out, fmt, args);
+  va_end(args);
+}
+
 // The formatted text as a string.
 __attribute__((format(printf, 1, 2))) inline std::string Format(const char* fmt, ...) {
   std::string out;
-  char small[256];
   va_list args;
   va_start(args, fmt);
-  va_list again;
-  va_copy(again, args);
-  const int n = std::vsnprintf(small, sizeof small, fmt, args);
+  AppendFormatV(&out, fmt, args);
   va_end(args);
-  if (n >= 0 && static_cast<size_t>(n) < sizeof small) {
-    out.assign(small, static_cast<size_t>(n));
-  } else if (n >= 0) {
-    out.resize(static_cast<size_t>(n) + 1);
-    std::vsnprintf(&out[0], out.size(), fmt, again);
-    out.resize(static_cast<size_t>(n));
-  }
-  va_end(again);
   return out;
 }
 

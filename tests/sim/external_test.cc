@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "sim/scene_renderer.h"
+#include "tests/sim/frames_csv.h"
 #include "vision/detector.h"
 #include "vision/v_channel.h"
 
@@ -23,17 +24,6 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("mvrp_external_" + name);
   std::ofstream(p) << text;
   return p.string();
-}
-
-// frames.csv without the three timing columns.
-std::string WithoutTimings(const std::string& csv) {
-  std::stringstream in(csv), out;
-  std::string line;
-  while (std::getline(in, line)) {
-    for (int k = 0; k < 3; ++k) line = line.substr(0, line.rfind(','));
-    out << line << "\n";
-  }
-  return out.str();
 }
 
 TEST(PointsCsv, ReadsFramesInFileOrderWithOptionalScore) {

@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "tests/sim/frames_csv.h"
 #include "vision/detector.h"
 
 namespace mvrp {
@@ -22,17 +23,6 @@ Scene Paper() {
   Scene s;
   EXPECT_EQ(LoadScene(kPaper, &s), "");
   return s;
-}
-
-// frames.csv without the three timing columns (measurements, not results; the last three).
-std::string WithoutTimings(const std::string& csv) {
-  std::stringstream in(csv), out;
-  std::string line;
-  while (std::getline(in, line)) {
-    for (int k = 0; k < 3; ++k) line = line.substr(0, line.rfind(','));
-    out << line << "\n";
-  }
-  return out.str();
 }
 
 TEST(SweepArgs, FrameRanges) {
