@@ -104,13 +104,21 @@ class Cli(unittest.TestCase):
         out = os.path.join(self.tmp, "r")
         as_nobody = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", MVRP, "sweep",
                      "--out", out, *FEW, "--no-plots"]
-        r = subprocess.run(as_nobody, capture_output=True, text=True)
+        # Under the sanitizers the suppressions file must be readable by nobody too: a copy here.
+        env = dict(os.environ)
+        supp = os.path.join(ROOT, "tests", "lsan.supp")
+        if "LSAN_OPTIONS" in env and os.path.isfile(supp):
+            shutil.copy(supp, os.path.join(self.tmp, "lsan.supp"))
+            os.chmod(os.path.join(self.tmp, "lsan.supp"), 0o644)
+            env["LSAN_OPTIONS"] = env["LSAN_OPTIONS"].replace(
+                supp, os.path.join(self.tmp, "lsan.supp"))
+        r = subprocess.run(as_nobody, capture_output=True, text=True, env=env)
         if r.returncode != 0 and "Permission denied" in r.stderr:
             self.skipTest("the build is not readable by nobody: " + r.stderr)
         self.assertEqual(r.returncode, 0, r.stderr)
         os.chmod(out, 0o555)
         before = sorted(os.listdir(out))
-        r = subprocess.run(as_nobody + ["--force"], capture_output=True, text=True)
+        r = subprocess.run(as_nobody + ["--force"], capture_output=True, text=True, env=env)
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assertIn("read-only", r.stderr)
         self.assertEqual(sorted(os.listdir(out)), before)
