@@ -108,10 +108,11 @@ class Cli(unittest.TestCase):
         env = dict(os.environ)
         supp = os.path.join(ROOT, "tests", "lsan.supp")
         if "LSAN_OPTIONS" in env and os.path.isfile(supp):
-            shutil.copy(supp, os.path.join(self.tmp, "lsan.supp"))
-            os.chmod(os.path.join(self.tmp, "lsan.supp"), 0o644)
-            env["LSAN_OPTIONS"] = env["LSAN_OPTIONS"].replace(
-                supp, os.path.join(self.tmp, "lsan.supp"))
+            copy = self.tmp + ".lsan.supp"  # beside the work dir, which the test lists
+            shutil.copy(supp, copy)
+            os.chmod(copy, 0o644)
+            self.addCleanup(os.remove, copy)
+            env["LSAN_OPTIONS"] = env["LSAN_OPTIONS"].replace(supp, copy)
         r = subprocess.run(as_nobody, capture_output=True, text=True, env=env)
         if r.returncode != 0 and "Permission denied" in r.stderr:
             self.skipTest("the build is not readable by nobody: " + r.stderr)
