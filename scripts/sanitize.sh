@@ -13,10 +13,14 @@ cmake --build build-asan -j"$jobs"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+# LeakSanitizer's stop-the-world tracer crashes at exit of a process that still has llvmpipe's
+# rasteriser and shader-cache threads ("Tracer caught signal 11", seen in CI twice in a row on the
+# same tests). llvmpipe draws the same pixels on the calling thread (LP_NUM_THREADS=0) and without
+# the disk cache, so under the sanitizers Mesa starts no thread at all.
+export LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true
 rc=0
-# A failed test runs once more (--repeat until-pass:2): LeakSanitizer's stop-the-world tracer now
-# and then crashes at exit of a process with llvmpipe's threads ("Tracer caught signal 11"), a
-# fault of the checker, not of the test; a real report repeats and still fails.
+# A failed test still runs once more (--repeat until-pass:2), for any other fault of the checker;
+# a real report repeats and still fails.
 ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 --repeat until-pass:2 -E '^(ClangFormat|PythonBindings|ViewGl\..*)$' || rc=1
 # The viewer (GLFW, Mesa's GLX driver under Xvfb) runs under ASan+UBSan without the leak check:
 # glfwTerminate unloads the GLX driver, so its allocations are no longer attributable at exit and
