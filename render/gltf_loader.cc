@@ -7,6 +7,9 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
 
 #include "render/input_file.h"
 
@@ -43,9 +46,62 @@ bool FileExistsStat(const std::string& path, void*) {
   return fs::exists(path, ec);
 }
 
-// Images are not used (the colour is the material's factor): they are never decoded.
-bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-               const unsigned char*, int, void*) {
+// Images are decoded by OpenCV (PNG and JPEG, the two glTF allows; 8 or 16 bits, grey, grey +
+// alpha, RGB or RGBA) into 8-bit RGBA, at most kMaxTextureSide per side.
+constexpr int kMaxTextureSide = 16384;
+bool DecodeImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+                 const unsigned char* bytes, int size, void*) {
+  const std::string what =
+      "image " + std::to_string(index) +
+      (image->uri.empty() || image->uri.size() > 80 || image->uri.rfind("data:", 0) == 0
+           ? std::string()
+           : " ('" + image->uri + "')");
+  cv::Mat m;
+  if (bytes && size > 0) {
+    try {
+      m = cv::imdecode(cv::Mat(1, size, CV_8UC1, const_cast<unsigned char*>(bytes)),
+                       cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      m.release();
+    }
+  }
+  if (m.empty() || m.dims != 2) {
+    if (err) *err += what + ": expected a PNG or JPEG image, which could not be decoded";
+    return false;
+  }
+  if (m.cols > kMaxTextureSide || m.rows > kMaxTextureSide) {
+    if (err)
+      *err += what + ": expected at most " + std::to_string(kMaxTextureSide) +
+              " texels per side, got " + std::to_string(m.cols) + "x" + std::to_string(m.rows);
+    return false;
+  }
+  if (m.depth() == CV_16U)
+    m.convertTo(m, CV_8U, 1.0 / 257.0);
+  else if (m.depth() != CV_8U) {
+    if (err) *err += what + ": expected 8 or 16 bits per channel";
+    return false;
+  }
+  cv::Mat rgba;
+  switch (m.channels()) {
+    case 1: cv::cvtColor(m, rgba, cv::COLOR_GRAY2RGBA); break;
+    case 2: {  // grey + alpha
+      std::vector<cv::Mat> ga;
+      cv::split(m, ga);
+      cv::merge(std::vector<cv::Mat>{ga[0], ga[0], ga[0], ga[1]}, rgba);
+      break;
+    }
+    case 3: cv::cvtColor(m, rgba, cv::COLOR_BGR2RGBA); break;
+    case 4: cv::cvtColor(m, rgba, cv::COLOR_BGRA2RGBA); break;
+    default:
+      if (err) *err += what + ": expected 1 to 4 channels";
+      return false;
+  }
+  image->width = rgba.cols;
+  image->height = rgba.rows;
+  image->component = 4;
+  image->bits = 8;
+  image->pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  image->image.assign(rgba.datastart, rgba.dataend);
   return true;
 }
 
@@ -53,29 +109,58 @@ bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int
 // such values make the mesh vanish or the depth range collapse.
 constexpr double kMaxCoordinateM = 1e5;
 
-// Reads accessor `index` as floats (VEC3) or indices (SCALAR); false when the layout is
-// unsupported.
-bool ReadFloat3(const tinygltf::Model& m, int index, std::vector<Eigen::Vector3f>* out) {
+// Reads accessor `index` as `n` floats per element: float components, or (where `normalized_ok`)
+// normalised unsigned byte / short as the specification allows for texture coordinates and
+// colours. false when the layout is unsupported or the data lies outside its buffer.
+bool ReadFloats(const tinygltf::Model& m, int index, int n, bool normalized_ok,
+                std::vector<float>* out) {
   if (index < 0 || index >= static_cast<int>(m.accessors.size())) return false;
   const auto& a = m.accessors[index];
-  if (a.type != TINYGLTF_TYPE_VEC3 || a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT ||
-      a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size()))
+  if (tinygltf::GetNumComponentsInType(a.type) != n || a.bufferView < 0 ||
+      a.bufferView >= static_cast<int>(m.bufferViews.size()))
     return false;
+  const int ct = a.componentType;
+  const bool is_float = ct == TINYGLTF_COMPONENT_TYPE_FLOAT;
+  if (!is_float && !(normalized_ok && a.normalized &&
+                     (ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                      ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)))
+    return false;
+  const size_t csize = static_cast<size_t>(tinygltf::GetComponentSizeInBytes(ct));
+  const size_t esize = csize * n;
   const auto& v = m.bufferViews[a.bufferView];
   if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size())) return false;
   const auto& b = m.buffers[v.buffer].data;
-  const size_t stride = a.ByteStride(v) > 0 ? a.ByteStride(v) : 12;
+  const size_t stride = a.ByteStride(v) > 0 ? a.ByteStride(v) : esize;
   const size_t start = v.byteOffset + a.byteOffset;
   // Written so that a huge count cannot wrap the bound around (64-bit overflow).
-  if (a.count > 0 && (start > b.size() || b.size() - start < 12 ||
-                      (a.count - 1) > (b.size() - start - 12) / stride))
+  if (a.count > 0 && (start > b.size() || b.size() - start < esize ||
+                      (a.count - 1) > (b.size() - start - esize) / stride))
     return false;
-  out->resize(a.count);
+  out->resize(a.count * n);
   for (size_t i = 0; i < a.count; ++i) {
-    float f[3];
-    std::memcpy(f, b.data() + start + stride * i, 12);
-    (*out)[i] = Eigen::Vector3f(f[0], f[1], f[2]);
+    const unsigned char* p = b.data() + start + stride * i;
+    for (int k = 0; k < n; ++k) {
+      float f;
+      if (is_float) {
+        std::memcpy(&f, p + 4 * k, 4);
+      } else if (csize == 1) {
+        f = p[k] / 255.0f;
+      } else {
+        std::uint16_t s;
+        std::memcpy(&s, p + 2 * k, 2);
+        f = s / 65535.0f;
+      }
+      (*out)[i * n + k] = f;
+    }
   }
+  return true;
+}
+
+bool ReadFloat3(const tinygltf::Model& m, int index, std::vector<Eigen::Vector3f>* out) {
+  std::vector<float> f;
+  if (!ReadFloats(m, index, 3, /*normalized_ok=*/false, &f)) return false;
+  out->resize(f.size() / 3);
+  for (size_t i = 0; i < out->size(); ++i) (*out)[i] = Eigen::Vector3f(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
   return true;
 }
 
@@ -128,11 +213,41 @@ Eigen::Matrix4d NodeMatrix(const tinygltf::Node& n) {
   return t.matrix();
 }
 
+// KHR_texture_transform of a texture info as MeshData's 2x3 matrix (offset, rotation, scale:
+// uv' = T R S uv), and its texCoord override.
+void TextureTransform(const tinygltf::ExtensionMap& ext, TextureSlot* slot) {
+  const auto it = ext.find("KHR_texture_transform");
+  if (it == ext.end() || !it->second.IsObject()) return;
+  const tinygltf::Value& v = it->second;
+  const auto pair = [&](const char* key, double d0, double d1) {
+    if (!v.Has(key)) return std::array<double, 2>{d0, d1};
+    const tinygltf::Value& a = v.Get(key);
+    if (!a.IsArray() || a.ArrayLen() != 2 || !a.Get(0).IsNumber() || !a.Get(1).IsNumber())
+      return std::array<double, 2>{d0, d1};
+    return std::array<double, 2>{a.Get(0).GetNumberAsDouble(), a.Get(1).GetNumberAsDouble()};
+  };
+  const auto offset = pair("offset", 0, 0), scale = pair("scale", 1, 1);
+  const double r = v.Has("rotation") && v.Get("rotation").IsNumber()
+                       ? v.Get("rotation").GetNumberAsDouble()
+                       : 0.0;
+  const double c = std::cos(r), s = std::sin(r);
+  const double m[6] = {c * scale[0], s * scale[1], offset[0], -s * scale[0], c * scale[1], offset[1]};
+  for (int k = 0; k < 6; ++k) slot->transform[k] = std::isfinite(m[k]) ? float(m[k]) : (k % 4 == 0);
+  if (v.Has("texCoord") && v.Get("texCoord").IsInt()) slot->texcoord = v.Get("texCoord").GetNumberAsInt();
+}
+
+// The extensions the renderer implements; any other in extensionsUsed is reported, and one in
+// extensionsRequired refuses the file (the specification's rule).
+bool Supported(const std::string& ext) {
+  return ext == "KHR_texture_transform" || ext == "KHR_materials_emissive_strength";
+}
+
 struct Loader {
   const tinygltf::Model& model;
   const std::string& path;
   std::array<float, 3> default_color;
-  MeshData* mesh;
+  MeshData* mesh;    // where the current node's geometry goes (the main mesh or a part)
+  MeshData* tables;  // the main mesh: materials, textures, images, nodes
   std::string error;
   int depth = 0;
   std::map<std::string, MeshData>* parts = nullptr;  // nodes kept apart, by name
@@ -140,8 +255,126 @@ struct Loader {
   // reached twice is an error, which also bounds the work (a fan-out of repeated children would
   // otherwise visit 2^depth nodes).
   std::vector<bool> visited;
+  std::set<std::string> reported;
 
-  void Node(int index, const Eigen::Matrix4d& parent) {
+  void Unsupported(const std::string& what) {
+    if (reported.insert(what).second) tables->unsupported.push_back(what);
+  }
+
+  // glTF axes -> tanker frame.
+  static Eigen::Matrix4d Axes() {
+    Eigen::Matrix4d axes = Eigen::Matrix4d::Zero();
+    axes(0, 0) = -1;
+    axes(1, 2) = 1;
+    axes(2, 1) = 1;
+    axes(3, 3) = 1;
+    return axes;
+  }
+
+  bool Slot(const std::string& material, const char* key, int index, int texcoord,
+            const tinygltf::ExtensionMap& ext, double scale, TextureSlot* slot) {
+    if (index < 0) return true;
+    if (index >= static_cast<int>(model.textures.size())) {
+      error = path + ": material '" + material + "' " + key + ": expected a texture index below " +
+              std::to_string(model.textures.size()) + ", got " + std::to_string(index);
+      return false;
+    }
+    slot->texture = index;
+    slot->texcoord = texcoord;
+    slot->scale = std::isfinite(scale) ? float(scale) : 1.0f;
+    TextureTransform(ext, slot);
+    if (slot->texcoord < 0 || slot->texcoord > 1) {
+      Unsupported("TEXCOORD_" + std::to_string(slot->texcoord) + " (material '" + material + "' " +
+                  key + "; only sets 0 and 1 are read: set 0 used)");
+      slot->texcoord = 0;
+    }
+    return true;
+  }
+
+  // Materials, textures and images into the main mesh's tables.
+  bool Tables() {
+    for (size_t i = 0; i < model.images.size(); ++i) {
+      const auto& im = model.images[i];
+      MeshImage out;
+      out.name = !im.name.empty() ? im.name : im.uri.rfind("data:", 0) == 0 ? "" : im.uri;
+      if (out.name.empty()) out.name = "image " + std::to_string(i);
+      if (im.component == 4 && im.bits == 8 && im.width > 0 && im.height > 0 &&
+          im.image.size() == size_t(im.width) * im.height * 4) {
+        out.width = im.width;
+        out.height = im.height;
+        out.rgba = im.image;
+      }
+      tables->images.push_back(std::move(out));
+    }
+    for (size_t i = 0; i < model.textures.size(); ++i) {
+      const auto& t = model.textures[i];
+      MeshTexture out;
+      if (t.source < 0 || t.source >= static_cast<int>(model.images.size()) ||
+          tables->images[t.source].rgba.empty()) {
+        Unsupported("texture " + std::to_string(i) +
+                    " without a decoded PNG or JPEG image (drawn as if absent)");
+      } else {
+        out.image = t.source;
+      }
+      if (t.sampler >= 0 && t.sampler < static_cast<int>(model.samplers.size())) {
+        const auto& sm = model.samplers[t.sampler];
+        if (sm.magFilter == 9728 || sm.magFilter == 9729) out.mag_filter = sm.magFilter;
+        if (sm.minFilter >= 9728 && sm.minFilter <= 9987 &&
+            (sm.minFilter <= 9729 || sm.minFilter >= 9984))
+          out.min_filter = sm.minFilter;
+        for (auto [in, o] : {std::pair{sm.wrapS, &out.wrap_s}, std::pair{sm.wrapT, &out.wrap_t}})
+          if (in == 33071 || in == 33648 || in == 10497) *o = in;
+      }
+      for (const auto& kv : t.extensions) Unsupported("texture extension " + kv.first + " (ignored)");
+      tables->textures.push_back(out);
+    }
+    for (size_t i = 0; i < model.materials.size(); ++i) {
+      const auto& m = model.materials[i];
+      const auto& pbr = m.pbrMetallicRoughness;
+      MeshMaterial out;
+      out.name = m.name.empty() ? "material " + std::to_string(i) : m.name;
+      if (pbr.baseColorFactor.size() == 4 && std::isfinite(pbr.baseColorFactor[3]))
+        out.base_alpha = float(std::clamp(pbr.baseColorFactor[3], 0.0, 1.0));
+      if (std::isfinite(pbr.metallicFactor)) out.metallic = float(std::clamp(pbr.metallicFactor, 0.0, 1.0));
+      if (std::isfinite(pbr.roughnessFactor))
+        out.roughness = float(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
+      double strength = 1.0;
+      if (const auto it = m.extensions.find("KHR_materials_emissive_strength");
+          it != m.extensions.end() && it->second.Has("emissiveStrength") &&
+          it->second.Get("emissiveStrength").IsNumber())
+        strength = it->second.Get("emissiveStrength").GetNumberAsDouble();
+      if (m.emissiveFactor.size() == 3)
+        for (int k = 0; k < 3; ++k) {
+          const double e = m.emissiveFactor[k] * strength;
+          out.emissive[k] = std::isfinite(e) ? float(std::clamp(e, 0.0, 1e4)) : 0.0f;
+        }
+      if (m.alphaMode == "MASK")
+        out.alpha_mode = AlphaMode::kMask;
+      else if (m.alphaMode == "BLEND")
+        out.alpha_mode = AlphaMode::kBlend;
+      if (std::isfinite(m.alphaCutoff)) out.alpha_cutoff = float(m.alphaCutoff);
+      out.double_sided = m.doubleSided;
+      if (!Slot(out.name, "baseColorTexture", pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                pbr.baseColorTexture.extensions, 1.0, &out.base_color) ||
+          !Slot(out.name, "metallicRoughnessTexture", pbr.metallicRoughnessTexture.index,
+                pbr.metallicRoughnessTexture.texCoord, pbr.metallicRoughnessTexture.extensions,
+                1.0, &out.metallic_roughness) ||
+          !Slot(out.name, "normalTexture", m.normalTexture.index, m.normalTexture.texCoord,
+                m.normalTexture.extensions, m.normalTexture.scale, &out.normal) ||
+          !Slot(out.name, "occlusionTexture", m.occlusionTexture.index, m.occlusionTexture.texCoord,
+                m.occlusionTexture.extensions, std::clamp(m.occlusionTexture.strength, 0.0, 1.0),
+                &out.occlusion) ||
+          !Slot(out.name, "emissiveTexture", m.emissiveTexture.index, m.emissiveTexture.texCoord,
+                m.emissiveTexture.extensions, 1.0, &out.emissive_map))
+        return false;
+      for (const auto& kv : m.extensions)
+        if (!Supported(kv.first)) Unsupported("material extension " + kv.first + " (ignored)");
+      tables->materials.push_back(std::move(out));
+    }
+    return true;
+  }
+
+  void Node(int index, const Eigen::Matrix4d& parent, int parent_node) {
     if (!error.empty()) return;
     if (index < 0 || index >= static_cast<int>(model.nodes.size()) || ++depth > 64) {
       error = path + ": invalid node hierarchy";
@@ -156,6 +389,14 @@ struct Loader {
     visited[index] = true;
     const auto& n = model.nodes[index];
     const Eigen::Matrix4d world = parent * NodeMatrix(n);
+    MeshNode node;
+    node.name = n.name;
+    node.parent = parent_node;
+    const Eigen::Matrix4f tanker_from_node = (Axes() * world).cast<float>();
+    std::memcpy(node.tanker_from_node, tanker_from_node.data(), sizeof node.tanker_from_node);
+    const int self = static_cast<int>(tables->nodes.size());
+    tables->nodes.push_back(std::move(node));
+    if (n.skin >= 0) Unsupported("skins (not applied)");
     MeshData* const outer = mesh;
     if (parts && parts->count(n.name)) mesh = &(*parts)[n.name];
     if (n.mesh >= 0) {
@@ -165,9 +406,9 @@ struct Loader {
       }
       const auto& prims = model.meshes[n.mesh].primitives;
       for (size_t i = 0; i < prims.size() && error.empty(); ++i)
-        Primitive(prims[i], world, n.mesh, static_cast<int>(i));
+        Primitive(prims[i], world, n.mesh, static_cast<int>(i), self);
     }
-    for (int c : n.children) Node(c, world);
+    for (int c : n.children) Node(c, world, self);
     mesh = outer;
     --depth;
   }
@@ -178,9 +419,36 @@ struct Loader {
            (accessor >= 0 ? " (accessor " + std::to_string(accessor) + ", " + what + ")" : "");
   }
 
+  // An optional attribute of n floats per vertex; empty when absent. false (with the error set)
+  // when present but unreadable, of another count, or not finite.
+  bool Attribute(const tinygltf::Primitive& p, const char* key, int n, bool normalized_ok,
+                 size_t count, int mesh_index, int prim, std::vector<float>* out) {
+    out->clear();
+    const auto it = p.attributes.find(key);
+    if (it == p.attributes.end()) return true;
+    if (!ReadFloats(model, it->second, n, normalized_ok, out) || out->size() != count * n) {
+      error = path + ": " + Name(mesh_index, prim, it->second, key) +
+              " is unreadable (expected " + std::to_string(count) + " elements of " +
+              std::to_string(n) + (normalized_ok ? " floats or normalised integers)" : " floats)");
+      return false;
+    }
+    for (size_t i = 0; i < out->size(); ++i)
+      if (!std::isfinite((*out)[i])) {
+        error = path + ": " + Name(mesh_index, prim, it->second, key) + ": element " +
+                std::to_string(i / n) + " is not finite";
+        return false;
+      }
+    return true;
+  }
+
   void Primitive(const tinygltf::Primitive& p, const Eigen::Matrix4d& world, int mesh_index,
-                 int prim) {
-    if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) return;  // points/lines are skipped
+                 int prim, int node) {
+    if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) {
+      Unsupported("points, lines and strips (mesh " + std::to_string(mesh_index) + " primitive " +
+                  std::to_string(prim) + ": not drawn; only triangle lists are)");
+      return;
+    }
+    if (!p.targets.empty()) Unsupported("morph targets (not applied)");
     const auto pos_it = p.attributes.find("POSITION");
     std::vector<Eigen::Vector3f> pos, nrm;
     if (pos_it == p.attributes.end() || !ReadFloat3(model, pos_it->second, &pos)) {
@@ -204,6 +472,19 @@ struct Loader {
                   std::to_string(i) + " is not finite";
           return;
         }
+    std::vector<float> uv0, uv1, tangent, color;
+    if (!Attribute(p, "TEXCOORD_0", 2, true, pos.size(), mesh_index, prim, &uv0) ||
+        !Attribute(p, "TEXCOORD_1", 2, true, pos.size(), mesh_index, prim, &uv1) ||
+        !Attribute(p, "TANGENT", 4, false, pos.size(), mesh_index, prim, &tangent))
+      return;
+    int color_n = 0;
+    if (const auto it = p.attributes.find("COLOR_0"); it != p.attributes.end()) {
+      color_n = it->second >= 0 && it->second < static_cast<int>(model.accessors.size()) &&
+                        model.accessors[it->second].type == TINYGLTF_TYPE_VEC4
+                    ? 4
+                    : 3;
+      if (!Attribute(p, "COLOR_0", color_n, true, pos.size(), mesh_index, prim, &color)) return;
+    }
     std::vector<std::uint32_t> idx;
     if (p.indices >= 0) {
       if (!ReadIndices(model, p.indices, &idx)) {
@@ -220,21 +501,17 @@ struct Loader {
                 ": an index points past the vertices";
         return;
       }
-    std::array<float, 3> color = default_color;
+    std::array<float, 3> base = default_color;
+    int material = -1;
     if (p.material >= 0 && p.material < static_cast<int>(model.materials.size())) {
+      material = p.material;
       const auto& f = model.materials[p.material].pbrMetallicRoughness.baseColorFactor;
-      if (f.size() >= 3) color = {float(f[0]), float(f[1]), float(f[2])};
+      if (f.size() >= 3) base = {float(f[0]), float(f[1]), float(f[2])};
     }
-    // glTF axes -> tanker frame.
-    Eigen::Matrix4d axes = Eigen::Matrix4d::Zero();
-    axes(0, 0) = -1;
-    axes(1, 2) = 1;
-    axes(2, 1) = 1;
-    axes(3, 3) = 1;
-    const Eigen::Matrix4d to_tanker = axes * world;
+    const Eigen::Matrix4d to_tanker = Axes() * world;
     const Eigen::Matrix3d normal_m = to_tanker.block<3, 3>(0, 0).inverse().transpose();
     const bool flip = to_tanker.block<3, 3>(0, 0).determinant() < 0;
-    const auto base = static_cast<std::uint32_t>(mesh->vertex_count());
+    const auto base_vertex = static_cast<std::uint32_t>(mesh->vertex_count());
     std::vector<Eigen::Vector3f> world_pos(pos.size());
     for (size_t i = 0; i < pos.size(); ++i) {
       const Eigen::Vector3d w = (to_tanker * pos[i].cast<double>().homogeneous()).head<3>();
@@ -256,20 +533,49 @@ struct Loader {
         for (int k = 0; k < 3; ++k) nrm[idx[t + k]] += n;
       }
     }
+    const Eigen::Matrix3d linear = to_tanker.block<3, 3>(0, 0);
     for (size_t i = 0; i < pos.size(); ++i) {
       Eigen::Vector3d n = normal_m * nrm[i].cast<double>();
       if (n.norm() > 0) n.normalize();
       for (int k = 0; k < 3; ++k) {
         mesh->positions.push_back(world_pos[i][k]);
         mesh->normals.push_back(static_cast<float>(n[k]));
-        mesh->colors.push_back(color[k]);
+        // The base colour factor times COLOR_0 (the factor itself without vertex colours).
+        mesh->colors.push_back(color_n ? base[k] * color[color_n * i + k] : base[k]);
       }
+      for (int k = 0; k < 2; ++k) {
+        mesh->texcoords0.push_back(uv0.empty() ? 0.0f : uv0[2 * i + k]);
+        mesh->texcoords1.push_back(uv1.empty() ? 0.0f : uv1[2 * i + k]);
+      }
+      Eigen::Vector3d t = Eigen::Vector3d::Zero();
+      float w = 0;
+      if (!tangent.empty()) {
+        t = linear * Eigen::Vector3d(tangent[4 * i], tangent[4 * i + 1], tangent[4 * i + 2]);
+        if (t.norm() > 0) t.normalize();
+        w = tangent[4 * i + 3] < 0 ? -1.0f : 1.0f;
+        if (flip) w = -w;  // a mirroring transform turns the bitangent
+      }
+      for (int k = 0; k < 3; ++k) mesh->tangents.push_back(static_cast<float>(t[k]));
+      mesh->tangents.push_back(w);
     }
+    Submesh sub;
+    sub.first_index = static_cast<std::uint32_t>(mesh->indices.size());
+    sub.material = material;
+    sub.node = node;
     for (size_t t = 0; t + 2 < idx.size(); t += 3) {
-      mesh->indices.push_back(base + idx[t]);
-      mesh->indices.push_back(base + idx[t + (flip ? 2 : 1)]);
-      mesh->indices.push_back(base + idx[t + (flip ? 1 : 2)]);
+      mesh->indices.push_back(base_vertex + idx[t]);
+      mesh->indices.push_back(base_vertex + idx[t + (flip ? 2 : 1)]);
+      mesh->indices.push_back(base_vertex + idx[t + (flip ? 1 : 2)]);
     }
+    sub.index_count = static_cast<std::uint32_t>(mesh->indices.size()) - sub.first_index;
+    if (sub.index_count == 0) return;
+    // Consecutive primitives of one node and material make one run.
+    if (!mesh->submeshes.empty() && mesh->submeshes.back().material == sub.material &&
+        mesh->submeshes.back().node == sub.node &&
+        mesh->submeshes.back().first_index + mesh->submeshes.back().index_count == sub.first_index)
+      mesh->submeshes.back().index_count += sub.index_count;
+    else
+      mesh->submeshes.push_back(sub);
   }
 };
 
@@ -284,7 +590,7 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
   ReadBudget budget;
   gltf.SetFsCallbacks({&FileExistsStat, &tinygltf::ExpandFilePath, &ReadWholeFileBounded,
                        &tinygltf::WriteWholeFile, &budget});
-  gltf.SetImageLoader(&SkipImage, nullptr);
+  gltf.SetImageLoader(&DecodeImage, nullptr);
   tinygltf::Model model;
   std::string err, warn;
   const bool binary = std::filesystem::path(path).extension() == ".glb";
@@ -297,17 +603,26 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
     while (!e.empty() && e.back() == ' ') e.pop_back();
     return path + ": not a valid glTF 2.0 file: " + e;
   }
+  for (const std::string& ext : model.extensionsRequired)
+    if (!Supported(ext))
+      return path + ": requires the extension " + ext +
+             ", which the renderer does not support (supported: KHR_texture_transform, "
+             "KHR_materials_emissive_strength)";
   MeshData out;
   std::map<std::string, MeshData> part_out;
   if (parts)
     for (const auto& kv : *parts) part_out[kv.first];
-  Loader loader{model, path, default_color, &out, "", 0, parts ? &part_out : nullptr, {}};
+  Loader loader{model, path, default_color, &out, &out, "", 0, parts ? &part_out : nullptr, {}, {}};
+  for (const std::string& ext : model.extensionsUsed)
+    if (!Supported(ext)) loader.Unsupported("extension " + ext + " (ignored)");
+  if (!model.animations.empty()) loader.Unsupported("animations (not played)");
+  if (!loader.Tables()) return loader.error;
   if (!model.scenes.empty()) {
     const int s =
         model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size())
             ? model.defaultScene
             : 0;
-    for (int n : model.scenes[s].nodes) loader.Node(n, Eigen::Matrix4d::Identity());
+    for (int n : model.scenes[s].nodes) loader.Node(n, Eigen::Matrix4d::Identity(), -1);
   } else {
     // No scene: every node that is nobody's child is a root.
     std::vector<bool> child(model.nodes.size(), false);
@@ -315,7 +630,7 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
       for (int c : node.children)
         if (c >= 0 && c < static_cast<int>(child.size())) child[c] = true;
     for (size_t n = 0; n < model.nodes.size(); ++n)
-      if (!child[n]) loader.Node(static_cast<int>(n), Eigen::Matrix4d::Identity());
+      if (!child[n]) loader.Node(static_cast<int>(n), Eigen::Matrix4d::Identity(), -1);
   }
   if (!loader.error.empty()) return loader.error;
   if (out.indices.empty()) return path + ": the glTF file has no triangle mesh";

@@ -80,8 +80,16 @@ struct RollingShutterOptions {  // rows are read out one after another over read
   int bands = 32;  // rows are grouped in this many bands, each rendered at its own pose
 };
 
+// How the hull is shaded. kLambert: diffuse only (sun and sky ambient) with the base colour
+// (factor x texture), every face two-sided; what the paper reproduction uses. kPbr: glTF 2.0's
+// metallic-roughness BRDF (the specification's Appendix B, as the Khronos sample viewer: GGX
+// distribution, height-correlated Smith visibility, Schlick Fresnel) for the sun, the sky
+// gradient for the ambient and its reflections, with normal, occlusion and emissive maps.
+enum class Shading { kLambert, kPbr };
+
 struct RenderOptions {
   std::string mesh;                 // glTF 2.0 file of the tanker (.glb or .gltf)
+  Shading shading = Shading::kLambert;
   int msaa_samples = 4;             // 0/1 = off, else 2 or 4 (llvmpipe offers 4 at most)
   double sun_azimuth_deg = 30.0;    // UAV frame: from +Y toward +X
   double sun_elevation_deg = 60.0;  // above the X-Y plane

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <thread>
 
@@ -40,35 +41,165 @@ const char* kMeshVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_nrm;
 layout(location = 2) in vec3 a_col;
+layout(location = 3) in vec2 a_uv0;
+layout(location = 4) in vec2 a_uv1;
+layout(location = 5) in vec4 a_tan;
 uniform mat4 u_clip_from_tanker;
 uniform mat4 u_camera_from_tanker;
 out vec3 v_nrm;
 out vec3 v_col;
 out vec3 v_pos;
+out vec2 v_uv0;
+out vec2 v_uv1;
+out vec4 v_tan;
 void main() {
   v_pos = (u_camera_from_tanker * vec4(a_pos, 1.0)).xyz;
   v_nrm = mat3(u_camera_from_tanker) * a_nrm;
   v_col = a_col;
+  v_uv0 = a_uv0;
+  v_uv1 = a_uv1;
+  v_tan = vec4(mat3(u_camera_from_tanker) * a_tan.xyz, a_tan.w);
   gl_Position = u_clip_from_tanker * vec4(a_pos, 1.0);
 })";
 
-// Lambert with sun and a hemispherical sky/ground ambient; two-sided (normals face the camera).
-const char* kMeshFs = R"(#version 330 core
+// What both mesh shaders share: the inputs, the material's texture slots (0 base colour, 1
+// metallic-roughness, 2 normal, 3 occlusion, 4 emissive; each with its TEXCOORD set and
+// KHR_texture_transform rows), the base colour and the alpha modes (0 opaque, 1 mask, 2 blend).
+const char* kMaterialGlsl = R"(
 in vec3 v_nrm;
 in vec3 v_col;
 in vec3 v_pos;
+in vec2 v_uv0;
+in vec2 v_uv1;
+in vec4 v_tan;
+uniform sampler2D u_base_tex, u_mr_tex, u_normal_tex, u_occlusion_tex, u_emissive_tex;
+uniform bool u_has[5];
+uniform int u_set[5];
+uniform vec3 u_xf0[5], u_xf1[5];
+uniform float u_base_alpha, u_alpha_cutoff;
+uniform int u_alpha_mode;
 uniform vec3 u_sun, u_sun_color, u_ambient, u_up;
 uniform float u_haze_beta;  // render/haze.h; 0 = off
 uniform vec3 u_airlight;
 out vec4 color;
+vec2 SlotUv(int i) {
+  vec3 uv = vec3(u_set[i] == 1 ? v_uv1 : v_uv0, 1.0);
+  return vec2(dot(u_xf0[i], uv), dot(u_xf1[i], uv));
+}
+// The base colour (factor x COLOR_0 x texture); discards what the alpha mask cuts away.
+vec4 BaseColor() {
+  vec4 b = vec4(v_col, u_base_alpha);
+  if (u_has[0]) b *= texture(u_base_tex, SlotUv(0));
+  if (u_alpha_mode == 1 && b.a < u_alpha_cutoff) discard;
+  return b;
+}
+vec4 Output(vec3 c, float alpha) {
+  if (u_haze_beta > 0.0) c = mix(u_airlight, c, exp(-u_haze_beta * length(v_pos)));
+  return vec4(c, u_alpha_mode == 2 ? alpha : 1.0);
+}
+)";
+
+// Lambert with sun and a hemispherical sky/ground ambient; two-sided (normals face the camera).
+// Without a base colour texture (the shipped tanker) the arithmetic is the paper scene's since
+// the first release, so its images do not move.
+const char* kMeshFs = R"(
 void main() {
+  vec4 base = BaseColor();
   vec3 n = normalize(v_nrm);
   if (dot(n, v_pos) > 0.0) n = -n;
   float sky = 0.5 + 0.5 * dot(n, u_up);
   vec3 light = u_ambient * (0.6 + 0.4 * sky) + u_sun_color * max(dot(n, u_sun), 0.0);
-  vec3 c = v_col * light;
-  if (u_haze_beta > 0.0) c = mix(u_airlight, c, exp(-u_haze_beta * length(v_pos)));
-  color = vec4(c, 1.0);
+  vec3 c = (u_has[0] ? base.rgb : v_col) * light;
+  color = Output(c, base.a);
+})";
+
+// glTF 2.0 metallic-roughness (the specification's Appendix B, as the Khronos sample viewer):
+// f = (1 - F) c_diff / pi + F D V with GGX D, height-correlated Smith V and Schlick F, lit by the
+// sun (irradiance pi * sun_color, so that a white Lambert surface is as bright as in kMeshFs), by
+// the sky ambient on the diffuse part (kMeshFs's hemisphere), and by the sky gradient itself
+// reflected into the specular part (Karis's analytic approximation of the split-sum BRDF
+// integral, the reflected direction bent toward the normal with roughness). Occlusion scales the
+// ambient terms; emissive is added. Normal maps use the TANGENT attribute when the file has one,
+// else the tangent from the screen-space derivatives of position and texture coordinate, with the
+// bitangent cross(normal, tangent), as the sample viewer does. Roughness is held at 0.07 or more: the sun's disc (0.53 deg) is never a point.
+const char* kPbrFs = R"(
+uniform float u_metallic, u_roughness, u_normal_scale, u_occlusion_strength;
+uniform vec3 u_emissive, u_zenith, u_horizon;
+const float kPi = 3.14159265;
+vec3 Sky(vec3 d) {
+  float e = dot(d, u_up);
+  return e > 0.0 ? mix(u_horizon, u_zenith, pow(e, 0.6)) : u_horizon * (1.0 + 0.5 * e);
+}
+vec3 EnvBrdf(vec3 f0, float r, float n_v) {
+  const vec4 c0 = vec4(-1.0, -0.0275, -0.572, 0.022);
+  const vec4 c1 = vec4(1.0, 0.0425, 1.04, -0.04);
+  vec4 q = r * c0 + c1;
+  float a = min(q.x * q.x, exp2(-9.28 * n_v)) * q.x + q.y;
+  vec2 ab = vec2(-1.04, 1.04) * a + q.zw;
+  return f0 * ab.x + ab.y;
+}
+void main() {
+  vec4 base = BaseColor();
+  vec3 v = normalize(-v_pos);
+  vec3 ng0 = normalize(v_nrm);
+  float side = dot(ng0, v) < 0.0 ? -1.0 : 1.0;  // the side the camera sees
+  vec3 ng = side * ng0;
+  vec3 n = ng;
+  if (u_has[2]) {
+    vec2 uv = SlotUv(2);
+    vec3 t;
+    float w = 1.0;
+    if (v_tan.w != 0.0) {
+      t = v_tan.xyz;
+      w = v_tan.w;
+    } else {  // the sample viewer's tangent from derivatives
+      vec2 duv1 = dFdx(uv), duv2 = dFdy(uv);
+      float det = duv1.x * duv2.y - duv2.x * duv1.y;
+      t = (duv2.y * dFdx(v_pos) - duv1.y * dFdy(v_pos)) / (det != 0.0 ? det : 1.0);
+    }
+    t -= ng0 * dot(ng0, t);
+    if (dot(t, t) < 1e-24) t = abs(ng0.x) < 0.9 ? cross(ng0, vec3(1, 0, 0)) : cross(ng0, vec3(0, 1, 0));
+    t = normalize(t);
+    vec3 b = cross(ng0, t) * w;  // +Y of the normal texture
+    t *= side;
+    b *= side;
+    vec3 tn = texture(u_normal_tex, uv).xyz * 2.0 - 1.0;
+    tn.xy *= u_normal_scale;
+    vec3 mapped = mat3(t, b, ng) * tn;
+    if (dot(mapped, mapped) > 1e-12) n = normalize(mapped);
+  }
+  float metal = u_metallic, rough = u_roughness;
+  if (u_has[1]) {
+    vec4 mr = texture(u_mr_tex, SlotUv(1));
+    rough *= mr.g;
+    metal *= mr.b;
+  }
+  rough = clamp(rough, 0.07, 1.0);
+  float a2 = rough * rough * rough * rough;  // alpha = roughness^2
+  vec3 f0 = mix(vec3(0.04), base.rgb, metal);
+  vec3 c_diff = mix(base.rgb, vec3(0.0), metal);
+  vec3 l = u_sun;
+  float n_l = max(dot(n, l), 0.0), n_v = max(dot(n, v), 1e-4);
+  vec3 c = vec3(0.0);
+  if (n_l > 0.0) {
+    vec3 h = normalize(l + v);
+    float n_h = max(dot(n, h), 0.0), v_h = max(dot(v, h), 0.0);
+    vec3 f = f0 + (1.0 - f0) * pow(1.0 - v_h, 5.0);
+    float d = n_h * n_h * (a2 - 1.0) + 1.0;
+    float dist = a2 / (kPi * d * d);
+    float vis_den = n_l * sqrt(n_v * n_v * (1.0 - a2) + a2) + n_v * sqrt(n_l * n_l * (1.0 - a2) + a2);
+    float vis = vis_den > 0.0 ? 0.5 / vis_den : 0.0;
+    c += u_sun_color * kPi * n_l * ((1.0 - f) * c_diff / kPi + f * dist * vis);
+  }
+  float ao = 1.0;
+  if (u_has[3]) ao = 1.0 + u_occlusion_strength * (texture(u_occlusion_tex, SlotUv(3)).r - 1.0);
+  float sky = 0.5 + 0.5 * dot(n, u_up);
+  vec3 r = reflect(-v, n);
+  vec3 env = Sky(normalize(mix(r, n, rough * rough)));
+  c += ao * (c_diff * u_ambient * (0.6 + 0.4 * sky) + env * EnvBrdf(f0, rough, n_v));
+  vec3 e = u_emissive;
+  if (u_has[4]) e *= texture(u_emissive_tex, SlotUv(4)).rgb;
+  color = Output(c + e, base.a);
 })";
 
 const char* kBeaconVs = R"(#version 330 core
@@ -106,13 +237,20 @@ double LinearDepth(double d, double n, double f) {
 struct Renderer::Gpu {
   const GlApi* gl = nullptr;
   GLuint sky = 0, mesh_prog = 0, beacon = 0;
-  GLuint vao = 0, empty_vao = 0, vbo[3] = {0, 0, 0}, ibo = 0;
-  GLsizei index_count = 0;
-  struct Part {
-    GLuint vao = 0, vbo[3] = {0, 0, 0}, ibo = 0;
-    GLsizei index_count = 0;
+  GLuint empty_vao = 0;
+  // A mesh on the GPU: its vertex arrays and its runs of triangles (each with a material of the
+  // main mesh's table), opaque and masked runs first, blended ones last.
+  struct Geometry {
+    GLuint vao = 0, vbo[6] = {0, 0, 0, 0, 0, 0}, ibo = 0;
+    std::vector<Submesh> runs;
   };
-  std::vector<Part> parts;
+  Geometry mesh;
+  std::vector<Geometry> parts;
+  std::vector<MeshMaterial> materials;
+  // GL textures by (texture index, sRGB): base colour and emissive are sRGB-encoded, the others
+  // linear, and one texture may serve both.
+  std::map<std::pair<int, bool>, GLuint> textures;
+  GLuint white = 0;  // bound to every unused unit
   GLuint fbo_draw = 0, fbo_resolve = 0, rb[4] = {0, 0, 0, 0};
   bool msaa = false;
 
@@ -121,21 +259,29 @@ struct Renderer::Gpu {
     if (sky) gl->DeleteProgram(sky);
     if (mesh_prog) gl->DeleteProgram(mesh_prog);
     if (beacon) gl->DeleteProgram(beacon);
-    gl->DeleteBuffers(3, vbo);
-    if (ibo) gl->DeleteBuffers(1, &ibo);
-    if (vao) gl->DeleteVertexArrays(1, &vao);
     if (empty_vao) gl->DeleteVertexArrays(1, &empty_vao);
-    for (Part& p : parts) {
-      gl->DeleteBuffers(3, p.vbo);
-      if (p.ibo) gl->DeleteBuffers(1, &p.ibo);
-      if (p.vao) gl->DeleteVertexArrays(1, &p.vao);
+    for (Geometry* m : All()) {
+      gl->DeleteBuffers(6, m->vbo);
+      if (m->ibo) gl->DeleteBuffers(1, &m->ibo);
+      if (m->vao) gl->DeleteVertexArrays(1, &m->vao);
     }
+    for (const auto& kv : textures) gl->DeleteTextures(1, &kv.second);
+    if (white) gl->DeleteTextures(1, &white);
     if (fbo_draw) gl->DeleteFramebuffers(1, &fbo_draw);
     if (fbo_resolve) gl->DeleteFramebuffers(1, &fbo_resolve);
     gl->DeleteRenderbuffers(4, rb);
   }
+  std::vector<Geometry*> All() {
+    std::vector<Geometry*> v{&mesh};
+    for (Geometry& p : parts) v.push_back(&p);
+    return v;
+  }
 
   GLint U(GLuint p, const char* name) const { return gl->GetUniformLocation(p, name); }
+
+  // Draws a mesh's runs with mesh_prog (bound, its frame uniforms set), each with its material:
+  // factors, texture slots, alpha mode and sides (kLambert: every face two-sided, as always).
+  void Draw(const Geometry& m, Shading shading);
 };
 
 namespace {
@@ -211,10 +357,26 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
              "x" + std::to_string(height);
     return nullptr;
   }
-  if (mesh.indices.empty() || mesh.positions.size() != mesh.normals.size() ||
-      mesh.positions.size() != mesh.colors.size()) {
-    *error = "the mesh is empty or inconsistent";
-    return nullptr;
+  for (const MeshData* m : [&] {
+         std::vector<const MeshData*> v{&mesh};
+         for (const MeshData& p : parts) v.push_back(&p);
+         return v;
+       }()) {
+    const size_t n = m->vertex_count();
+    const auto optional = [n](const std::vector<float>& a, size_t k) {
+      return a.empty() || a.size() == k * n;
+    };
+    bool runs_ok = true;
+    for (const Submesh& r : m->submeshes)
+      runs_ok = runs_ok && r.first_index <= m->indices.size() &&
+                r.index_count <= m->indices.size() - r.first_index &&
+                r.material < static_cast<int>(mesh.materials.size());
+    if ((m == &mesh && m->indices.empty()) || m->positions.size() != m->normals.size() ||
+        m->positions.size() != m->colors.size() || !optional(m->texcoords0, 2) ||
+        !optional(m->texcoords1, 2) || !optional(m->tangents, 4) || !runs_ok) {
+      *error = "the mesh is empty or inconsistent";
+      return nullptr;
+    }
   }
   if (!remap.empty() && (remap.map_x.size() != cv::Size(remap.width, remap.height) ||
                          remap.map_y.size() != remap.map_x.size() ||
@@ -227,36 +389,100 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
   Gpu& g = *r->gpu_;
   const GlApi& gl = context->gl();
   g.gl = &gl;
+  const std::string mesh_fs = std::string("#version 330 core\n") + kMaterialGlsl +
+                              (options.shading == Shading::kPbr ? kPbrFs : kMeshFs);
   if (!(g.sky = Program(gl, kSkyVs, kSkyFs, error)) ||
-      !(g.mesh_prog = Program(gl, kMeshVs, kMeshFs, error)) ||
+      !(g.mesh_prog = Program(gl, kMeshVs, mesh_fs.c_str(), error)) ||
       !(g.beacon = Program(gl, kBeaconVs, kBeaconFs, error)))
     return nullptr;
 
   gl.GenVertexArrays(1, &g.empty_vao);
-  const auto upload = [&](const MeshData& m, GLuint* vao, GLuint* vbo, GLuint* ibo,
-                          GLsizei* count) {
-    gl.GenVertexArrays(1, vao);
-    gl.BindVertexArray(*vao);
-    gl.GenBuffers(3, vbo);
-    const std::vector<float>* attrs[3] = {&m.positions, &m.normals, &m.colors};
-    for (int i = 0; i < 3; ++i) {
-      gl.BindBuffer(GL_ARRAY_BUFFER, vbo[i]);
+  g.materials = mesh.materials;
+  const auto upload = [&](const MeshData& m, Gpu::Geometry* out) {
+    gl.GenVertexArrays(1, &out->vao);
+    gl.BindVertexArray(out->vao);
+    gl.GenBuffers(6, out->vbo);
+    const std::vector<float>* attrs[6] = {&m.positions,  &m.normals,    &m.colors,
+                                          &m.texcoords0, &m.texcoords1, &m.tangents};
+    const int sizes[6] = {3, 3, 3, 2, 2, 4};
+    for (int i = 0; i < 6; ++i) {
+      if (attrs[i]->empty()) {  // the attribute's constant value: (0, 0, 0, 0)
+        gl.VertexAttrib4f(i, 0, 0, 0, 0);
+        continue;
+      }
+      gl.BindBuffer(GL_ARRAY_BUFFER, out->vbo[i]);
       gl.BufferData(GL_ARRAY_BUFFER, attrs[i]->size() * sizeof(float), attrs[i]->data(),
                     GL_STATIC_DRAW);
-      gl.VertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+      gl.VertexAttribPointer(i, sizes[i], GL_FLOAT, GL_FALSE, 0, nullptr);
       gl.EnableVertexAttribArray(i);
     }
-    gl.GenBuffers(1, ibo);
-    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, *ibo);
+    gl.GenBuffers(1, &out->ibo);
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, out->ibo);
     gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, m.indices.size() * sizeof(std::uint32_t),
                   m.indices.data(), GL_STATIC_DRAW);
-    *count = static_cast<GLsizei>(m.indices.size());
     gl.BindVertexArray(0);
+    out->runs = m.submeshes;
+    if (out->runs.empty() && !m.indices.empty()) {
+      Submesh all;
+      all.index_count = static_cast<std::uint32_t>(m.indices.size());
+      out->runs.push_back(all);
+    }
+    // Blended runs after the others (stable: the file's order within each group).
+    std::stable_partition(out->runs.begin(), out->runs.end(), [&](const Submesh& s) {
+      return s.material < 0 || mesh.materials[s.material].alpha_mode != AlphaMode::kBlend;
+    });
   };
-  upload(mesh, &g.vao, g.vbo, &g.ibo, &g.index_count);
+  upload(mesh, &g.mesh);
   g.parts.resize(parts.size());
-  for (size_t i = 0; i < parts.size(); ++i)
-    upload(parts[i], &g.parts[i].vao, g.parts[i].vbo, &g.parts[i].ibo, &g.parts[i].index_count);
+  for (size_t i = 0; i < parts.size(); ++i) upload(parts[i], &g.parts[i]);
+
+  // Textures, with mipmaps when the sampler filters through them.
+  const auto texture = [&](int index, bool srgb) {
+    const MeshTexture& t = mesh.textures[index];
+    const MeshImage& im = mesh.images[t.image];
+    GLuint id = 0;
+    gl.GenTextures(1, &id);
+    gl.BindTexture(GL_TEXTURE_2D, id);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, im.width, im.height, 0,
+                  GL_RGBA, GL_UNSIGNED_BYTE, im.rgba.data());
+    const bool mips = t.min_filter >= GL_NEAREST_MIPMAP_NEAREST;
+    if (mips) gl.GenerateMipmap(GL_TEXTURE_2D);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, t.min_filter);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t.mag_filter);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, t.wrap_s);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, t.wrap_t);
+    return id;
+  };
+  for (const MeshMaterial& m : mesh.materials) {
+    const TextureSlot* slots[5] = {&m.base_color, &m.metallic_roughness, &m.normal, &m.occlusion,
+                                   &m.emissive_map};
+    for (int k = 0; k < 5; ++k) {
+      const int t = slots[k]->texture;
+      if (t < 0 || t >= static_cast<int>(mesh.textures.size())) continue;
+      const int image = mesh.textures[t].image;
+      if (image < 0 || image >= static_cast<int>(mesh.images.size()) ||
+          mesh.images[image].rgba.size() !=
+              size_t(mesh.images[image].width) * mesh.images[image].height * 4 ||
+          mesh.images[image].rgba.empty())
+        continue;
+      const bool srgb = k == 0 || k == 4;
+      if (!g.textures.count({t, srgb})) g.textures[{t, srgb}] = texture(t, srgb);
+    }
+  }
+  {
+    const unsigned char white[4] = {255, 255, 255, 255};
+    gl.GenTextures(1, &g.white);
+    gl.BindTexture(GL_TEXTURE_2D, g.white);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
+  gl.UseProgram(g.mesh_prog);
+  const char* samplers[5] = {"u_base_tex", "u_mr_tex", "u_normal_tex", "u_occlusion_tex",
+                             "u_emissive_tex"};
+  for (int k = 0; k < 5; ++k) gl.Uniform1i(g.U(g.mesh_prog, samplers[k]), k);
+  gl.UseProgram(0);
 
   // Framebuffers: linear float colour and 32-bit float depth; multisampled draw target plus a
   // single-sample resolve target when MSAA is on.
@@ -382,8 +608,75 @@ void Renderer::MeshPass(const RenderView& view, const Eigen::Matrix4d& camera_fr
   SetVec(gl, g.U(g.mesh_prog, "u_up"), view.up_camera.normalized());
   gl.Uniform1f(g.U(g.mesh_prog, "u_haze_beta"), float(HazeExtinction(options_.haze)));
   SetVec(gl, g.U(g.mesh_prog, "u_airlight"), options_.haze.color);
-  gl.BindVertexArray(g.vao);
-  gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+  SetVec(gl, g.U(g.mesh_prog, "u_zenith"), options_.sky_zenith);
+  SetVec(gl, g.U(g.mesh_prog, "u_horizon"), options_.sky_horizon);
+  g.Draw(g.mesh, options_.shading);
+}
+
+void Renderer::Gpu::Draw(const Geometry& m, Shading shading) {
+  const char* has[5] = {"u_has[0]", "u_has[1]", "u_has[2]", "u_has[3]", "u_has[4]"};
+  const char* set[5] = {"u_set[0]", "u_set[1]", "u_set[2]", "u_set[3]", "u_set[4]"};
+  const char* xf0[5] = {"u_xf0[0]", "u_xf0[1]", "u_xf0[2]", "u_xf0[3]", "u_xf0[4]"};
+  const char* xf1[5] = {"u_xf1[0]", "u_xf1[1]", "u_xf1[2]", "u_xf1[3]", "u_xf1[4]"};
+  const GLuint p = mesh_prog;
+  gl->BindVertexArray(m.vao);
+  bool blending = false;
+  for (const Submesh& run : m.runs) {
+    static const MeshMaterial kNone = [] {
+      MeshMaterial none;
+      none.double_sided = true;
+      return none;
+    }();
+    const MeshMaterial& mat = run.material >= 0 ? materials[run.material] : kNone;
+    const TextureSlot* slots[5] = {&mat.base_color, &mat.metallic_roughness, &mat.normal,
+                                   &mat.occlusion, &mat.emissive_map};
+    for (int k = 0; k < 5; ++k) {
+      const auto it = textures.find({slots[k]->texture, k == 0 || k == 4});
+      const bool on = it != textures.end() && (shading == Shading::kPbr || k == 0);
+      gl->ActiveTexture(GL_TEXTURE0 + k);
+      gl->BindTexture(GL_TEXTURE_2D, on ? it->second : white);
+      gl->Uniform1i(U(p, has[k]), on ? 1 : 0);
+      gl->Uniform1i(U(p, set[k]), slots[k]->texcoord);
+      const float* x = slots[k]->transform;
+      gl->Uniform3f(U(p, xf0[k]), x[0], x[1], x[2]);
+      gl->Uniform3f(U(p, xf1[k]), x[3], x[4], x[5]);
+    }
+    gl->ActiveTexture(GL_TEXTURE0);
+    gl->Uniform1f(U(p, "u_base_alpha"), mat.base_alpha);
+    gl->Uniform1f(U(p, "u_alpha_cutoff"), mat.alpha_cutoff);
+    gl->Uniform1i(U(p, "u_alpha_mode"), static_cast<int>(mat.alpha_mode));
+    gl->Uniform1f(U(p, "u_metallic"), mat.metallic);
+    gl->Uniform1f(U(p, "u_roughness"), mat.roughness);
+    gl->Uniform1f(U(p, "u_normal_scale"), mat.normal.scale);
+    gl->Uniform1f(U(p, "u_occlusion_strength"), mat.occlusion.scale);
+    gl->Uniform3f(U(p, "u_emissive"), mat.emissive[0], mat.emissive[1], mat.emissive[2]);
+    // Front faces turn clockwise in the window: the projection flips y (image rows go down).
+    if (shading == Shading::kPbr && !mat.double_sided) {
+      gl->Enable(GL_CULL_FACE);
+      gl->FrontFace(GL_CW);
+      gl->CullFace(GL_BACK);
+    } else {
+      gl->Disable(GL_CULL_FACE);
+    }
+    const bool blend = mat.alpha_mode == AlphaMode::kBlend;
+    if (blend != blending) {  // blended runs come last: drawn over, not written to depth
+      blending = blend;
+      if (blend) {
+        gl->Enable(GL_BLEND);
+        gl->BlendEquation(GL_FUNC_ADD);
+        gl->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        gl->DepthMask(GL_FALSE);
+      }
+    }
+    gl->DrawElements(GL_TRIANGLES, static_cast<GLsizei>(run.index_count), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(static_cast<std::uintptr_t>(run.first_index) *
+                                                   sizeof(std::uint32_t)));
+  }
+  if (blending) {
+    gl->Disable(GL_BLEND);
+    gl->DepthMask(GL_TRUE);
+  }
+  gl->Disable(GL_CULL_FACE);
 }
 
 // Rolling shutter: the sky once, then each band of rows at its own pose (scissored).
@@ -424,8 +717,7 @@ void Renderer::PartsPass(const RenderView& view, const Eigen::Matrix4d& camera_f
             : camera_from_tanker;
     SetMat(gl, g.U(g.mesh_prog, "u_clip_from_tanker"), clip_from_camera_ * camera_from_part);
     SetMat(gl, g.U(g.mesh_prog, "u_camera_from_tanker"), camera_from_part);
-    gl.BindVertexArray(g.parts[i].vao);
-    gl.DrawElements(GL_TRIANGLES, g.parts[i].index_count, GL_UNSIGNED_INT, nullptr);
+    g.Draw(g.parts[i], options_.shading);
   }
 }
 

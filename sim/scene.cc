@@ -766,6 +766,10 @@ void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
     MapReader r(root.file(), root.Node("render"), "render");
     o.mesh = r.String("mesh", o.mesh);
     if (r.Has("mesh")) s->locations["render.mesh"] = Location(r.file(), r.Node("mesh"));
+    const std::string shading = r.String("shading", "lambert");
+    if (shading != "lambert" && shading != "pbr")
+      r.Fail(r.Node("shading"), r.Key("shading"), "lambert or pbr", "'" + ShownText(shading) + "'");
+    o.shading = shading == "pbr" ? Shading::kPbr : Shading::kLambert;
     o.msaa_samples = r.Int("msaa_samples", o.msaa_samples, 0, 4, "0, 1, 2 or 4");
     if (r.Has("msaa_samples"))
       s->locations["render.msaa_samples"] = Location(r.file(), r.Node("msaa_samples"));
@@ -1228,7 +1232,9 @@ std::string SceneToJson(const Scene& s) {
   }
   j << "\n  ";
   const RenderOptions& r = s.render;
-  j << "},\n  \"render\": {\"mesh\": " << Quote(r.mesh) << ", \"msaa_samples\": " << r.msaa_samples
+  j << "},\n  \"render\": {\"mesh\": " << Quote(r.mesh)
+    << ", \"shading\": " << (r.shading == Shading::kPbr ? "\"pbr\"" : "\"lambert\"")
+    << ", \"msaa_samples\": " << r.msaa_samples
     << ", \"sun_azimuth_deg\": " << Num(r.sun_azimuth_deg)
     << ", \"sun_elevation_deg\": " << Num(r.sun_elevation_deg)
     << ", \"sun_color\": " << Vec(r.sun_color) << ", \"ambient_color\": " << Vec(r.ambient_color)
