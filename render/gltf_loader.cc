@@ -83,15 +83,21 @@ bool DecodeImage(tinygltf::Image* image, const int index, std::string* err, std:
   }
   cv::Mat rgba;
   switch (m.channels()) {
-    case 1: cv::cvtColor(m, rgba, cv::COLOR_GRAY2RGBA); break;
+    case 1:
+      cv::cvtColor(m, rgba, cv::COLOR_GRAY2RGBA);
+      break;
     case 2: {  // grey + alpha
       std::vector<cv::Mat> ga;
       cv::split(m, ga);
       cv::merge(std::vector<cv::Mat>{ga[0], ga[0], ga[0], ga[1]}, rgba);
       break;
     }
-    case 3: cv::cvtColor(m, rgba, cv::COLOR_BGR2RGBA); break;
-    case 4: cv::cvtColor(m, rgba, cv::COLOR_BGRA2RGBA); break;
+    case 3:
+      cv::cvtColor(m, rgba, cv::COLOR_BGR2RGBA);
+      break;
+    case 4:
+      cv::cvtColor(m, rgba, cv::COLOR_BGRA2RGBA);
+      break;
     default:
       if (err) *err += what + ": expected 1 to 4 channels";
       return false;
@@ -160,7 +166,8 @@ bool ReadFloat3(const tinygltf::Model& m, int index, std::vector<Eigen::Vector3f
   std::vector<float> f;
   if (!ReadFloats(m, index, 3, /*normalized_ok=*/false, &f)) return false;
   out->resize(f.size() / 3);
-  for (size_t i = 0; i < out->size(); ++i) (*out)[i] = Eigen::Vector3f(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+  for (size_t i = 0; i < out->size(); ++i)
+    (*out)[i] = Eigen::Vector3f(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
   return true;
 }
 
@@ -231,9 +238,11 @@ void TextureTransform(const tinygltf::ExtensionMap& ext, TextureSlot* slot) {
                        ? v.Get("rotation").GetNumberAsDouble()
                        : 0.0;
   const double c = std::cos(r), s = std::sin(r);
-  const double m[6] = {c * scale[0], s * scale[1], offset[0], -s * scale[0], c * scale[1], offset[1]};
+  const double m[6] = {c * scale[0],  s * scale[1], offset[0],
+                       -s * scale[0], c * scale[1], offset[1]};
   for (int k = 0; k < 6; ++k) slot->transform[k] = std::isfinite(m[k]) ? float(m[k]) : (k % 4 == 0);
-  if (v.Has("texCoord") && v.Get("texCoord").IsInt()) slot->texcoord = v.Get("texCoord").GetNumberAsInt();
+  if (v.Has("texCoord") && v.Get("texCoord").IsInt())
+    slot->texcoord = v.Get("texCoord").GetNumberAsInt();
 }
 
 // The extensions the renderer implements; any other in extensionsUsed is reported, and one in
@@ -325,7 +334,8 @@ struct Loader {
         for (auto [in, o] : {std::pair{sm.wrapS, &out.wrap_s}, std::pair{sm.wrapT, &out.wrap_t}})
           if (in == 33071 || in == 33648 || in == 10497) *o = in;
       }
-      for (const auto& kv : t.extensions) Unsupported("texture extension " + kv.first + " (ignored)");
+      for (const auto& kv : t.extensions)
+        Unsupported("texture extension " + kv.first + " (ignored)");
       tables->textures.push_back(out);
     }
     for (size_t i = 0; i < model.materials.size(); ++i) {
@@ -335,7 +345,8 @@ struct Loader {
       out.name = m.name.empty() ? "material " + std::to_string(i) : m.name;
       if (pbr.baseColorFactor.size() == 4 && std::isfinite(pbr.baseColorFactor[3]))
         out.base_alpha = float(std::clamp(pbr.baseColorFactor[3], 0.0, 1.0));
-      if (std::isfinite(pbr.metallicFactor)) out.metallic = float(std::clamp(pbr.metallicFactor, 0.0, 1.0));
+      if (std::isfinite(pbr.metallicFactor))
+        out.metallic = float(std::clamp(pbr.metallicFactor, 0.0, 1.0));
       if (std::isfinite(pbr.roughnessFactor))
         out.roughness = float(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
       double strength = 1.0;
@@ -354,11 +365,12 @@ struct Loader {
         out.alpha_mode = AlphaMode::kBlend;
       if (std::isfinite(m.alphaCutoff)) out.alpha_cutoff = float(m.alphaCutoff);
       out.double_sided = m.doubleSided;
-      if (!Slot(out.name, "baseColorTexture", pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
-                pbr.baseColorTexture.extensions, 1.0, &out.base_color) ||
+      if (!Slot(out.name, "baseColorTexture", pbr.baseColorTexture.index,
+                pbr.baseColorTexture.texCoord, pbr.baseColorTexture.extensions, 1.0,
+                &out.base_color) ||
           !Slot(out.name, "metallicRoughnessTexture", pbr.metallicRoughnessTexture.index,
-                pbr.metallicRoughnessTexture.texCoord, pbr.metallicRoughnessTexture.extensions,
-                1.0, &out.metallic_roughness) ||
+                pbr.metallicRoughnessTexture.texCoord, pbr.metallicRoughnessTexture.extensions, 1.0,
+                &out.metallic_roughness) ||
           !Slot(out.name, "normalTexture", m.normalTexture.index, m.normalTexture.texCoord,
                 m.normalTexture.extensions, m.normalTexture.scale, &out.normal) ||
           !Slot(out.name, "occlusionTexture", m.occlusionTexture.index, m.occlusionTexture.texCoord,
@@ -427,9 +439,9 @@ struct Loader {
     const auto it = p.attributes.find(key);
     if (it == p.attributes.end()) return true;
     if (!ReadFloats(model, it->second, n, normalized_ok, out) || out->size() != count * n) {
-      error = path + ": " + Name(mesh_index, prim, it->second, key) +
-              " is unreadable (expected " + std::to_string(count) + " elements of " +
-              std::to_string(n) + (normalized_ok ? " floats or normalised integers)" : " floats)");
+      error = path + ": " + Name(mesh_index, prim, it->second, key) + " is unreadable (expected " +
+              std::to_string(count) + " elements of " + std::to_string(n) +
+              (normalized_ok ? " floats or normalised integers)" : " floats)");
       return false;
     }
     for (size_t i = 0; i < out->size(); ++i)

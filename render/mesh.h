@@ -21,9 +21,9 @@ struct MeshImage {
 // names no sampler: linear filtering with mipmaps, repeat).
 struct MeshTexture {
   int image = -1;
-  int mag_filter = 9729;   // LINEAR
-  int min_filter = 9987;   // LINEAR_MIPMAP_LINEAR
-  int wrap_s = 10497;      // REPEAT
+  int mag_filter = 9729;  // LINEAR
+  int min_filter = 9987;  // LINEAR_MIPMAP_LINEAR
+  int wrap_s = 10497;     // REPEAT
   int wrap_t = 10497;
 };
 

@@ -88,7 +88,7 @@ struct RollingShutterOptions {  // rows are read out one after another over read
 enum class Shading { kLambert, kPbr };
 
 struct RenderOptions {
-  std::string mesh;                 // glTF 2.0 file of the tanker (.glb or .gltf)
+  std::string mesh;  // glTF 2.0 file of the tanker (.glb or .gltf)
   Shading shading = Shading::kLambert;
   int msaa_samples = 4;             // 0/1 = off, else 2 or 4 (llvmpipe offers 4 at most)
   double sun_azimuth_deg = 30.0;    // UAV frame: from +Y toward +X

@@ -121,7 +121,8 @@ void main() {
 // integral, the reflected direction bent toward the normal with roughness). Occlusion scales the
 // ambient terms; emissive is added. Normal maps use the TANGENT attribute when the file has one,
 // else the tangent from the screen-space derivatives of position and texture coordinate, with the
-// bitangent cross(normal, tangent), as the sample viewer does. Roughness is held at 0.07 or more: the sun's disc (0.53 deg) is never a point.
+// bitangent cross(normal, tangent), as the sample viewer does. Roughness is held at 0.07 or more:
+// the sun's disc (0.53 deg) is never a point.
 const char* kPbrFs = R"(
 uniform float u_metallic, u_roughness, u_normal_scale, u_occlusion_strength;
 uniform vec3 u_emissive, u_zenith, u_horizon;
