@@ -49,6 +49,42 @@ bool FileExistsStat(const std::string& path, void*) {
 // Images are decoded by OpenCV (PNG and JPEG, the two glTF allows; 8 or 16 bits, grey, grey +
 // alpha, RGB or RGBA) into 8-bit RGBA, at most kMaxTextureSide per side.
 constexpr int kMaxTextureSide = 16384;
+constexpr std::uint64_t kMaxTexels = std::uint64_t{1} << 26;  // 64 Mtexels: 256 MiB as RGBA8
+
+// The size a PNG or JPEG header declares, read before decoding so that a small file cannot make
+// the decoder allocate gigabytes; false when the bytes are neither (or the header is cut short).
+bool DeclaredSize(const unsigned char* b, size_t n, std::uint64_t* w, std::uint64_t* h) {
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  const auto be32 = [&](size_t i) {
+    return std::uint64_t(b[i]) << 24 | std::uint64_t(b[i + 1]) << 16 | b[i + 2] << 8 | b[i + 3];
+  };
+  if (n >= 24 && std::memcmp(b, kPng, 8) == 0 && std::memcmp(b + 12, "IHDR", 4) == 0) {
+    *w = be32(16);
+    *h = be32(20);
+    return true;
+  }
+  if (n < 4 || b[0] != 0xff || b[1] != 0xd8) return false;
+  size_t i = 2;  // JPEG: walk the marker segments to the first start-of-frame
+  while (i + 4 <= n) {
+    if (b[i] != 0xff) return false;
+    const unsigned char m = b[i + 1];
+    if (m == 0xff) {  // fill byte
+      ++i;
+      continue;
+    }
+    const size_t len = size_t(b[i + 2]) << 8 | b[i + 3];
+    if (len < 2) return false;
+    if (m >= 0xc0 && m <= 0xcf && m != 0xc4 && m != 0xc8 && m != 0xcc) {
+      if (i + 9 > n) return false;
+      *h = size_t(b[i + 5]) << 8 | b[i + 6];
+      *w = size_t(b[i + 7]) << 8 | b[i + 8];
+      return true;
+    }
+    i += 2 + len;
+  }
+  return false;
+}
+
 bool DecodeImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
                  const unsigned char* bytes, int size, void*) {
   const std::string what =
@@ -56,8 +92,20 @@ bool DecodeImage(tinygltf::Image* image, const int index, std::string* err, std:
       (image->uri.empty() || image->uri.size() > 80 || image->uri.rfind("data:", 0) == 0
            ? std::string()
            : " ('" + image->uri + "')");
+  std::uint64_t w = 0, h = 0;
+  if (!bytes || size <= 0 || !DeclaredSize(bytes, size_t(size), &w, &h)) {
+    if (err) *err += what + ": expected a PNG or JPEG image";
+    return false;
+  }
+  if (w == 0 || h == 0 || w > kMaxTextureSide || h > kMaxTextureSide || w * h > kMaxTexels) {
+    if (err)
+      *err += what + ": expected at most " + std::to_string(kMaxTextureSide) +
+              " texels per side and " + std::to_string(kMaxTexels) + " in all, got " +
+              std::to_string(w) + "x" + std::to_string(h);
+    return false;
+  }
   cv::Mat m;
-  if (bytes && size > 0) {
+  {
     try {
       m = cv::imdecode(cv::Mat(1, size, CV_8UC1, const_cast<unsigned char*>(bytes)),
                        cv::IMREAD_UNCHANGED);
@@ -69,10 +117,8 @@ bool DecodeImage(tinygltf::Image* image, const int index, std::string* err, std:
     if (err) *err += what + ": expected a PNG or JPEG image, which could not be decoded";
     return false;
   }
-  if (m.cols > kMaxTextureSide || m.rows > kMaxTextureSide) {
-    if (err)
-      *err += what + ": expected at most " + std::to_string(kMaxTextureSide) +
-              " texels per side, got " + std::to_string(m.cols) + "x" + std::to_string(m.rows);
+  if (static_cast<std::uint64_t>(m.cols) != w || static_cast<std::uint64_t>(m.rows) != h) {
+    if (err) *err += what + ": the decoded size differs from the one its header declares";
     return false;
   }
   if (m.depth() == CV_16U)

@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include <iostream>
+#include <mutex>
+#include <set>
+
 #include "render/auto_exposure.h"
 #include "render/gltf_loader.h"
-
-#include <algorithm>
-#include <cmath>
 
 namespace mvrp {
 
@@ -69,6 +70,34 @@ std::string LensFor(const Intrinsics& K, Intrinsics* pinhole, LensRemap* remap) 
   return "";
 }
 
+namespace {
+
+// What the mesh uses and the renderer does not draw, on stderr once per process (a sweep with
+// --jobs N creates N renderers of one scene).
+void ReportNotDrawn(const Scene& scene, const MeshData& mesh) {
+  static std::mutex mutex;
+  static std::set<std::string> said;
+  std::vector<std::string> lines;
+  for (const std::string& u : mesh.unsupported) lines.push_back("not drawn: " + u);
+  if (scene.render.shading == Shading::kLambert) {
+    bool maps = false;
+    for (const MeshMaterial& m : mesh.materials)
+      maps = maps || m.metallic_roughness.texture >= 0 || m.normal.texture >= 0 ||
+             m.occlusion.texture >= 0 || m.emissive_map.texture >= 0;
+    if (maps)
+      lines.push_back(
+          "not drawn: the metallic-roughness, normal, occlusion and emissive maps "
+          "(render.shading is lambert; render.shading: pbr draws them)");
+  }
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const std::string& l : lines) {
+    const std::string line = scene.Locate("render.mesh") + ": " + scene.render.mesh + ": " + l;
+    if (said.insert(line).second) std::cerr << "mvrp: warning: " << line << "\n";
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene, std::string* error) {
   std::unique_ptr<GlContext> context = OsMesaContext::Create(error);
   if (!context) return nullptr;
@@ -91,6 +120,7 @@ std::unique_ptr<SceneRenderer> SceneRenderer::Create(const Scene& scene,
     *error = scene.Locate("render.mesh") + ": " + e;
     return nullptr;
   }
+  ReportNotDrawn(scene, r->mesh_);
   // The GL's limits, named by the scene key that asks for more (llvmpipe: 16384, 8 samples).
   const GlApi& gl = context->gl();
   GLint max_size = 0, max_samples = 0;

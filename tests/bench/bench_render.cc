@@ -1,6 +1,6 @@
 // Frames per second rendering the paper scene at 512x384 (llvmpipe), with and without 4x MSAA,
 // and with each impairment of the renderer on its own (BM_Render/<impairment>) and all of
-// scenes/realistic_day.yaml together. The frame counter reports frames/s; the time per iteration
+// scenes/realistic_day.yaml together, and the textured tanker (BM_Render/textured). The frame counter reports frames/s; the time per iteration
 // is one frame.
 #include <benchmark/benchmark.h>
 
@@ -71,6 +71,22 @@ const std::vector<std::pair<const char*, std::vector<std::string>>> kImpairments
   benchmark::RegisterBenchmark("BM_Render/realistic_day",
                                [](benchmark::State& s) {
                                  RenderFrames(s, MVRP_SOURCE_DIR "/scenes/realistic_day.yaml", {});
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  // The detailed, textured tanker with PBR shading (scenes/textured_tanker.yaml) without MSAA,
+  // and the paper scene's renderer on the same asset with PBR, for the cost of the materials.
+  benchmark::RegisterBenchmark("BM_Render/textured",
+                               [](benchmark::State& s) {
+                                 RenderFrames(s, MVRP_SOURCE_DIR "/scenes/textured_tanker.yaml",
+                                              {"render.msaa_samples=0"});
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("BM_Render/pbr_plain_tanker",
+                               [](benchmark::State& s) {
+                                 RenderFrames(s, kPaper,
+                                              {"render.msaa_samples=0", "render.shading=pbr"});
                                })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();

@@ -49,6 +49,10 @@ class GltfDir {
     EXPECT_TRUE(cv::imwrite((dir_ / name).string(), bgra));
     return name;
   }
+  std::string Raw(const std::string& name, const std::string& bytes) {
+    std::ofstream(dir_ / name, std::ios::binary) << bytes;
+    return name;
+  }
   std::string Quad(double z, double h, const std::string& material,
                    const std::vector<std::string>& images, const std::string& sampler,
                    const std::string& extra = "", const std::string& uv_accessor = "") {
@@ -434,6 +438,32 @@ TEST(GltfMaterials, NormalisedShortTexcoordsAndBadTextureIndices) {
   EXPECT_NE(e.find("material 'x' normalTexture: expected a texture index below 0, got 3"),
             std::string::npos)
       << e;
+}
+
+TEST(GltfMaterials, ImagesAreBoundedBeforeTheyAreDecoded) {
+  GltfDir dir;
+  const std::string material = "{\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0}}}";
+  // A PNG signature and IHDR declaring 20000 x 20000 (a decompression bomb would follow).
+  std::string bomb("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x4e\x20\0\0\x4e\x20\x08\x06\0\0\0", 33);
+  MeshData m;
+  std::string e =
+      LoadGltfMesh(dir.Quad(10, 2, material, {dir.Raw("bomb.png", bomb)}, kNearest), &m);
+  EXPECT_NE(e.find("image 0 ('bomb.png'): expected at most 16384 texels per side"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("got 20000x20000"), std::string::npos) << e;
+  e = LoadGltfMesh(dir.Quad(10, 2, material, {dir.Raw("text.png", "not an image")}, kNearest), &m);
+  EXPECT_NE(e.find("image 0 ('text.png'): expected a PNG or JPEG image"), std::string::npos) << e;
+  // Cut short after the header: the decoder fails, and says so.
+  e = LoadGltfMesh(
+      dir.Quad(
+          10, 2, material,
+          {dir.Raw("cut.png",
+                   std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\0\x04\0\0\0\x04\x08\x06\0\0\0",
+                               33))},
+          kNearest),
+      &m);
+  EXPECT_NE(e.find("image 0 ('cut.png')"), std::string::npos) << e;
 }
 
 }  // namespace
