@@ -51,6 +51,11 @@ add_test(NAME BringYourOwn COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/
                                   $<TARGET_FILE:mvrp>)
 set_tests_properties(BringYourOwn PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# Issue 15: assets/make_tanker.py is deterministic, the committed assets are its output, the
+# detailed one is a valid glb under 4 MB with decodable textures and the plain one's hull.
+add_test(NAME TankerAsset COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/assets/make_tanker_test.py)
+set_tests_properties(TankerAsset PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # `import mvrp` (sim/python), with pytest, when pybind11 was found.
 if(TARGET mvrp_python)
   add_test(NAME PythonBindings COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider

@@ -153,17 +153,31 @@ TEST(RendererGlLens, DistortedBeaconCentroidsMatchTruthProjection) {
   EXPECT_GT(cv::norm(fp.rgb, fl.rgb, cv::NORM_L1), 1e5);
 }
 
-TEST(RendererGlOcclusion, AllBeaconsVisibleAlongThePaperTrajectory) {
-  const Scene scene = PaperScene();
+// Every `step`-th frame of the paper trajectory, with the tanker mesh `mesh` (relative to the
+// source directory): each of the 7 beacons is visible, none hidden by the hull.
+void ExpectAllBeaconsVisible(const std::string& mesh, size_t step) {
+  Scene scene = PaperScene();
+  scene.render.mesh = std::string(MVRP_SOURCE_DIR) + "/" + mesh;
   std::string err;
   auto r = SceneRenderer::Create(scene, &err);
   ASSERT_TRUE(r) << err;
+  ASSERT_EQ(scene.beacons.size(), 7u);
   RenderedFrame f;
-  for (size_t k = 0; k < scene.trajectory.size(); k += 5) {
+  for (size_t k = 0; k < scene.trajectory.size(); k += step) {
     r->Render(static_cast<int>(k), scene.trajectory[k], &f);
     for (size_t i = 0; i < scene.beacons.size(); ++i)
-      EXPECT_TRUE(f.beacon_visible[i]) << "frame " << k << " beacon " << i + 1;
+      EXPECT_TRUE(f.beacon_visible[i]) << mesh << " frame " << k << " beacon " << i + 1;
   }
+}
+
+TEST(RendererGlOcclusion, AllBeaconsVisibleAlongThePaperTrajectory) {
+  ExpectAllBeaconsVisible("assets/tanker.glb", 5);
+}
+
+// The detailed asset (assets/make_tanker.py --detailed): its aerials, antennas and director-light
+// housings hide no beacon on any frame.
+TEST(RendererGlOcclusion, AllBeaconsVisibleWithTheDetailedTanker) {
+  ExpectAllBeaconsVisible("assets/tanker_detailed.glb", 1);
 }
 
 TEST(RendererGlOcclusion, BeaconsBehindTheHullAreNotVisibleNorDrawn) {
