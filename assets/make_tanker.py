@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Generates assets/tanker.glb: a KC-10-like tanker designed around the paper's Table 1 beacons.
 
-Deterministic (no randomness, fixed float formatting through struct), standard library only:
-    /usr/bin/python3 assets/make_tanker.py [--out assets/tanker.glb] [--check]
+Deterministic (no randomness but a fixed-seed LCG, fixed float formatting through struct, zlib at a
+fixed level), standard library only:
+    /usr/bin/python3 assets/make_tanker.py [--out assets/tanker.glb]
+    /usr/bin/python3 assets/make_tanker.py --detailed [--out assets/tanker_detailed.glb]
 
 Geometry is built in the tanker frame of the paper (X right, Y forward, Z up, metres, origin at the
 centre of mass) and written in glTF's convention (+Y up, +Z forward, +X left), so any glTF viewer
@@ -21,6 +23,27 @@ pre-contact -> contact trajectory; each beacon sits 3 cm proud of the skin:
     tail, and the refuelling boom under the tail (30 deg down), all clear of the lines of sight;
   * the boom is its own chain of glTF nodes (boom > boom_telescope > boom_nozzle), pivot at
     (0, -24, 1.3), 15 m outer tube; the telescope and nozzle sit inside it at rest.
+
+--detailed writes the same hull (the same vertex positions and triangles, the same boom chain and
+node names) with TEXCOORD_0 and TANGENT on the hull, wing, tail and engine primitives, textures
+painted here and embedded as PNG (base colour in sRGB; occlusion/roughness/metallic in R/G/B;
+tangent-space normal map, +Y up in the image), one material per part, and small details:
+  * fuselage (512x2048, u around the axis, v along it): skin panels of varying shade, roughness
+    0.3-0.7 and metallic 0.65-0.9 between grooved panel lines with rivet rows, access panels,
+    doors, cabin windows, windshield and cockpit side windows, anti-glare panel, walkway, radome,
+    cheat line, "U.S. AIR FORCE" and the national-insignia star on both flanks;
+  * wings (1024x512, planar X-Y, both wings on one image), stabilisers (512x256), fin (1024x512,
+    planar Y-Z, one half per side so the serial "60-0329" reads right on both): spar and rib
+    panel lines, flaps, ailerons, slats, elevators and rudders behind dark gaps (colour, occlusion
+    and normal map), wing stars, tail band;
+  * engines (512x512): polished intake lips, cowl panels, heat-stained exhausts, dark fan faces;
+  * geometry: blade aerials on top (Y = 11, 3, -6) and belly (Y = 19.6, 4, -12.5), two whip
+    antennas, pitot probes, and the two director-light housings under the forward fuselage; all
+    more than 3 m from every beacon and out of their lines of sight to the receiver (tested).
+The director lights themselves are distractor lights for the scene (`render.lights`); recommended,
+two rows of five on the housings' lower faces, front to rear red, yellow, green, yellow, red:
+    X = -0.80 and +0.80, Y = 12.00, 11.25, 10.50, 9.75, 9.00, Z = -1.84
+(printed on stderr by --detailed as `render.lights` entries).
 """
 import argparse
 import json
@@ -694,13 +717,14 @@ def fuselage_canvas():
     # Cockpit: four windshield panes, two side windows each side, with frames between.
     for t0, t1 in ((-54, -31), (-28, -2), (2, 28), (31, 54)):
         cv.rect(px(t0), py(22.3), px(t1), py(21.15), GLASS, 0.06, 0.0)
-    for t0, t1 in ((58, 74), (77, 90), (270, 283), (286, 302)):
-        cv.rect(px(t0), py(21.0), px(t1), py(20.0), GLASS, 0.06, 0.0)
+    for t0, t1, y0, y1 in ((57, 72, 21.05, 20.2), (58, 70, 20.1, 19.35)):
+        for a, b in ((t0, t1), (360 - t1, 360 - t0)):
+            cv.rect(px(a), py(y0), px(b), py(y1), GLASS, 0.06, 0.0)
     # Markings: national insignia (a white star in a blue disc, with bars) aft on both flanks,
     # and the legend above the windows (it reads from aft to forward on the right flank, forward
     # to aft on the left, upright on both).
     ky, kt = h / FUS_LEN, w / 360.0
-    ys_ = -11.2
+    ys_ = -14.3
     for side, sgn in ((90.0, 1.0), (270.0, -1.0)):
         cy, ct = py(ys_), px(side)
         rad = 0.75
@@ -1251,7 +1275,7 @@ def main():
         print("director lights (render.lights, tanker frame):", file=sys.stderr)
         for (x, y, z), c in director_lights():
             print(f"  - {{position: [{x:.2f}, {y:.2f}, {z:.2f}], color: [{c[0]}, {c[1]}, {c[2]}], "
-                  f"intensity: 0.6, radius_m: 0.06}}", file=sys.stderr)
+                  f"intensity: 1.0, radius_m: 0.08}}", file=sys.stderr)
     else:
         out = args.out or "assets/tanker.glb"
         parts = build()
