@@ -1180,16 +1180,16 @@ def write_glb_detailed(parts, path):
                                "count": count, "type": typ}, **extra))
         return len(accessors) - 1
 
-    # Textures: base colour (sRGB), occlusion/roughness/metallic, normal, per group.
+    # Textures: base colour (sRGB), occlusion/roughness/metallic, normal, per group. Their PNGs go
+    # at the end of the buffer, after the geometry (whose offsets so do not depend on zlib).
     canvases = [("fuselage", fuselage_canvas, 0), ("wing", wing_canvas, 1),
                 ("stabilizer", stab_canvas, 1), ("fin", fin_canvas, 1), ("engine", engine_canvas, 0)]
-    images, textures, tex_of = [], [], {}
+    images, pngs, textures, tex_of = [], [], [], {}
     for name, make, sampler in canvases:
-        cv = make()
         idx = []
-        for kind, data in zip(("basecolor", "orm", "normal"), cv.pngs()):
-            images.append({"name": f"{name}_{kind}", "mimeType": "image/png",
-                           "bufferView": add_view(data)})
+        for kind, data in zip(("basecolor", "orm", "normal"), make().pngs()):
+            images.append({"name": f"{name}_{kind}", "mimeType": "image/png"})
+            pngs.append(data)
             textures.append({"sampler": sampler, "source": len(images) - 1})
             idx.append(len(textures) - 1)
         tex_of[name] = idx
@@ -1232,6 +1232,8 @@ def write_glb_detailed(parts, path):
                            3 * len(part.tri), "SCALAR", 34963)
         prims.append((part.node, {"attributes": attrs, "indices": ind,
                                   "material": len(materials) - 1, "mode": 4}))
+    for im, data in zip(images, pngs):
+        im["bufferView"] = add_view(data)
     while len(bin_chunks) % 4:
         bin_chunks.append(0)
     gltf = {

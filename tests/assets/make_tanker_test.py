@@ -80,6 +80,23 @@ def triangles(gltf, binary, prim):
     return sorted(tuple(sorted(pos[i] for i in idx[k:k + 3])) for k in range(0, len(idx), 3))
 
 
+def content(glb):
+    """A glb without its PNG streams' bytes: the JSON less the image views' offsets and lengths,
+    the buffer before the first image (the geometry), and every image's decoded pixels."""
+    gltf, binary = parse_glb(glb)
+    views = {im["bufferView"] for im in gltf["images"]}
+    first = min(gltf["bufferViews"][v]["byteOffset"] for v in views)
+    pixels = []
+    for v in sorted(views):
+        bv = gltf["bufferViews"][v]
+        pixels.append(decode_png(binary[bv["byteOffset"]:bv["byteOffset"] + bv["byteLength"]]))
+        gltf["bufferViews"][v] = {"image": True}
+    for k, bv in enumerate(gltf["bufferViews"]):
+        assert k in views or bv["byteOffset"] + bv["byteLength"] <= first, "geometry after images"
+    del gltf["buffers"]
+    return json.dumps(gltf, sort_keys=True), binary[:first], pixels
+
+
 def primitives_by_material(gltf):
     out = {}
     for mesh in gltf["meshes"]:
@@ -118,7 +135,11 @@ class MakeTanker(unittest.TestCase):
     def test_deterministic_and_committed(self):
         self.assertEqual(self.detailed, self.detailed_again, "two --detailed runs differ")
         with open(os.path.join(ROOT, "assets", "tanker_detailed.glb"), "rb") as f:
-            self.assertEqual(f.read(), self.detailed, "assets/tanker_detailed.glb is stale")
+            committed = f.read()
+        # Another zlib may compress the same pixels to other bytes: the committed file is in sync
+        # when all but the compressed image streams are the same bytes and the pixels are equal.
+        self.assertEqual(content(committed), content(self.detailed),
+                         "assets/tanker_detailed.glb is stale")
         with open(os.path.join(ROOT, "assets", "tanker.glb"), "rb") as f:
             self.assertEqual(f.read(), self.plain, "assets/tanker.glb is stale")
 
