@@ -29,7 +29,7 @@ node names) with TEXCOORD_0 and TANGENT on the hull, wing, tail and engine primi
 painted here and embedded as PNG (base colour in sRGB; occlusion/roughness/metallic in R/G/B;
 tangent-space normal map, +Y up in the image), one material per part, and small details:
   * fuselage (512x2048, u around the axis, v along it): skin panels of varying shade, roughness
-    0.3-0.7 and metallic 0.65-0.9 between grooved panel lines with rivet rows, access panels,
+    0.3-0.7 and metallic 0.35-0.55 (paint over aluminium) between grooved panel lines with rivet rows, access panels,
     doors, cabin windows, windshield and cockpit side windows, anti-glare panel, walkway, radome,
     cheat line, "U.S. AIR FORCE" and the national-insignia star on both flanks;
   * wings (1024x512, planar X-Y, both wings on one image), stabilisers (512x256), fin (1024x512,
@@ -621,7 +621,7 @@ def skin_panel(rng):
     """Colour, roughness and metallic of one skin panel: metallic grey, varying from panel to
     panel."""
     d = int(round(rng.uniform(-9.0, 9.0)))
-    return (tuple(c + d for c in SKIN), rng.uniform(0.3, 0.7), rng.uniform(0.65, 0.9))
+    return (tuple(c + d for c in SKIN), rng.uniform(0.3, 0.7), rng.uniform(0.35, 0.55))
 
 
 # Texture layouts. Fuselage: u around the axis (0 top, 0.25 right flank, 0.5 belly, 0.75 left

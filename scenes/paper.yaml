@@ -41,3 +41,10 @@ prior:
 estimator:
   t1_px: 5
   t2_percent: 50
+
+# The plain tanker with Lambert shading, named here so that the paper reproduction (and the
+# regression tolerances) never move with the renderer's defaults (scenes/textured_tanker.yaml
+# is the detailed, PBR-shaded one).
+render:
+  mesh: ../assets/tanker.glb
+  shading: lambert
