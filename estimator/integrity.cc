@@ -160,6 +160,21 @@ const char* ToString(IntegrityVerdict v) {
   return "?";
 }
 
+namespace {
+
+void SetVerdict(const IntegrityOptions& options, IntegrityResult* r) {
+  if (!r->has_covariance || r->dof == 0)
+    r->verdict = IntegrityVerdict::kUnchecked;
+  else if (!r->passed)
+    r->verdict = IntegrityVerdict::kInconsistent;
+  else if (r->pl_pos_m > options.alert_limit_m || r->pl_att_deg > options.alert_limit_deg)
+    r->verdict = IntegrityVerdict::kUnavailable;
+  else
+    r->verdict = IntegrityVerdict::kPassed;
+}
+
+}  // namespace
+
 IntegrityResult EvaluateIntegrity(const Intrinsics& K, double pitch_deg,
                                   const std::vector<Eigen::Vector3d>& beacons_tanker,
                                   const std::vector<Eigen::Vector2d>& extracted,
@@ -190,17 +205,12 @@ IntegrityResult EvaluateIntegrity(const Intrinsics& K, double pitch_deg,
     const double k2 = ChiSquareQuantile(1.0 - 0.5 * options.integrity_risk, 3);
     r.pl_pos_m = std::sqrt(k2 * std::max(0.0, LargestEigenvalue(r.cov.block<3, 3>(0, 0))));
     r.pl_att_deg = std::sqrt(k2 * std::max(0.0, LargestEigenvalue(r.cov.block<3, 3>(3, 3))));
+    r.pl_pos_fault_free_m = r.pl_pos_m;
+    r.pl_att_fault_free_deg = r.pl_att_deg;
   } else {
     r.cov.setZero();
   }
-  if (!r.has_covariance || r.dof == 0)
-    r.verdict = IntegrityVerdict::kUnchecked;
-  else if (!r.passed)
-    r.verdict = IntegrityVerdict::kInconsistent;
-  else if (r.pl_pos_m > options.alert_limit_m || r.pl_att_deg > options.alert_limit_deg)
-    r.verdict = IntegrityVerdict::kUnavailable;
-  else
-    r.verdict = IntegrityVerdict::kPassed;
+  SetVerdict(options, &r);
   return r;
 }
 
@@ -217,6 +227,41 @@ std::vector<std::pair<int, int>> MirrorPairs(const std::vector<Eigen::Vector3d>&
   return out;
 }
 
+namespace {
+
+// The single-fault protection levels (solution separation, see the header) of a solution whose
+// test passed; they only raise r's protection levels, and with them possibly its verdict.
+void FaultProtectionLevels(const Intrinsics& K, double pitch_deg,
+                           const std::vector<Eigen::Vector3d>& beacons_tanker,
+                           const std::vector<Eigen::Vector2d>& extracted,
+                           const IntegrityOptions& options, const SubsetSolver& solve,
+                           const std::vector<Match>& pairs, const Pose& pose, IntegrityResult* r) {
+  const int n = static_cast<int>(pairs.size());
+  if (!options.fault_pl || r->verdict != IntegrityVerdict::kPassed || n < 4) return;
+  for (int k = 0; k < n; ++k) {
+    std::vector<Match> subset;
+    for (int i = 0; i < n; ++i)
+      if (i != k) subset.push_back(pairs[i]);
+    Pose p = pose;
+    ++r->fault_subsets;
+    IntegrityResult s;
+    if (solve(subset, &p))
+      s = EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, subset, p, options);
+    if (!s.has_covariance) {  // a subset that cannot be solved bounds nothing: no protection
+      r->pl_pos_m = r->pl_att_deg = kInf;
+      break;
+    }
+    const Eigen::Vector3d dpos(p.x - pose.x, p.y - pose.y, p.z - pose.z);
+    const Eigen::Vector3d datt(WrapDegrees(p.psi - pose.psi), WrapDegrees(p.theta - pose.theta),
+                               WrapDegrees(p.phi - pose.phi));
+    r->pl_pos_m = std::max(r->pl_pos_m, dpos.norm() + s.pl_pos_fault_free_m);
+    r->pl_att_deg = std::max(r->pl_att_deg, datt.norm() + s.pl_att_fault_free_deg);
+  }
+  SetVerdict(options, r);
+}
+
+}  // namespace
+
 IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
                                const std::vector<Eigen::Vector3d>& beacons_tanker,
                                const std::vector<Eigen::Vector2d>& extracted,
@@ -225,7 +270,11 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
   IntegrityResult first =
       EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, *pairs, *pose, options);
   const int n = static_cast<int>(pairs->size());
-  if (first.verdict != IntegrityVerdict::kInconsistent || !options.exclusion || n < 5) return first;
+  if (first.verdict != IntegrityVerdict::kInconsistent || !options.exclusion || n < 5) {
+    FaultProtectionLevels(K, pitch_deg, beacons_tanker, extracted, options, solve, *pairs, *pose,
+                          &first);
+    return first;
+  }
 
   int tried = 0;
   bool found = false;
@@ -268,6 +317,8 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
   best.subsets_tried = tried;
   *pairs = std::move(best_pairs);
   *pose = best_pose;
+  FaultProtectionLevels(K, pitch_deg, beacons_tanker, extracted, options, solve, *pairs, *pose,
+                        &best);
   return best;
 }
 

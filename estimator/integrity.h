@@ -18,9 +18,17 @@
 //                subset without a mirror pair of beacons (x -> -x, the symmetric layout's faults
 //                come in pairs) is. The passing subset with the lowest T wins; the remaining
 //                subset keeps at least 4 pairs (2 degrees of freedom).
+//   single-fault protection levels (solution separation, as ARAIM's; `fault_pl`) when the test
+//                passed with N >= 4 pairs: each subset without one pair k is re-solved, and
+//                    PL_b = max(PL_b(all pairs), max_k ||X_b(all) - X_b(k)|| + PL_b(subset k))
+//                bounds the error also when pair k is wrong (a wrong pair the test cannot see,
+//                e.g. a corner of the hull's texture a few pixels from a beacon, pulls the full
+//                solution away from the subset that lacks it). Each hypothesis gets the whole
+//                risk: no prior probability of a fault is assumed.
 // Assumptions: the pixel errors are zero-mean Gaussian with sigma_px (a biased detector needs a
 // sigma_px that covers its bias), and a fault is a wrong pair (or a mirror pair of them) large
-// enough for the test to see; the protection levels hold for the fault-free case only.
+// enough for the test to see, or a single wrong pair the single-fault protection levels cover;
+// two or more wrong pairs that fit together are covered by neither.
 #pragma once
 
 #include <Eigen/Core>
@@ -49,6 +57,7 @@ struct IntegrityOptions {
   double alert_limit_m = 2.0;    // position protection level above this: unavailable
   double alert_limit_deg = 3.0;  // attitude protection level above this: unavailable
   bool exclusion = true;         // fault detection and exclusion (above)
+  bool fault_pl = true;          // protection levels that also bound a single wrong pair (above)
 
   // "" when valid, else the first problem ("expected ..., got ...").
   std::string Check() const;
@@ -73,8 +82,11 @@ struct IntegrityResult {
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();  // m, deg
   Eigen::Matrix<double, 6, 1> sigma = Eigen::Matrix<double, 6, 1>::Zero();
   double pl_pos_m = 0, pl_att_deg = 0;  // 0 without a covariance
-  std::vector<Match> excluded;          // pairs removed by exclusion (empty: none)
-  int subsets_tried = 0;                // exclusion: subsets re-solved
+  // The fault-free protection levels (pl_* are the larger single-fault ones when fault_pl ran).
+  double pl_pos_fault_free_m = 0, pl_att_fault_free_deg = 0;
+  int fault_subsets = 0;        // single-fault protection levels: subsets re-solved
+  std::vector<Match> excluded;  // pairs removed by exclusion (empty: none)
+  int subsets_tried = 0;        // exclusion: subsets re-solved
 };
 
 // The test and protection levels of `pairs` at `pose` (no exclusion).

@@ -42,6 +42,7 @@ void VisitOptions(O& o, V&& v) {
   v("alert_limit_m", o.alert_limit_m, 0.0, false, kNoUpper);
   v("alert_limit_deg", o.alert_limit_deg, 0.0, false, kNoUpper);
   v("exclusion", o.exclusion, 0.0, true, 1.0);
+  v("fault_pl", o.fault_pl, 0.0, true, 1.0);
 }
 
 // "" or "expected ..., got ..." for a value of the given key.
@@ -148,6 +149,7 @@ IntegrityOptions MvrpOptions::Integrity() const {
   o.alert_limit_m = alert_limit_m;
   o.alert_limit_deg = alert_limit_deg;
   o.exclusion = exclusion && integrity;
+  o.fault_pl = fault_pl && integrity;
   return o;
 }
 

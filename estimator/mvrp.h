@@ -76,6 +76,7 @@ struct MvrpOptions {
   double alert_limit_m = 2.0;
   double alert_limit_deg = 3.0;
   bool exclusion = true;
+  bool fault_pl = true;  // single-fault protection levels (solution separation)
   // The detector's nominal per-axis pixel noise. Not a scene key: the caller sets it from the
   // detector (the detectors' `sigma_px` option, vision/detector.h).
   double sigma_px = 1.0;
