@@ -1,7 +1,7 @@
 // Frames per second rendering the paper scene at 512x384 (llvmpipe), with and without 4x MSAA,
 // and with each impairment of the renderer on its own (BM_Render/<impairment>) and all of
-// scenes/realistic_day.yaml together, and the textured tanker (BM_Render/textured). The frame counter reports frames/s; the time per iteration
-// is one frame.
+// scenes/realistic_day.yaml together, and the textured tanker (BM_Render/textured). The frame
+// counter reports frames/s; the time per iteration is one frame.
 #include <benchmark/benchmark.h>
 
 #include <functional>
@@ -83,11 +83,11 @@ const std::vector<std::pair<const char*, std::vector<std::string>>> kImpairments
                                })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
-  benchmark::RegisterBenchmark("BM_Render/pbr_plain_tanker",
-                               [](benchmark::State& s) {
-                                 RenderFrames(s, kPaper,
-                                              {"render.msaa_samples=0", "render.shading=pbr"});
-                               })
+  benchmark::RegisterBenchmark(
+      "BM_Render/pbr_plain_tanker",
+      [](benchmark::State& s) {
+        RenderFrames(s, kPaper, {"render.msaa_samples=0", "render.shading=pbr"});
+      })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
   return true;

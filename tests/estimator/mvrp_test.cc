@@ -90,7 +90,8 @@ TEST(MvrpEstimator, WrongPairFromMissingBeaconIsEliminated) {
   EXPECT_GT(MaxError(g.pose, truth), 1e-2);
   // The integrity rule's exclusion removes it instead.
   no_elimination.integrity = true;
-  no_elimination.sigma_px = 0.3;  // exact points; 1 px would put the PL beyond the limit here
+  // Exact points; 1 px would put the (single-fault) PL beyond the limit here.
+  no_elimination.sigma_px = 0.1;
   const FrameEstimate h = PaperEstimator(no_elimination).Estimate(extracted, start);
   EXPECT_EQ(h.status, FrameStatus::kOk);
   ASSERT_EQ(h.integrity.excluded.size(), 1u);
@@ -360,7 +361,7 @@ TEST(MvrpOptions, ValuesListEveryKeyAndRoundTrip) {
   o.integrity = false;
   o.alert_limit_m = 0.75;
   const auto values = MvrpOptionValues(o);
-  EXPECT_EQ(values.size(), 16u);
+  EXPECT_EQ(values.size(), 17u);
   MvrpOptions copy;
   for (const auto& [key, value] : values) EXPECT_EQ(SetMvrpOption(&copy, key, value), "") << key;
   EXPECT_EQ(MvrpOptionValues(copy), values);

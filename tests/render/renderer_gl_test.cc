@@ -319,6 +319,7 @@ TEST(RenderCli, ErrorsAreOneLineAndLeaveNothing) {
   std::ofstream(dir / "junk.glb") << "junk";
   std::ifstream paper(kPaper);
   std::string text((std::istreambuf_iterator<char>(paper)), std::istreambuf_iterator<char>());
+  text = text.substr(0, text.rfind("\nrender:") + 1);  // the paper scene's own render section
   std::ofstream(dir / "s.yaml") << text << "render:\n  mesh: junk.glb\n";
   EXPECT_NE(RunCli(std::string(exe) + " render " + (dir / "s.yaml").string() + " --all --out " +
                        (dir / "frames").string(),
@@ -346,6 +347,7 @@ TEST(RenderCli, AllFramesWithTruthAndDepth) {
          "trajectory:\n  poses:\n    - [0, 80, 60, 0, 0, 0]\n    - [0, 60, 40, 0, 0, 0]\n"
          "    - [0, 45, 25, 0, 0, 0]\n" +
          text.substr(text.find("# GPS/INS"));
+  text = text.substr(0, text.rfind("\nrender:") + 1);  // the paper scene's own render section
   std::ofstream(dir / "s.yaml") << text << "render:\n  mesh: " << MVRP_SOURCE_DIR
                                 << "/assets/tanker.glb\n";
   std::string line;

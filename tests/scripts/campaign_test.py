@@ -47,8 +47,9 @@ class Campaign(unittest.TestCase):
             paper = f.read()
         cls.broken_scene = os.path.join(cls.tmp, "broken.yaml")
         with open(cls.broken_scene, "w") as f:
-            f.write(paper.replace("\nrender:", "\nrender:\n  mesh: mesh.glb", 1)
-                    if "\nrender:" in paper else paper + f"\nrender:\n  mesh: mesh.glb\n")
+            # The paper scene names its mesh: point that key at the broken one.
+            assert "  mesh: ../assets/tanker.glb\n" in paper
+            f.write(paper.replace("  mesh: ../assets/tanker.glb\n", "  mesh: mesh.glb\n", 1))
         cls.spec = os.path.join(cls.tmp, "small.yaml")
         with open(cls.spec, "w") as f:
             f.write(f"""scenes: [{ROOT}/scenes/paper.yaml, {ROOT}/scenes/noisy_sensor.yaml]

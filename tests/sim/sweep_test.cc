@@ -93,6 +93,17 @@ TEST(Sweep, IntegrityColumnsAndScoring) {
   c.frames = {0, 1, 2};
   SweepResult r;
   ASSERT_EQ(RunSweep(scene, c, &r), "");
+  // The same without the single-fault protection levels: the fault-free ones, never larger.
+  Scene fault_free_scene = scene;
+  fault_free_scene.estimator["fault_pl"] = 0;
+  SweepResult ff;
+  ASSERT_EQ(RunSweep(fault_free_scene, c, &ff), "");
+  ASSERT_EQ(ff.rows.size(), r.rows.size());
+  for (size_t i = 0; i < r.rows.size(); ++i)
+    if (r.rows[i].has_covariance && ff.rows[i].has_covariance) {
+      EXPECT_GE(r.rows[i].pl_pos_m, ff.rows[i].pl_pos_m - 1e-12);
+      EXPECT_GE(r.rows[i].pl_att_deg, ff.rows[i].pl_att_deg - 1e-12);
+    }
   for (const auto& row : r.rows) {
     if (row.status == "lost") continue;
     EXPECT_TRUE(row.has_covariance) << row.detector << " " << row.frame;
@@ -117,9 +128,9 @@ TEST(Sweep, IntegrityColumnsAndScoring) {
       EXPECT_EQ(row.sigma_px, DefaultSigmaPx("fast"));
     }
   }
-  // The same frame, a noisier detector: a proportionally larger protection level.
+  // The same frame, a noisier detector: a proportionally larger fault-free protection level.
   const auto at = [&](const std::string& d) {
-    for (const auto& row : r.rows)
+    for (const auto& row : ff.rows)
       if (row.detector == d && row.frame == 0 && row.estimator == "mvrp") return row;
     ADD_FAILURE() << d;
     return FrameRow{};
