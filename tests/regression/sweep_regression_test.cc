@@ -86,5 +86,35 @@ TEST(SweepRegression, PaperEvery5thFrameWithinCommittedTolerances) {
   EXPECT_EQ(checked, 4);
 }
 
+// The textured tanker: near contact (frames 60-70) the hull's panel corners lie a few
+// pixels from the beacons: FAST matched some of them, and 4-7 pairs fitted at 1-2 px while the
+// pose was about 1 m and 4 deg off. The fault-free protection levels (about 0.9 m) called those
+// frames `ok` (10 HMI frames of fast in the full sweep); the single-fault ones must not.
+TEST(SweepRegression, TexturedTankerApproachHasNoHmi) {
+  Scene scene;
+  ASSERT_EQ(LoadScene(std::string(MVRP_SOURCE_DIR) + "/scenes/textured_tanker.yaml", &scene), "");
+  SweepConfig config;
+  config.detectors = {"fast", "fast+subpix", "shi-tomasi-cv"};
+  // The whole approach: near contact the chain matters (each frame starts from the last).
+  ASSERT_EQ(ParseFrameRange("0:70", static_cast<int>(scene.trajectory.size()), &config.frames), "");
+  const auto hmi_of = [&](const Scene& sc) {
+    SweepResult result;
+    EXPECT_EQ(RunSweep(sc, config, &result), "");
+    int hmi = 0, misleading = 0;
+    for (const auto& row : result.rows) {
+      hmi += row.hmi;
+      misleading += row.misleading;
+    }
+    return std::pair{hmi, misleading};
+  };
+  const auto [hmi, misleading] = hmi_of(scene);
+  EXPECT_EQ(hmi, 0);
+  EXPECT_EQ(misleading, 0);
+  // Without them the same frames are HMI: the case this guards.
+  Scene fault_free = scene;
+  fault_free.estimator["fault_pl"] = 0;
+  EXPECT_GT(hmi_of(fault_free).first, 5);
+}
+
 }  // namespace
 }  // namespace mvrp
