@@ -64,7 +64,11 @@ void main() {
 
 // What both mesh shaders share: the inputs, the material's texture slots (0 base colour, 1
 // metallic-roughness, 2 normal, 3 occlusion, 4 emissive; each with its TEXCOORD set and
-// KHR_texture_transform rows), the base colour and the alpha modes (0 opaque, 1 mask, 2 blend).
+// KHR_texture_transform rows), the base colour and the alpha modes. Which textures a material has
+// and its alpha mode are compile-time features (HAS_BASE, HAS_MR, HAS_NORMAL, HAS_OCCLUSION,
+// OCCLUSION_IN_MR, HAS_EMISSIVE, ALPHA_MASK, ALPHA_BLEND; one programme per combination in use,
+// as the Khronos sample viewer does): llvmpipe then runs no code for absent maps, and only masked
+// materials have a discard (which turns its early depth test off).
 const char* kMaterialGlsl = R"(
 in vec3 v_nrm;
 in vec3 v_col;
@@ -73,11 +77,9 @@ in vec2 v_uv0;
 in vec2 v_uv1;
 in vec4 v_tan;
 uniform sampler2D u_base_tex, u_mr_tex, u_normal_tex, u_occlusion_tex, u_emissive_tex;
-uniform bool u_has[5];
 uniform int u_set[5];
 uniform vec3 u_xf0[5], u_xf1[5];
 uniform float u_base_alpha, u_alpha_cutoff;
-uniform int u_alpha_mode;
 uniform vec3 u_sun, u_sun_color, u_ambient, u_up;
 uniform float u_haze_beta;  // render/haze.h; 0 = off
 uniform vec3 u_airlight;
@@ -89,13 +91,21 @@ vec2 SlotUv(int i) {
 // The base colour (factor x COLOR_0 x texture); discards what the alpha mask cuts away.
 vec4 BaseColor() {
   vec4 b = vec4(v_col, u_base_alpha);
-  if (u_has[0]) b *= texture(u_base_tex, SlotUv(0));
-  if (u_alpha_mode == 1 && b.a < u_alpha_cutoff) discard;
+#ifdef HAS_BASE
+  b *= texture(u_base_tex, SlotUv(0));
+#endif
+#ifdef ALPHA_MASK
+  if (b.a < u_alpha_cutoff) discard;
+#endif
   return b;
 }
 vec4 Output(vec3 c, float alpha) {
   if (u_haze_beta > 0.0) c = mix(u_airlight, c, exp(-u_haze_beta * length(v_pos)));
-  return vec4(c, u_alpha_mode == 2 ? alpha : 1.0);
+#ifdef ALPHA_BLEND
+  return vec4(c, alpha);
+#else
+  return vec4(c, 1.0);
+#endif
 }
 )";
 
@@ -109,7 +119,11 @@ void main() {
   if (dot(n, v_pos) > 0.0) n = -n;
   float sky = 0.5 + 0.5 * dot(n, u_up);
   vec3 light = u_ambient * (0.6 + 0.4 * sky) + u_sun_color * max(dot(n, u_sun), 0.0);
-  vec3 c = (u_has[0] ? base.rgb : v_col) * light;
+#ifdef HAS_BASE
+  vec3 c = base.rgb * light;
+#else
+  vec3 c = v_col * light;
+#endif
   color = Output(c, base.a);
 })";
 
@@ -146,7 +160,8 @@ void main() {
   float side = dot(ng0, v) < 0.0 ? -1.0 : 1.0;  // the side the camera sees
   vec3 ng = side * ng0;
   vec3 n = ng;
-  if (u_has[2]) {
+#ifdef HAS_NORMAL
+  {
     vec2 uv = SlotUv(2);
     vec3 t;
     float w = 1.0;
@@ -169,12 +184,13 @@ void main() {
     vec3 mapped = mat3(t, b, ng) * tn;
     if (dot(mapped, mapped) > 1e-12) n = normalize(mapped);
   }
+#endif
   float metal = u_metallic, rough = u_roughness;
-  if (u_has[1]) {
-    vec4 mr = texture(u_mr_tex, SlotUv(1));
-    rough *= mr.g;
-    metal *= mr.b;
-  }
+#ifdef HAS_MR
+  vec4 mr = texture(u_mr_tex, SlotUv(1));
+  rough *= mr.g;
+  metal *= mr.b;
+#endif
   rough = clamp(rough, 0.07, 1.0);
   float a2 = rough * rough * rough * rough;  // alpha = roughness^2
   vec3 f0 = mix(vec3(0.04), base.rgb, metal);
@@ -185,21 +201,29 @@ void main() {
   if (n_l > 0.0) {
     vec3 h = normalize(l + v);
     float n_h = max(dot(n, h), 0.0), v_h = max(dot(v, h), 0.0);
-    vec3 f = f0 + (1.0 - f0) * pow(1.0 - v_h, 5.0);
+    float q = 1.0 - v_h, q2 = q * q;
+    vec3 f = f0 + (1.0 - f0) * (q2 * q2 * q);
     float d = n_h * n_h * (a2 - 1.0) + 1.0;
     float dist = a2 / (kPi * d * d);
-    float vis_den = n_l * sqrt(n_v * n_v * (1.0 - a2) + a2) + n_v * sqrt(n_l * n_l * (1.0 - a2) + a2);
+    float vis_den =
+        n_l * sqrt(n_v * n_v * (1.0 - a2) + a2) + n_v * sqrt(n_l * n_l * (1.0 - a2) + a2);
     float vis = vis_den > 0.0 ? 0.5 / vis_den : 0.0;
     c += u_sun_color * kPi * n_l * ((1.0 - f) * c_diff / kPi + f * dist * vis);
   }
   float ao = 1.0;
-  if (u_has[3]) ao = 1.0 + u_occlusion_strength * (texture(u_occlusion_tex, SlotUv(3)).r - 1.0);
+#if defined(OCCLUSION_IN_MR)
+  ao = 1.0 + u_occlusion_strength * (mr.r - 1.0);  // the same texel as metallic-roughness
+#elif defined(HAS_OCCLUSION)
+  ao = 1.0 + u_occlusion_strength * (texture(u_occlusion_tex, SlotUv(3)).r - 1.0);
+#endif
   float sky = 0.5 + 0.5 * dot(n, u_up);
   vec3 r = reflect(-v, n);
   vec3 env = Sky(normalize(mix(r, n, rough * rough)));
   c += ao * (c_diff * u_ambient * (0.6 + 0.4 * sky) + env * EnvBrdf(f0, rough, n_v));
   vec3 e = u_emissive;
-  if (u_has[4]) e *= texture(u_emissive_tex, SlotUv(4)).rgb;
+#ifdef HAS_EMISSIVE
+  e *= texture(u_emissive_tex, SlotUv(4)).rgb;
+#endif
   color = Output(c + e, base.a);
 })";
 
@@ -237,7 +261,10 @@ double LinearDepth(double d, double n, double f) {
 
 struct Renderer::Gpu {
   const GlApi* gl = nullptr;
-  GLuint sky = 0, mesh_prog = 0, beacon = 0;
+  GLuint sky = 0, beacon = 0;
+  Shading shading = Shading::kLambert;
+  // The mesh programmes by feature key (KeyOf; kMaterialGlsl's compile-time features).
+  std::map<int, GLuint> programs;
   GLuint empty_vao = 0;
   // A mesh on the GPU: its vertex arrays and its runs of triangles (each with a material of the
   // main mesh's table), opaque and masked runs first, blended ones last.
@@ -258,7 +285,7 @@ struct Renderer::Gpu {
   ~Gpu() {
     if (!gl) return;
     if (sky) gl->DeleteProgram(sky);
-    if (mesh_prog) gl->DeleteProgram(mesh_prog);
+    for (const auto& kv : programs) gl->DeleteProgram(kv.second);
     if (beacon) gl->DeleteProgram(beacon);
     if (empty_vao) gl->DeleteVertexArrays(1, &empty_vao);
     for (Geometry* m : All()) {
@@ -280,10 +307,56 @@ struct Renderer::Gpu {
 
   GLint U(GLuint p, const char* name) const { return gl->GetUniformLocation(p, name); }
 
-  // Draws a mesh's runs with mesh_prog (bound, its frame uniforms set), each with its material:
+  // The feature key of a run's material: which of its textures exist on the GPU, and its alpha
+  // mode (the Lambert shading reads the base colour texture alone).
+  enum Feature {
+    kBase = 1,
+    kMr = 2,
+    kNormal = 4,
+    kOcclusion = 8,
+    kOcclusionInMr = 16,
+    kEmissive = 32,
+    kMask = 64,
+    kBlend = 128
+  };
+  int KeyOf(int material) const;
+  // Compiles the programme of a key (once); 0 and *error on failure.
+  GLuint ProgramOf(int key, std::string* error);
+  // Sets a uniform block on every mesh programme (each bound in turn).
+  template <class F>
+  void ForEachProgram(const F& f) {
+    for (const auto& kv : programs) {
+      gl->UseProgram(kv.second);
+      f(kv.second);
+    }
+  }
+  // Draws a mesh's runs, each with its material's programme (frame uniforms set) and uniforms:
   // factors, texture slots, alpha mode and sides (kLambert: every face two-sided, as always).
-  void Draw(const Geometry& m, Shading shading);
+  void Draw(const Geometry& m);
 };
+
+int Renderer::Gpu::KeyOf(int material) const {
+  if (material < 0) return 0;
+  const MeshMaterial& m = materials[material];
+  const auto has = [&](const TextureSlot& t, bool srgb) {
+    return textures.count({t.texture, srgb}) > 0;
+  };
+  int key = 0;
+  if (has(m.base_color, true)) key |= kBase;
+  if (m.alpha_mode == AlphaMode::kMask) key |= kMask;
+  if (m.alpha_mode == AlphaMode::kBlend) key |= kBlend;
+  if (shading == Shading::kLambert) return key;
+  if (has(m.metallic_roughness, false)) key |= kMr;
+  if (has(m.normal, false)) key |= kNormal;
+  if (has(m.occlusion, false)) {
+    const TextureSlot &a = m.occlusion, &b = m.metallic_roughness;
+    const bool same = (key & kMr) && a.texture == b.texture && a.texcoord == b.texcoord &&
+                      std::equal(a.transform, a.transform + 6, b.transform);
+    key |= same ? kOcclusionInMr : kOcclusion;
+  }
+  if (has(m.emissive_map, true)) key |= kEmissive;
+  return key;
+}
 
 namespace {
 
@@ -340,6 +413,32 @@ void SetVec(const GlApi& gl, GLint loc, const Eigen::Vector3d& v) {
 
 }  // namespace
 
+GLuint Renderer::Gpu::ProgramOf(int key, std::string* error) {
+  if (const auto it = programs.find(key); it != programs.end()) return it->second;
+  static const std::pair<int, const char*> kDefines[] = {{kBase, "HAS_BASE"},
+                                                         {kMr, "HAS_MR"},
+                                                         {kNormal, "HAS_NORMAL"},
+                                                         {kOcclusion, "HAS_OCCLUSION"},
+                                                         {kOcclusionInMr, "OCCLUSION_IN_MR"},
+                                                         {kEmissive, "HAS_EMISSIVE"},
+                                                         {kMask, "ALPHA_MASK"},
+                                                         {kBlend, "ALPHA_BLEND"}};
+  std::string fs = "#version 330 core\n";
+  for (const auto& [bit, name] : kDefines)
+    if (key & bit) fs += std::string("#define ") + name + "\n";
+  fs += kMaterialGlsl;
+  fs += shading == Shading::kPbr ? kPbrFs : kMeshFs;
+  const GLuint p = Program(*gl, kMeshVs, fs.c_str(), error);
+  if (!p) return 0;
+  gl->UseProgram(p);
+  const char* samplers[5] = {"u_base_tex", "u_mr_tex", "u_normal_tex", "u_occlusion_tex",
+                             "u_emissive_tex"};
+  for (int k = 0; k < 5; ++k) gl->Uniform1i(U(p, samplers[k]), k);
+  gl->UseProgram(0);
+  programs[key] = p;
+  return p;
+}
+
 Renderer::Renderer(GlContext* context, const RenderOptions& options, int width, int height)
     : context_(context), options_(options), width_(width), height_(height), gpu_(new Gpu) {}
 
@@ -390,10 +489,8 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
   Gpu& g = *r->gpu_;
   const GlApi& gl = context->gl();
   g.gl = &gl;
-  const std::string mesh_fs = std::string("#version 330 core\n") + kMaterialGlsl +
-                              (options.shading == Shading::kPbr ? kPbrFs : kMeshFs);
+  g.shading = options.shading;
   if (!(g.sky = Program(gl, kSkyVs, kSkyFs, error)) ||
-      !(g.mesh_prog = Program(gl, kMeshVs, mesh_fs.c_str(), error)) ||
       !(g.beacon = Program(gl, kBeaconVs, kBeaconFs, error)))
     return nullptr;
 
@@ -479,11 +576,10 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   }
-  gl.UseProgram(g.mesh_prog);
-  const char* samplers[5] = {"u_base_tex", "u_mr_tex", "u_normal_tex", "u_occlusion_tex",
-                             "u_emissive_tex"};
-  for (int k = 0; k < 5; ++k) gl.Uniform1i(g.U(g.mesh_prog, samplers[k]), k);
-  gl.UseProgram(0);
+  // One programme per feature key in use (textures are on the GPU now, so the keys are final).
+  for (Gpu::Geometry* m : g.All())
+    for (const Submesh& run : m->runs)
+      if (!g.ProgramOf(g.KeyOf(run.material), error)) return nullptr;
 
   // Framebuffers: linear float colour and 32-bit float depth; multisampled draw target plus a
   // single-sample resolve target when MSAA is on.
@@ -600,28 +696,28 @@ void Renderer::MeshPass(const RenderView& view, const Eigen::Matrix4d& camera_fr
   Gpu& g = *gpu_;
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
-  gl.UseProgram(g.mesh_prog);
-  SetMat(gl, g.U(g.mesh_prog, "u_clip_from_tanker"), clip_from_camera_ * camera_from_tanker);
-  SetMat(gl, g.U(g.mesh_prog, "u_camera_from_tanker"), camera_from_tanker);
-  SetVec(gl, g.U(g.mesh_prog, "u_sun"), view.sun_camera.normalized());
-  SetVec(gl, g.U(g.mesh_prog, "u_sun_color"), options_.sun_color);
-  SetVec(gl, g.U(g.mesh_prog, "u_ambient"), options_.ambient_color);
-  SetVec(gl, g.U(g.mesh_prog, "u_up"), view.up_camera.normalized());
-  gl.Uniform1f(g.U(g.mesh_prog, "u_haze_beta"), float(HazeExtinction(options_.haze)));
-  SetVec(gl, g.U(g.mesh_prog, "u_airlight"), options_.haze.color);
-  SetVec(gl, g.U(g.mesh_prog, "u_zenith"), options_.sky_zenith);
-  SetVec(gl, g.U(g.mesh_prog, "u_horizon"), options_.sky_horizon);
-  g.Draw(g.mesh, options_.shading);
+  g.ForEachProgram([&](GLuint p) {
+    SetMat(gl, g.U(p, "u_clip_from_tanker"), clip_from_camera_ * camera_from_tanker);
+    SetMat(gl, g.U(p, "u_camera_from_tanker"), camera_from_tanker);
+    SetVec(gl, g.U(p, "u_sun"), view.sun_camera.normalized());
+    SetVec(gl, g.U(p, "u_sun_color"), options_.sun_color);
+    SetVec(gl, g.U(p, "u_ambient"), options_.ambient_color);
+    SetVec(gl, g.U(p, "u_up"), view.up_camera.normalized());
+    gl.Uniform1f(g.U(p, "u_haze_beta"), float(HazeExtinction(options_.haze)));
+    SetVec(gl, g.U(p, "u_airlight"), options_.haze.color);
+    SetVec(gl, g.U(p, "u_zenith"), options_.sky_zenith);
+    SetVec(gl, g.U(p, "u_horizon"), options_.sky_horizon);
+  });
+  g.Draw(g.mesh);
 }
 
-void Renderer::Gpu::Draw(const Geometry& m, Shading shading) {
-  const char* has[5] = {"u_has[0]", "u_has[1]", "u_has[2]", "u_has[3]", "u_has[4]"};
+void Renderer::Gpu::Draw(const Geometry& m) {
   const char* set[5] = {"u_set[0]", "u_set[1]", "u_set[2]", "u_set[3]", "u_set[4]"};
   const char* xf0[5] = {"u_xf0[0]", "u_xf0[1]", "u_xf0[2]", "u_xf0[3]", "u_xf0[4]"};
   const char* xf1[5] = {"u_xf1[0]", "u_xf1[1]", "u_xf1[2]", "u_xf1[3]", "u_xf1[4]"};
-  const GLuint p = mesh_prog;
   gl->BindVertexArray(m.vao);
   bool blending = false;
+  GLuint bound = 0;
   for (const Submesh& run : m.runs) {
     static const MeshMaterial kNone = [] {
       MeshMaterial none;
@@ -629,14 +725,14 @@ void Renderer::Gpu::Draw(const Geometry& m, Shading shading) {
       return none;
     }();
     const MeshMaterial& mat = run.material >= 0 ? materials[run.material] : kNone;
+    const GLuint p = programs.at(KeyOf(run.material));
+    if (p != bound) gl->UseProgram(bound = p);
     const TextureSlot* slots[5] = {&mat.base_color, &mat.metallic_roughness, &mat.normal,
                                    &mat.occlusion, &mat.emissive_map};
     for (int k = 0; k < 5; ++k) {
       const auto it = textures.find({slots[k]->texture, k == 0 || k == 4});
-      const bool on = it != textures.end() && (shading == Shading::kPbr || k == 0);
       gl->ActiveTexture(GL_TEXTURE0 + k);
-      gl->BindTexture(GL_TEXTURE_2D, on ? it->second : white);
-      gl->Uniform1i(U(p, has[k]), on ? 1 : 0);
+      gl->BindTexture(GL_TEXTURE_2D, it != textures.end() ? it->second : white);
       gl->Uniform1i(U(p, set[k]), slots[k]->texcoord);
       const float* x = slots[k]->transform;
       gl->Uniform3f(U(p, xf0[k]), x[0], x[1], x[2]);
@@ -645,14 +741,13 @@ void Renderer::Gpu::Draw(const Geometry& m, Shading shading) {
     gl->ActiveTexture(GL_TEXTURE0);
     gl->Uniform1f(U(p, "u_base_alpha"), mat.base_alpha);
     gl->Uniform1f(U(p, "u_alpha_cutoff"), mat.alpha_cutoff);
-    gl->Uniform1i(U(p, "u_alpha_mode"), static_cast<int>(mat.alpha_mode));
     gl->Uniform1f(U(p, "u_metallic"), mat.metallic);
     gl->Uniform1f(U(p, "u_roughness"), mat.roughness);
     gl->Uniform1f(U(p, "u_normal_scale"), mat.normal.scale);
     gl->Uniform1f(U(p, "u_occlusion_strength"), mat.occlusion.scale);
     gl->Uniform3f(U(p, "u_emissive"), mat.emissive[0], mat.emissive[1], mat.emissive[2]);
     // Front faces turn clockwise in the window: the projection flips y (image rows go down).
-    if (shading == Shading::kPbr && !mat.double_sided) {
+    if (shading == Shading::kPbr && !mat.double_sided) {  // (kLambert: two-sided, as always)
       gl->Enable(GL_CULL_FACE);
       gl->FrontFace(GL_CW);
       gl->CullFace(GL_BACK);
@@ -710,15 +805,16 @@ void Renderer::PartsPass(const RenderView& view, const Eigen::Matrix4d& camera_f
   gl.BindFramebuffer(GL_FRAMEBUFFER, g.fbo_draw);
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
-  gl.UseProgram(g.mesh_prog);
   for (size_t i = 0; i < g.parts.size(); ++i) {
     const Eigen::Matrix4d camera_from_part =
         i < view.part_tanker_from_rest.size()
             ? Eigen::Matrix4d(camera_from_tanker * view.part_tanker_from_rest[i])
             : camera_from_tanker;
-    SetMat(gl, g.U(g.mesh_prog, "u_clip_from_tanker"), clip_from_camera_ * camera_from_part);
-    SetMat(gl, g.U(g.mesh_prog, "u_camera_from_tanker"), camera_from_part);
-    g.Draw(g.parts[i], options_.shading);
+    g.ForEachProgram([&](GLuint p) {
+      SetMat(gl, g.U(p, "u_clip_from_tanker"), clip_from_camera_ * camera_from_part);
+      SetMat(gl, g.U(p, "u_camera_from_tanker"), camera_from_part);
+    });
+    g.Draw(g.parts[i]);
   }
 }
 
