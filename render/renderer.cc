@@ -18,6 +18,16 @@ namespace {
 
 constexpr double kNear = 0.5, kFar = 5000.0;
 
+// Runs f(r0, r1) over rows [0, H / 2) here and [H / 2, H) on a second thread (a CPU stage after
+// the GL passes, while llvmpipe's threads wait). Row by row the same work, so the same
+// bytes.
+template <class F>
+void OnTwoThreads(int H, const F& f) {
+  std::thread second([&] { f(H / 2, H); });
+  f(0, H / 2);
+  second.join();
+}
+
 const char* kSkyVs = R"(#version 330 core
 void main() {
   vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
@@ -988,6 +998,19 @@ void Renderer::LinearStagePass(const RenderView& view, const cv::Mat& depth) {
   }
 }
 
+namespace {
+
+// std::clamp(std::lround(x), 0, 255) without the libm call: for x > 0, lround rounds half away
+// from zero, i.e. up when the (exact) fraction x - trunc(x) is at least 0.5.
+inline uchar Quantise(double x) {
+  if (!(x > 0)) return 0;
+  if (x >= 255.0) return 255;
+  const int i = static_cast<int>(x);
+  return static_cast<uchar>(i + (x - i >= 0.5));
+}
+
+}  // namespace
+
 // Sensor: gain (with auto-exposure's), blooming, gamma, read noise, quantisation; then JPEG.
 void Renderer::SensorPass(const RenderView& view, RenderedFrame* out) {
   const int W = linear_.cols, H = linear_.rows;  // the output image (the lens's, with a remap)
@@ -999,40 +1022,34 @@ void Renderer::SensorPass(const RenderView& view, RenderedFrame* out) {
   std::mt19937_64 rng(view.noise_seed);
   std::normal_distribution<double> noise(0.0, s.noise_sigma > 0 ? s.noise_sigma : 1.0);
   out->rgb.create(H, W, CV_8UC3);
-  // With both a gamma curve and noise, the curve (pow per sample) runs on a second thread while
-  // this one draws the noise in its fixed order: the same operations, so the same bytes.
   const size_t n = static_cast<size_t>(W) * H * 3;
   const auto level = [&](double v) {
     double x = std::max(0.0, gain * v);
     if (s.gamma != 1.0) x = std::pow(x, inv_gamma);
     return x * 255.0;
   };
-  if (s.gamma != 1.0 && s.noise_sigma > 0) {
-    levels_.resize(n);
-    noise_.resize(n);
-    std::thread curve([&] {
-      for (int r = 0; r < H; ++r) {
-        const float* src = linear_.ptr<float>(r);
-        double* dst = levels_.data() + static_cast<size_t>(r) * W * 3;
-        for (int i = 0; i < 3 * W; ++i) dst[i] = level(src[i]);
-      }
-    });
-    for (size_t i = 0; i < n; ++i) noise_[i] = noise(rng);
-    curve.join();
-    uchar* dst = out->rgb.ptr<uchar>(0);  // continuous
-    for (size_t i = 0; i < n; ++i)
-      dst[i] = static_cast<uchar>(std::clamp(std::lround(levels_[i] + noise_[i]), 0L, 255L));
-  } else {
-    for (int r = 0; r < H; ++r) {
+  // The sensor's curve runs on two threads (llvmpipe's are idle meanwhile), each over half the
+  // rows; with noise, this thread draws the noise in its fixed order while a second one runs the
+  // whole curve. The same operations either way, so the same bytes.
+  const auto curve = [&](int r0, int r1, double* out_levels) {
+    for (int r = r0; r < r1; ++r) {
       const float* src = linear_.ptr<float>(r);
-      uchar* dst = out->rgb.ptr<uchar>(r);
-      for (int i = 0; i < 3 * W; ++i) {
-        double x = level(src[i]);
-        if (s.noise_sigma > 0) x += noise(rng);
-        dst[i] = static_cast<uchar>(std::clamp(std::lround(x), 0L, 255L));
-      }
+      double* dst = out_levels + static_cast<size_t>(r) * W * 3;
+      for (int i = 0; i < 3 * W; ++i) dst[i] = level(src[i]);
     }
+  };
+  levels_.resize(n);
+  if (s.noise_sigma > 0) {
+    noise_.resize(n);
+    std::thread second([&] { curve(0, H, levels_.data()); });
+    for (size_t i = 0; i < n; ++i) noise_[i] = noise(rng);
+    second.join();
+    for (size_t i = 0; i < n; ++i) levels_[i] += noise_[i];
+  } else {
+    OnTwoThreads(H, [&](int r0, int r1) { curve(r0, r1, levels_.data()); });
   }
+  uchar* dst = out->rgb.ptr<uchar>(0);  // continuous
+  for (size_t i = 0; i < n; ++i) dst[i] = Quantise(levels_[i]);
   if (options_.jpeg_quality > 0) JpegRoundTrip(options_.jpeg_quality, &out->rgb, &jpeg_buf_);
 }
 
