@@ -58,3 +58,14 @@ render:
   jpeg_quality: 90
   sensor:
     noise_sigma: 2
+
+# Nominal pixel noise for the integrity check (README, "Integrity"), measured here as the README
+# says (the smallest multiple of the default without an HMI frame in a --detectors all sweep, then
+# x 1.25): the bloomed, streaked discs bias these detectors along the columns far beyond what the
+# clean scenes show. The others keep their defaults (no HMI frame with them).
+detectors:
+  harris+subpix: {sigma_px: 0.95}
+  shi-tomasi-cv: {sigma_px: 1.15}
+  shi-tomasi-cv+subpix: {sigma_px: 1.15}
+  shi-tomasi-cv+fit: {sigma_px: 1.5}
+  harris-cv+fit: {sigma_px: 1.0}
