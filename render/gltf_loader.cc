@@ -85,13 +85,32 @@ bool DeclaredSize(const unsigned char* b, size_t n, std::uint64_t* w, std::uint6
   return false;
 }
 
+// `user` is the model being loaded: tinygltf hands an embedded image's bytes as its buffer view's
+// offset and length without checking them against the buffer, so they are checked here.
 bool DecodeImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
-                 const unsigned char* bytes, int size, void*) {
+                 const unsigned char* bytes, int size, void* user) {
   const std::string what =
       "image " + std::to_string(index) +
       (image->uri.empty() || image->uri.size() > 80 || image->uri.rfind("data:", 0) == 0
            ? std::string()
            : " ('" + image->uri + "')");
+  if (image->bufferView >= 0) {
+    const auto* model = static_cast<const tinygltf::Model*>(user);
+    const auto& views = model->bufferViews;
+    const bool ok =
+        image->bufferView < static_cast<int>(views.size()) &&
+        views[image->bufferView].buffer >= 0 &&
+        views[image->bufferView].buffer < static_cast<int>(model->buffers.size()) && [&] {
+          const auto& v = views[image->bufferView];
+          const auto& data = model->buffers[v.buffer].data;
+          return v.byteOffset <= data.size() && v.byteLength <= data.size() - v.byteOffset &&
+                 bytes == data.data() + v.byteOffset && size_t(size) == v.byteLength;
+        }();
+    if (!ok) {
+      if (err) *err += what + ": its buffer view lies outside its buffer";
+      return false;
+    }
+  }
   std::uint64_t w = 0, h = 0;
   if (!bytes || size <= 0 || !DeclaredSize(bytes, size_t(size), &w, &h)) {
     if (err) *err += what + ": expected a PNG or JPEG image";
@@ -648,12 +667,18 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
   ReadBudget budget;
   gltf.SetFsCallbacks({&FileExistsStat, &tinygltf::ExpandFilePath, &ReadWholeFileBounded,
                        &tinygltf::WriteWholeFile, &budget});
-  gltf.SetImageLoader(&DecodeImage, nullptr);
   tinygltf::Model model;
+  gltf.SetImageLoader(&DecodeImage, &model);
   std::string err, warn;
   const bool binary = std::filesystem::path(path).extension() == ".glb";
-  const bool ok = binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path)
-                         : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
+  bool ok = false;
+  try {  // tinygltf indexes buffers with at() in places (an empty buffer with an image view)
+    ok = binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, path)
+                : gltf.LoadASCIIFromFile(&model, &err, &warn, path);
+  } catch (const std::exception& e) {
+    ok = false;
+    err += std::string("the file's indices point outside its data (") + e.what() + ")";
+  }
   if (!ok) {
     std::string e = err.empty() ? "unknown error" : err;
     for (char& c : e)
