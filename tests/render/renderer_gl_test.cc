@@ -153,17 +153,31 @@ TEST(RendererGlLens, DistortedBeaconCentroidsMatchTruthProjection) {
   EXPECT_GT(cv::norm(fp.rgb, fl.rgb, cv::NORM_L1), 1e5);
 }
 
-TEST(RendererGlOcclusion, AllBeaconsVisibleAlongThePaperTrajectory) {
-  const Scene scene = PaperScene();
+// Every `step`-th frame of the paper trajectory, with the tanker mesh `mesh` (relative to the
+// source directory): each of the 7 beacons is visible, none hidden by the hull.
+void ExpectAllBeaconsVisible(const std::string& mesh, size_t step) {
+  Scene scene = PaperScene();
+  scene.render.mesh = std::string(MVRP_SOURCE_DIR) + "/" + mesh;
   std::string err;
   auto r = SceneRenderer::Create(scene, &err);
   ASSERT_TRUE(r) << err;
+  ASSERT_EQ(scene.beacons.size(), 7u);
   RenderedFrame f;
-  for (size_t k = 0; k < scene.trajectory.size(); k += 5) {
+  for (size_t k = 0; k < scene.trajectory.size(); k += step) {
     r->Render(static_cast<int>(k), scene.trajectory[k], &f);
     for (size_t i = 0; i < scene.beacons.size(); ++i)
-      EXPECT_TRUE(f.beacon_visible[i]) << "frame " << k << " beacon " << i + 1;
+      EXPECT_TRUE(f.beacon_visible[i]) << mesh << " frame " << k << " beacon " << i + 1;
   }
+}
+
+TEST(RendererGlOcclusion, AllBeaconsVisibleAlongThePaperTrajectory) {
+  ExpectAllBeaconsVisible("assets/tanker.glb", 5);
+}
+
+// The detailed asset (assets/make_tanker.py --detailed): its aerials, antennas and director-light
+// housings hide no beacon on any frame.
+TEST(RendererGlOcclusion, AllBeaconsVisibleWithTheDetailedTanker) {
+  ExpectAllBeaconsVisible("assets/tanker_detailed.glb", 1);
 }
 
 TEST(RendererGlOcclusion, BeaconsBehindTheHullAreNotVisibleNorDrawn) {
@@ -305,6 +319,7 @@ TEST(RenderCli, ErrorsAreOneLineAndLeaveNothing) {
   std::ofstream(dir / "junk.glb") << "junk";
   std::ifstream paper(kPaper);
   std::string text((std::istreambuf_iterator<char>(paper)), std::istreambuf_iterator<char>());
+  text = text.substr(0, text.rfind("\nrender:") + 1);  // the paper scene's own render section
   std::ofstream(dir / "s.yaml") << text << "render:\n  mesh: junk.glb\n";
   EXPECT_NE(RunCli(std::string(exe) + " render " + (dir / "s.yaml").string() + " --all --out " +
                        (dir / "frames").string(),
@@ -332,6 +347,7 @@ TEST(RenderCli, AllFramesWithTruthAndDepth) {
          "trajectory:\n  poses:\n    - [0, 80, 60, 0, 0, 0]\n    - [0, 60, 40, 0, 0, 0]\n"
          "    - [0, 45, 25, 0, 0, 0]\n" +
          text.substr(text.find("# GPS/INS"));
+  text = text.substr(0, text.rfind("\nrender:") + 1);  // the paper scene's own render section
   std::ofstream(dir / "s.yaml") << text << "render:\n  mesh: " << MVRP_SOURCE_DIR
                                 << "/assets/tanker.glb\n";
   std::string line;
