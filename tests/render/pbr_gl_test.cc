@@ -444,7 +444,9 @@ TEST(GltfMaterials, ImagesAreBoundedBeforeTheyAreDecoded) {
   GltfDir dir;
   const std::string material = "{\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0}}}";
   // A PNG signature and IHDR declaring 20000 x 20000 (a decompression bomb would follow).
-  std::string bomb("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x4e\x20\0\0\x4e\x20\x08\x06\0\0\0", 33);
+  static const char kBomb[] =
+      "\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x4e\x20\0\0\x4e\x20\x08\x06\0\0\0";
+  const std::string bomb(kBomb, sizeof kBomb - 1);  // 29 bytes: signature, IHDR, no CRC
   MeshData m;
   std::string e =
       LoadGltfMesh(dir.Quad(10, 2, material, {dir.Raw("bomb.png", bomb)}, kNearest), &m);
@@ -455,13 +457,9 @@ TEST(GltfMaterials, ImagesAreBoundedBeforeTheyAreDecoded) {
   e = LoadGltfMesh(dir.Quad(10, 2, material, {dir.Raw("text.png", "not an image")}, kNearest), &m);
   EXPECT_NE(e.find("image 0 ('text.png'): expected a PNG or JPEG image"), std::string::npos) << e;
   // Cut short after the header: the decoder fails, and says so.
+  static const char kCut[] = "\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\0\x04\0\0\0\x04\x08\x06\0\0\0";
   e = LoadGltfMesh(
-      dir.Quad(
-          10, 2, material,
-          {dir.Raw("cut.png",
-                   std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\0\x04\0\0\0\x04\x08\x06\0\0\0",
-                               33))},
-          kNearest),
+      dir.Quad(10, 2, material, {dir.Raw("cut.png", std::string(kCut, sizeof kCut - 1))}, kNearest),
       &m);
   EXPECT_NE(e.find("image 0 ('cut.png')"), std::string::npos) << e;
 }
