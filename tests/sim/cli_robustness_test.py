@@ -161,6 +161,11 @@ class Cli(unittest.TestCase):
         p = subprocess.Popen(self.driver("--out", out), stderr=subprocess.DEVNULL,
                              start_new_session=True)
         self.wait_for_sweeps()
+        # A sweep's staging exists (under the sanitizers a sweep takes seconds to get there).
+        deadline = time.time() + 60
+        while not self.hidden():
+            self.assertLess(time.time(), deadline)
+            time.sleep(0.01)
         os.killpg(p.pid, signal.SIGKILL)  # the driver, GNU parallel and every sweep
         p.wait()
         time.sleep(0.3)
