@@ -173,6 +173,12 @@ double WrapDegrees(double deg) {
   return w;
 }
 
+Eigen::Matrix<double, 6, 1> PoseDifference(const Pose& a, const Pose& b) {
+  Eigen::Matrix<double, 6, 1> d = a.Vector() - b.Vector();
+  for (int i = 3; i < 6; ++i) d[i] = WrapDegrees(d[i]);
+  return d;
+}
+
 Projection Project(const Intrinsics& K, const Eigen::Matrix4d& camera_from_tanker,
                    const Eigen::Vector3d& p_tanker) {
   const Eigen::Vector3d pc =

@@ -156,6 +156,9 @@ Pose PoseFromCameraFromTanker(const Eigen::Matrix4d& camera_from_tanker, double 
 
 // An angle in degrees wrapped to (-180, 180].
 double WrapDegrees(double deg);
+// a - b as (x, y, z, psi, theta, phi) in metres and degrees, the angles wrapped: the error of an
+// estimate against its truth, or the step between two solutions.
+Eigen::Matrix<double, 6, 1> PoseDifference(const Pose& a, const Pose& b);
 
 // A tanker-frame point's image.
 struct Projection {

@@ -251,11 +251,9 @@ void FaultProtectionLevels(const Intrinsics& K, double pitch_deg,
       r->pl_pos_m = r->pl_att_deg = kInf;
       break;
     }
-    const Eigen::Vector3d dpos(p.x - pose.x, p.y - pose.y, p.z - pose.z);
-    const Eigen::Vector3d datt(WrapDegrees(p.psi - pose.psi), WrapDegrees(p.theta - pose.theta),
-                               WrapDegrees(p.phi - pose.phi));
-    r->pl_pos_m = std::max(r->pl_pos_m, dpos.norm() + s.pl_pos_fault_free_m);
-    r->pl_att_deg = std::max(r->pl_att_deg, datt.norm() + s.pl_att_fault_free_deg);
+    const Eigen::Matrix<double, 6, 1> d = PoseDifference(p, pose);
+    r->pl_pos_m = std::max(r->pl_pos_m, d.head<3>().norm() + s.pl_pos_fault_free_m);
+    r->pl_att_deg = std::max(r->pl_att_deg, d.tail<3>().norm() + s.pl_att_fault_free_deg);
   }
   SetVerdict(options, r);
 }

@@ -86,13 +86,10 @@ bool Diverged(const Pose& result, const Pose& initial, double rms, const MvrpOpt
   // Capped: after many lost frames the bound would otherwise switch the check off.
   constexpr int kMaxStepScale = 5;
   const double scale = std::clamp(frames_since_trusted, 1, kMaxStepScale);
-  const Eigen::Vector3d dp(result.x - initial.x, result.y - initial.y, result.z - initial.z);
-  if (!(dp.norm() <= o.diverged_step_m * scale)) return true;
-  const double dangles[3] = {result.psi - initial.psi, result.theta - initial.theta,
-                             result.phi - initial.phi};
-  for (double d : dangles) {
-    if (!(std::abs(WrapDegrees(d)) <= o.diverged_step_deg)) return true;
-  }
+  const Eigen::Matrix<double, 6, 1> step = PoseDifference(result, initial);
+  if (!(step.head<3>().norm() <= o.diverged_step_m * scale)) return true;
+  for (int i = 3; i < 6; ++i)
+    if (!(std::abs(step[i]) <= o.diverged_step_deg)) return true;
   return false;
 }
 

@@ -183,13 +183,31 @@ constexpr double kMaxCoordinateM = 1e5;
 // Reads accessor `index` as `n` floats per element: float components, or (where `normalized_ok`)
 // normalised unsigned byte / short as the specification allows for texture coordinates and
 // colours. false when the layout is unsupported or the data lies outside its buffer.
+// Where accessor a's elements of esize bytes lie: *base is the first (nullptr when a has none)
+// and *stride the step between them. false when its view or buffer is missing or the elements
+// reach past the buffer (written so that a huge count cannot wrap the bound around).
+bool AccessorSpan(const tinygltf::Model& m, const tinygltf::Accessor& a, size_t esize,
+                  const unsigned char** base, size_t* stride) {
+  if (a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size())) return false;
+  const auto& v = m.bufferViews[a.bufferView];
+  if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size())) return false;
+  const auto& b = m.buffers[v.buffer].data;
+  *stride = a.ByteStride(v) > 0 ? a.ByteStride(v) : esize;
+  const size_t start = v.byteOffset + a.byteOffset;
+  *base = nullptr;
+  if (a.count == 0) return true;
+  if (start > b.size() || b.size() - start < esize ||
+      (a.count - 1) > (b.size() - start - esize) / *stride)
+    return false;
+  *base = b.data() + start;
+  return true;
+}
+
 bool ReadFloats(const tinygltf::Model& m, int index, int n, bool normalized_ok,
                 std::vector<float>* out) {
   if (index < 0 || index >= static_cast<int>(m.accessors.size())) return false;
   const auto& a = m.accessors[index];
-  if (tinygltf::GetNumComponentsInType(a.type) != n || a.bufferView < 0 ||
-      a.bufferView >= static_cast<int>(m.bufferViews.size()))
-    return false;
+  if (tinygltf::GetNumComponentsInType(a.type) != n) return false;
   const int ct = a.componentType;
   const bool is_float = ct == TINYGLTF_COMPONENT_TYPE_FLOAT;
   if (!is_float && !(normalized_ok && a.normalized &&
@@ -197,19 +215,12 @@ bool ReadFloats(const tinygltf::Model& m, int index, int n, bool normalized_ok,
                       ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)))
     return false;
   const size_t csize = static_cast<size_t>(tinygltf::GetComponentSizeInBytes(ct));
-  const size_t esize = csize * n;
-  const auto& v = m.bufferViews[a.bufferView];
-  if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size())) return false;
-  const auto& b = m.buffers[v.buffer].data;
-  const size_t stride = a.ByteStride(v) > 0 ? a.ByteStride(v) : esize;
-  const size_t start = v.byteOffset + a.byteOffset;
-  // Written so that a huge count cannot wrap the bound around (64-bit overflow).
-  if (a.count > 0 && (start > b.size() || b.size() - start < esize ||
-                      (a.count - 1) > (b.size() - start - esize) / stride))
-    return false;
+  const unsigned char* base = nullptr;
+  size_t stride = 0;
+  if (!AccessorSpan(m, a, csize * n, &base, &stride)) return false;
   out->resize(a.count * n);
   for (size_t i = 0; i < a.count; ++i) {
-    const unsigned char* p = b.data() + start + stride * i;
+    const unsigned char* p = base + stride * i;
     for (int k = 0; k < n; ++k) {
       float f;
       if (is_float) {
@@ -239,22 +250,15 @@ bool ReadFloat3(const tinygltf::Model& m, int index, std::vector<Eigen::Vector3f
 bool ReadIndices(const tinygltf::Model& m, int index, std::vector<std::uint32_t>* out) {
   if (index < 0 || index >= static_cast<int>(m.accessors.size())) return false;
   const auto& a = m.accessors[index];
-  if (a.type != TINYGLTF_TYPE_SCALAR || a.bufferView < 0 ||
-      a.bufferView >= static_cast<int>(m.bufferViews.size()))
-    return false;
-  const auto& v = m.bufferViews[a.bufferView];
-  if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size())) return false;
-  const auto& b = m.buffers[v.buffer].data;
+  if (a.type != TINYGLTF_TYPE_SCALAR) return false;
   const int size = tinygltf::GetComponentSizeInBytes(a.componentType);
   if (size != 1 && size != 2 && size != 4) return false;
-  const size_t stride = a.ByteStride(v) > 0 ? a.ByteStride(v) : size;
-  const size_t start = v.byteOffset + a.byteOffset;
-  if (a.count > 0 && (start > b.size() || b.size() - start < size_t(size) ||
-                      (a.count - 1) > (b.size() - start - size) / stride))
-    return false;
+  const unsigned char* base = nullptr;
+  size_t stride = 0;
+  if (!AccessorSpan(m, a, size_t(size), &base, &stride)) return false;
   out->resize(a.count);
   for (size_t i = 0; i < a.count; ++i) {
-    const unsigned char* p = b.data() + start + stride * i;
+    const unsigned char* p = base + stride * i;
     std::uint32_t x = 0;
     if (size == 1)
       x = *p;

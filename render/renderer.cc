@@ -281,6 +281,7 @@ struct Renderer::Gpu {
   struct Geometry {
     GLuint vao = 0, vbo[6] = {0, 0, 0, 0, 0, 0}, ibo = 0;
     std::vector<Submesh> runs;
+    std::vector<GLuint> programs;  // each run's programme (ProgramOf its material's key)
   };
   Geometry mesh;
   std::vector<Geometry> parts;
@@ -588,8 +589,11 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
   }
   // One programme per feature key in use (textures are on the GPU now, so the keys are final).
   for (Gpu::Geometry* m : g.All())
-    for (const Submesh& run : m->runs)
-      if (!g.ProgramOf(g.KeyOf(run.material), error)) return nullptr;
+    for (const Submesh& run : m->runs) {
+      const GLuint p = g.ProgramOf(g.KeyOf(run.material), error);
+      if (!p) return nullptr;
+      m->programs.push_back(p);
+    }
 
   // Framebuffers: linear float colour and 32-bit float depth; multisampled draw target plus a
   // single-sample resolve target when MSAA is on.
@@ -728,14 +732,15 @@ void Renderer::Gpu::Draw(const Geometry& m) {
   gl->BindVertexArray(m.vao);
   bool blending = false;
   GLuint bound = 0;
-  for (const Submesh& run : m.runs) {
+  for (size_t i = 0; i < m.runs.size(); ++i) {
+    const Submesh& run = m.runs[i];
     static const MeshMaterial kNone = [] {
       MeshMaterial none;
       none.double_sided = true;
       return none;
     }();
     const MeshMaterial& mat = run.material >= 0 ? materials[run.material] : kNone;
-    const GLuint p = programs.at(KeyOf(run.material));
+    const GLuint p = m.programs[i];
     if (p != bound) gl->UseProgram(bound = p);
     const TextureSlot* slots[5] = {&mat.base_color, &mat.metallic_roughness, &mat.normal,
                                    &mat.occlusion, &mat.emissive_map};

@@ -31,8 +31,7 @@ std::vector<std::string> OverlayText(const OverlayCaption& caption, const Pose& 
              caption.frame, caption.last_frame, caption.detector.c_str(),
              ToString(frame.mvrp.status), visible, frame.extracted.size(), frame.mvrp.pairs.size(),
              frame.mvrp.rejected.size(), caption.note.empty() ? "" : "  ", caption.note.c_str());
-  Eigen::Matrix<double, 6, 1> e = frame.mvrp.pose.Vector() - truth.Vector();
-  for (int i = 3; i < 6; ++i) e[i] = WrapDegrees(e[i]);
+  Eigen::Matrix<double, 6, 1> e = PoseDifference(frame.mvrp.pose, truth);
   for (int i = 0; i < 6; ++i) e[i] = std::round(e[i] * 1e3) / 1e3 + 0.0;  // no "-0.000"
   // The protection levels (estimator/integrity.h), "-" without a covariance.
   const IntegrityResult& in = frame.mvrp.integrity;

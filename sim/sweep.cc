@@ -230,13 +230,6 @@ std::string ParseFrameRange(const std::string& text, int n, std::vector<int>* fr
 
 namespace {
 
-// Error vector (m, deg; angles wrapped), estimate - truth.
-Eigen::Matrix<double, 6, 1> Error(const Pose& estimate, const Pose& truth) {
-  Eigen::Matrix<double, 6, 1> e = estimate.Vector() - truth.Vector();
-  for (int i = 3; i < 6; ++i) e[i] = WrapDegrees(e[i]);
-  return e;
-}
-
 // The integrity columns of a row and their scoring against its truth (sweep.h FrameRow).
 void ScoreIntegrity(const FrameEstimate& e, const MvrpOptions& o, FrameRow* r) {
   const IntegrityResult& in = e.integrity;
@@ -251,7 +244,7 @@ void ScoreIntegrity(const FrameEstimate& e, const MvrpOptions& o, FrameRow* r) {
   r->excluded.clear();
   for (const Match& m : in.excluded)
     r->excluded += (r->excluded.empty() ? "" : ";") + std::to_string(m.beacon);
-  const Eigen::Matrix<double, 6, 1> err = Error(r->estimate, r->truth);
+  const Eigen::Matrix<double, 6, 1> err = PoseDifference(r->estimate, r->truth);
   r->pos_error_m = err.head<3>().norm();
   r->att_error_deg = err.tail<3>().norm();
   r->nees = 0;
@@ -429,9 +422,7 @@ namespace {
 std::string Fmt(const char* fmt, double v) { return Format(fmt, v); }
 
 Eigen::Matrix<double, 6, 1> AbsError(const FrameRow& r) {
-  Eigen::Matrix<double, 6, 1> e = r.estimate.Vector() - r.truth.Vector();
-  for (int i = 3; i < 6; ++i) e[i] = WrapDegrees(e[i]);
-  return e.cwiseAbs();
+  return PoseDifference(r.estimate, r.truth).cwiseAbs();
 }
 
 }  // namespace

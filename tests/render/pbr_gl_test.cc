@@ -221,13 +221,20 @@ TEST(PbrGl, TexturedQuadMatchesTheBrdfAtKnownTexels) {
   const Eigen::Vector3d sun(0.5, -0.5, -1.0);
   const cv::Mat img = Render(mesh, sun, Shading::kPbr);
   ASSERT_FALSE(img.empty());
+  // The pixel inside texel (i, j), and the BRDF's 8-bit value there for a metallic and a normal.
+  const auto pixel = [&](int i, int j) { return img.at<cv::Vec3b>(85 + 10 * j, 83 + 10 * i); };
+  const auto expected = [&](int i, int j, double metallic, const Eigen::Vector3d& n) {
+    const cv::Vec4b b = base(i, j);
+    const Eigen::Vector3d albedo(SrgbToLinear(b[0] / 255.0), SrgbToLinear(b[1] / 255.0),
+                                 SrgbToLinear(b[2] / 255.0));
+    const Eigen::Vector3d w = 255.0 * Brdf(albedo, metallic, mr(i, j)[1] / 255.0, n,
+                                           PointAt(83 + 10 * i, 85 + 10 * j, 10), sun);
+    return Eigen::Vector3d(w.cwiseMin(255.0));
+  };
   int checked = 0;
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
-      const int u = 83 + 10 * i, v = 85 + 10 * j;  // inside texel (i, j)
-      const cv::Vec4b b = base(i, j), m = mr(i, j), t = nrm(i, j);
-      const Eigen::Vector3d albedo(SrgbToLinear(b[0] / 255.0), SrgbToLinear(b[1] / 255.0),
-                                   SrgbToLinear(b[2] / 255.0));
+      const cv::Vec4b t = nrm(i, j);
       // Tangent frame of the quad: tangent +x (u grows), bitangent cross(n, t) = -y (up in the
       // image: the normal texture's +Y), normal -z.
       const Eigen::Vector3d tn(t[0] / 255.0 * 2 - 1, t[1] / 255.0 * 2 - 1, t[2] / 255.0 * 2 - 1);
@@ -235,28 +242,20 @@ TEST(PbrGl, TexturedQuadMatchesTheBrdfAtKnownTexels) {
           (tn.x() * Eigen::Vector3d::UnitX() - tn.y() * Eigen::Vector3d::UnitY() -
            tn.z() * Eigen::Vector3d::UnitZ())
               .normalized();
-      const Eigen::Vector3d want =
-          Brdf(albedo, m[2] / 255.0, m[1] / 255.0, n, PointAt(u, v, 10), sun);
-      const cv::Vec3b got = img.at<cv::Vec3b>(v, u);
-      for (int k = 0; k < 3; ++k) {
-        const double w = std::min(255.0, 255.0 * want[k]);
-        EXPECT_NEAR(got[k], w, 1.5 + 0.02 * w) << "texel (" << i << ", " << j << ") channel " << k;
-      }
+      const Eigen::Vector3d want = expected(i, j, mr(i, j)[2] / 255.0, n);
+      const cv::Vec3b got = pixel(i, j);
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(got[k], want[k], 1.5 + 0.02 * want[k])
+            << "texel (" << i << ", " << j << ") channel " << k;
       ++checked;
     }
   EXPECT_EQ(checked, 16);
   // The maps matter: without them (metallic 0 on the metal texel, the flat normal on the tilted
   // ones) the same BRDF gives other pixels.
   const auto dn = [&](int i, int j, double metallic, const Eigen::Vector3d& n) {
-    const int u = 83 + 10 * i, v = 85 + 10 * j;
-    const cv::Vec4b b = base(i, j);
-    const Eigen::Vector3d albedo(SrgbToLinear(b[0] / 255.0), SrgbToLinear(b[1] / 255.0),
-                                 SrgbToLinear(b[2] / 255.0));
-    const Eigen::Vector3d w =
-        255.0 * Brdf(albedo, metallic, mr(i, j)[1] / 255.0, n, PointAt(u, v, 10), sun);
-    const cv::Vec3b p = img.at<cv::Vec3b>(v, u);
-    return std::abs(p[0] - std::min(255.0, w[0])) + std::abs(p[1] - std::min(255.0, w[1])) +
-           std::abs(p[2] - std::min(255.0, w[2]));
+    const Eigen::Vector3d w = expected(i, j, metallic, n);
+    const cv::Vec3b p = pixel(i, j);
+    return std::abs(p[0] - w[0]) + std::abs(p[1] - w[1]) + std::abs(p[2] - w[2]);
   };
   const Eigen::Vector3d flat = -Eigen::Vector3d::UnitZ();
   EXPECT_GT(dn(3, 1, 0.0, flat), 30) << "the metallic texel is not shaded as a dielectric";
