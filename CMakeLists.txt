@@ -45,10 +45,14 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 add_library(mvrp_warnings INTERFACE)
 target_compile_options(mvrp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
+add_subdirectory(util)
 add_subdirectory(estimator)
 add_subdirectory(vision)
 add_subdirectory(render)
 add_subdirectory(sim)
+add_subdirectory(app)
+# `import mvrp` (pybind11), when pybind11 is installed.
+add_subdirectory(python)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

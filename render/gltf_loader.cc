@@ -11,7 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
-#include "render/input_file.h"
+#include "util/input_file.h"
 
 namespace mvrp {
 namespace {

@@ -3,7 +3,7 @@
 
     /usr/bin/python3 scripts/monte_carlo.py [--scene scenes/noisy_sensor.yaml] [--seeds 10]
         [--detectors harris,susan,fast] [--frames RANGE] [--out results/monte_carlo] [--force]
-        [--mvrp build/sim/mvrp]
+        [--mvrp build/app/mvrp]
 
 Runs `mvrp sweep --seed S` for S = 1..N as a campaign (scripts/campaign.py: OUT/runs/NNNNN, each a
 complete sweep directory, OUT/merged/ with intervals and percentiles; run again, it resumes), then

@@ -3,7 +3,7 @@
 
     /usr/bin/python3 scripts/param_sweep.py --vary estimator.t1_px=3,5,8 [--vary KEY=V1,V2 ...]
         [--scene scenes/paper.yaml] [--detectors harris,susan,fast] [--frames RANGE] [--seed N]
-        [--out results/param_sweep] [--force] [--mvrp build/sim/mvrp]
+        [--out results/param_sweep] [--force] [--mvrp build/app/mvrp]
 
 Each --vary names a scene key (as `mvrp sweep --set` takes it: estimator.t1_px,
 detectors.fast.threshold, render.sensor.noise_sigma, ...) and its values, comma-separated; every

@@ -7,7 +7,7 @@ scripts/install-deps.sh
 scripts/build.sh
 export GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=268435456
 mkdir -p results
-./build/sim/mvrp sweep scenes/paper.yaml --out results/paper --detectors all --force "$@"
+./build/app/mvrp sweep scenes/paper.yaml --out results/paper --detectors all --force "$@"
 cat results/paper/summary.md
 echo
 echo "Plots: results/paper/errors.png and results/paper/errors_{x,y,z,psi,theta,phi}.png"

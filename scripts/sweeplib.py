@@ -12,9 +12,9 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DEFAULT_MVRP = os.path.join(ROOT, "build", "sim", "mvrp")
+DEFAULT_MVRP = os.path.join(ROOT, "build", "app", "mvrp")
 METRICS = ["t_fe_ms", "n_miss", "e_x", "e_y", "e_z", "e_psi", "e_theta", "e_phi", "share_ok"]
-MARKER = ".mvrp-result"  # as sim/output.h: --force replaces only directories that hold it
+MARKER = ".mvrp-result"  # as util/output.h: --force replaces only directories that hold it
 
 
 def add_common_args(ap, scene, out):
@@ -38,12 +38,12 @@ def check_mvrp(tool, mvrp):
 
 
 def _is_result(path):
-    """Only the marker makes a directory an mvrp result (or it is empty), as in sim/output.cc."""
+    """Only the marker makes a directory an mvrp result (or it is empty), as in util/output.cc."""
     return not os.listdir(path) or os.path.isfile(os.path.join(path, MARKER))
 
 
 def hidden_stem(name):
-    """As sim/output.cc HiddenStem: the name, or when too long for a suffix within the 255-byte
+    """As util/output.cc HiddenStem: the name, or when too long for a suffix within the 255-byte
     limit, its first 160 bytes, "~" and its FNV-1a hash."""
     b = os.fsencode(name)
     if len(b) <= 190:
@@ -78,7 +78,7 @@ def _dead(pid):
 
 
 def recover_dead_runs(tool, out):
-    """As sim/output.cc: staging directories of runs that died are removed, and an old result set
+    """As util/output.cc: staging directories of runs that died are removed, and an old result set
     aside by an interrupted replace is renamed back when `out` is missing."""
     parent = os.path.dirname(os.path.abspath(out))
     stem = "." + hidden_stem(os.path.basename(os.path.abspath(out)))

@@ -6,8 +6,8 @@
 
 #include <functional>
 
-#include "sim/scene.h"
-#include "sim/scene_renderer.h"
+#include "sim/scene/scene.h"
+#include "sim/scene/scene_renderer.h"
 
 namespace {
 

@@ -3,8 +3,8 @@
 // iteration is one whole sweep; the sweeps counter is sweeps per second.
 #include <benchmark/benchmark.h>
 
-#include "sim/scene.h"
-#include "sim/sweep.h"
+#include "sim/pipeline/sweep.h"
+#include "sim/scene/scene.h"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/scene.h"
+#include "sim/scene/scene.h"
 #include "tests/fuzz/fuzz_util.h"
 
 namespace {

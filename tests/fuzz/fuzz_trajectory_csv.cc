@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/scene.h"
+#include "sim/scene/scene.h"
 #include "tests/fuzz/fuzz_util.h"
 
 namespace {

@@ -10,7 +10,8 @@
 #include <map>
 #include <sstream>
 
-#include "sim/sweep.h"
+#include "sim/pipeline/sweep.h"
+#include "sim/report/summary.h"
 
 namespace mvrp {
 namespace {
@@ -63,7 +64,7 @@ TEST(SweepRegression, PaperEvery5thFrameWithinCommittedTolerances) {
   const char* names[6] = {"x", "y", "z", "psi", "theta", "phi"};
   int checked = 0;
   for (const auto& s : Summarize(result.rows)) {
-    if (s.estimator != "mvrp") continue;
+    if (s.estimator != EstimatorKind::kMvrp) continue;
     const auto it = tolerances.find(s.detector);
     ASSERT_NE(it, tolerances.end()) << s.detector;
     std::ostringstream measured;

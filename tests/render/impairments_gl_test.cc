@@ -9,9 +9,9 @@
 
 #include "render/haze.h"
 #include "render/renderer.h"
-#include "sim/scene.h"
-#include "sim/scene_renderer.h"
-#include "sim/truth.h"
+#include "sim/scene/scene.h"
+#include "sim/scene/scene_renderer.h"
+#include "sim/scene/truth.h"
 
 namespace mvrp {
 namespace {

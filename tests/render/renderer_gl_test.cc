@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sim/scene.h"
-#include "sim/scene_renderer.h"
-#include "sim/truth.h"
+#include "sim/scene/scene.h"
+#include "sim/scene/scene_renderer.h"
+#include "sim/scene/truth.h"
 #include "vision/v_channel.h"
 
 namespace mvrp {

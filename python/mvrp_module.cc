@@ -1,0 +1,269 @@
+// `import mvrp`: the harness from Python, a thin layer over the same library calls as the CLI
+// (sim/scene.h, sim/scene_renderer.h, vision/detector.h, estimator/mvrp.h), never a second
+// implementation.
+//
+//   scene = mvrp.load_scene(path="", overrides=[])      # sim/scene.h LoadScene; ValueError on
+//   error image, truth = mvrp.render(scene, frame)            # HxWx3 uint8 RGB, dict of beacon
+//   truth v = mvrp.v_channel(image)                           # HxW uint8, V = max(R, G, B) points
+//   = mvrp.detect(name, v, options={})           # Nx2 float64 pixels, strongest first r =
+//   mvrp.estimate(scene, points, initial)           # dict: pose, status, counts, pairs
+//
+// Arrays: images come out of render without a copy (the array views the renderer's cv::Mat);
+// images go into detect without a copy when they are C-contiguous uint8 (else they are converted);
+// points are copied (the estimator takes a std::vector). Poses are 6-vectors (x, y, z, psi, theta,
+// phi) in metres and degrees, the tanker in the UAV frame (estimator/imaging_model.h).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <opencv2/core.hpp>
+
+#include "estimator/mvrp.h"
+#include "sim/pipeline/sweep.h"
+#include "sim/scene/scene.h"
+#include "sim/scene/scene_renderer.h"
+#include "sim/scene/truth.h"
+#include "vision/detector.h"
+#include "vision/v_channel.h"
+
+namespace py = pybind11;
+
+namespace mvrp {
+namespace {
+
+// A loaded scene and, once render() is called, its renderer (the GL context lives with it).
+struct PyScene {
+  Scene scene;
+  std::unique_ptr<SceneRenderer> renderer;
+};
+
+py::array_t<double> Vector6(const Pose& p) {
+  py::array_t<double> a(6);
+  const auto v = p.Vector();
+  for (int i = 0; i < 6; ++i) a.mutable_at(i) = v[i];
+  return a;
+}
+
+Pose PoseFrom(py::array_t<double, py::array::c_style | py::array::forcecast> a) {
+  if (a.size() != 6)
+    throw py::value_error("expected a pose of 6 values (x, y, z, psi, theta, phi), got " +
+                          std::to_string(a.size()));
+  Eigen::Matrix<double, 6, 1> v;
+  for (int i = 0; i < 6; ++i) v[i] = a.data()[i];
+  return Pose::FromVector(v);
+}
+
+// A numpy view of a cv::Mat (8-bit, 1 or 3 channels) that keeps the Mat's buffer alive.
+py::array View(const cv::Mat& m) {
+  auto* keep = new cv::Mat(m);  // shares the buffer (reference counted), no copy
+  py::capsule owner(keep, [](void* p) { delete static_cast<cv::Mat*>(p); });
+  std::vector<py::ssize_t> shape = {m.rows, m.cols},
+                           strides = {static_cast<py::ssize_t>(m.step[0]),
+                                      static_cast<py::ssize_t>(m.elemSize())};
+  if (m.channels() > 1) {
+    shape.push_back(m.channels());
+    strides.push_back(static_cast<py::ssize_t>(m.elemSize1()));
+  }
+  return py::array(py::dtype::of<std::uint8_t>(), shape, strides, keep->data, owner);
+}
+
+// A cv::Mat header over a C-contiguous uint8 array (HxW or HxWx3), no copy.
+cv::Mat MatOf(const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& a) {
+  if (a.ndim() == 2)
+    return cv::Mat(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)), CV_8UC1,
+                   const_cast<std::uint8_t*>(a.data()));
+  if (a.ndim() == 3 && a.shape(2) == 3)
+    return cv::Mat(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)), CV_8UC3,
+                   const_cast<std::uint8_t*>(a.data()));
+  throw py::value_error("expected an HxW or HxWx3 uint8 image");
+}
+
+std::shared_ptr<PyScene> LoadSceneForPython(const std::string& path,
+                                            const std::vector<std::string>& overrides) {
+  auto s = std::make_shared<PyScene>();
+  const std::string err = LoadScene(path.empty() ? DefaultScenePath() : path, &s->scene, overrides);
+  if (!err.empty()) throw py::value_error(err);
+  return s;
+}
+
+py::tuple Render(PyScene& s, int frame) {
+  const int n = static_cast<int>(s.scene.trajectory.size());
+  if (frame < 0 || frame >= n)
+    throw py::index_error("frame " + std::to_string(frame) + ": the scene has frames 0.." +
+                          std::to_string(n - 1));
+  if (!s.renderer) {
+    std::string err;
+    s.renderer = SceneRenderer::Create(s.scene, &err);
+    if (!s.renderer) throw std::runtime_error(err);
+  }
+  RenderedFrame out;  // fresh buffers: the returned array owns them
+  const Pose& pose = s.scene.trajectory[frame];
+  s.renderer->Render(frame, pose, &out);
+  const auto truth = FrameTruth(s.scene, pose, &out.beacon_visible);
+  const py::ssize_t nb = static_cast<py::ssize_t>(truth.size());
+  py::array_t<double> uv({nb, py::ssize_t(2)}), depth(nb);
+  py::array_t<bool> in_view(nb), visible(nb);
+  for (py::ssize_t b = 0; b < nb; ++b) {
+    uv.mutable_at(b, 0) = truth[b].uv.x();
+    uv.mutable_at(b, 1) = truth[b].uv.y();
+    depth.mutable_at(b) = truth[b].depth;
+    in_view.mutable_at(b) = truth[b].in_view;
+    visible.mutable_at(b) = truth[b].visible;
+  }
+  py::dict t;
+  t["frame"] = frame;
+  t["pose"] = Vector6(pose);
+  t["uv"] = uv;
+  t["depth"] = depth;
+  t["in_view"] = in_view;
+  t["visible"] = visible;
+  return py::make_tuple(View(out.rgb), t);
+}
+
+py::object Detect(const std::string& name,
+                  const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& v,
+                  const std::map<std::string, double>& options, bool with_response) {
+  if (v.ndim() != 2) throw py::value_error("expected the V channel, an HxW uint8 image");
+  std::string err, bad_key;
+  auto detector = CreateDetector(name, options, &err, &bad_key);
+  if (!detector)
+    throw py::value_error("detector " + name + ": " + (bad_key.empty() ? "" : bad_key + ": ") +
+                          err);
+  std::vector<FeaturePoint> points;
+  {
+    py::gil_scoped_release release;
+    detector->Detect(MatOf(v), &points);
+  }
+  const py::ssize_t n = static_cast<py::ssize_t>(points.size());
+  py::array_t<double> uv({n, py::ssize_t(2)});
+  py::array_t<float> response(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    uv.mutable_at(i, 0) = points[i].pt.x;
+    uv.mutable_at(i, 1) = points[i].pt.y;
+    response.mutable_at(i) = points[i].response;
+  }
+  if (with_response) return py::make_tuple(uv, response);
+  return uv;
+}
+
+py::dict Estimate(const PyScene& s,
+                  const py::array_t<double, py::array::c_style | py::array::forcecast>& points,
+                  py::array_t<double, py::array::c_style | py::array::forcecast> initial,
+                  int frames_since_trusted, const std::string& estimator) {
+  if (points.ndim() != 2 || points.shape(1) != 2)
+    throw py::value_error("expected points as an Nx2 array of pixels");
+  if (estimator != "mvrp" && estimator != "solvepnp")
+    throw py::value_error("estimator: expected mvrp or solvepnp, got '" + estimator + "'");
+  std::vector<Eigen::Vector2d> uv(points.shape(0));
+  for (py::ssize_t i = 0; i < points.shape(0); ++i) uv[i] = {points.at(i, 0), points.at(i, 1)};
+  const Pose init = PoseFrom(initial);
+  const MvrpOptions options = EstimatorOptions(s.scene);
+  FrameEstimate e;
+  {
+    py::gil_scoped_release release;
+    const MvrpEstimator mvrp(s.scene.intrinsics, s.scene.pitch_deg, s.scene.beacons, options);
+    e = mvrp.Estimate(uv, init, frames_since_trusted);
+    if (estimator == "solvepnp") {
+      const auto rejected = e.rejected.size();
+      e = SolvePnpEstimate(s.scene.intrinsics, s.scene.pitch_deg, s.scene.beacons, uv, e.pairs,
+                           init, options, frames_since_trusted);
+      e.rejected.resize(rejected);
+    }
+  }
+  py::array_t<int> pairs({static_cast<py::ssize_t>(e.pairs.size()), py::ssize_t(2)});
+  for (size_t i = 0; i < e.pairs.size(); ++i) {
+    pairs.mutable_at(i, 0) = e.pairs[i].point;
+    pairs.mutable_at(i, 1) = e.pairs[i].beacon;
+  }
+  py::dict r;
+  r["pose"] = Vector6(e.pose);
+  r["status"] = ToString(e.status);
+  r["n_extracted"] = uv.size();
+  r["n_matched"] = e.pairs.size();
+  r["n_rejected"] = e.rejected.size();
+  r["iterations"] = e.iterations;
+  r["reproj_rms_px"] = e.reproj_rms_px;
+  r["pairs"] = pairs;  // rows (point index, beacon index)
+  return r;
+}
+
+}  // namespace
+}  // namespace mvrp
+
+PYBIND11_MODULE(mvrp, m) {
+  using namespace mvrp;
+  m.doc() = "mvrp-sim: the MVRP harness (scenes, renderer, detectors, estimator) from Python";
+  py::class_<PyScene, std::shared_ptr<PyScene>>(m, "Scene")
+      .def_property_readonly("name", [](const PyScene& s) { return s.scene.name; })
+      .def_property_readonly("path", [](const PyScene& s) { return s.scene.path; })
+      .def_property_readonly("width", [](const PyScene& s) { return s.scene.intrinsics.width; })
+      .def_property_readonly("height", [](const PyScene& s) { return s.scene.intrinsics.height; })
+      .def_property_readonly("K",
+                             [](const PyScene& s) {
+                               py::array_t<double> k({3, 3});
+                               const Eigen::Matrix3d K = s.scene.intrinsics.K();
+                               for (int i = 0; i < 3; ++i)
+                                 for (int j = 0; j < 3; ++j) k.mutable_at(i, j) = K(i, j);
+                               return k;
+                             })
+      .def_property_readonly("pitch_deg", [](const PyScene& s) { return s.scene.pitch_deg; })
+      .def_property_readonly(
+          "beacons",
+          [](const PyScene& s) {
+            py::array_t<double> b({py::ssize_t(s.scene.beacons.size()), py::ssize_t(3)});
+            for (size_t i = 0; i < s.scene.beacons.size(); ++i)
+              for (int j = 0; j < 3; ++j) b.mutable_at(i, j) = s.scene.beacons[i][j];
+            return b;
+          })
+      .def_property_readonly(
+          "trajectory",
+          [](const PyScene& s) {
+            py::array_t<double> t({py::ssize_t(s.scene.trajectory.size()), py::ssize_t(6)});
+            for (size_t i = 0; i < s.scene.trajectory.size(); ++i) {
+              const auto v = s.scene.trajectory[i].Vector();
+              for (int j = 0; j < 6; ++j) t.mutable_at(i, j) = v[j];
+            }
+            return t;
+          })
+      .def("__len__", [](const PyScene& s) { return s.scene.trajectory.size(); })
+      .def(
+          "prior",
+          [](const PyScene& s, int frame) {
+            if (frame < 0 || frame >= static_cast<int>(s.scene.trajectory.size()))
+              throw py::index_error("frame out of range");
+            return Vector6(PriorPose(s.scene, s.scene.trajectory[frame]));
+          },
+          py::arg("frame") = 0,
+          "the sweep's GPS/INS prior for a chain starting at `frame` (truth + seeded noise)")
+      .def(
+          "detector_options",
+          [](const PyScene& s, const std::string& name) {
+            return DetectorParamsFor(s.scene, name);
+          },
+          "the scene's `detectors:` entry for a detector (what the sweep passes it)");
+  m.def("load_scene", &LoadSceneForPython, py::arg("path") = "",
+        py::arg("overrides") = std::vector<std::string>(),
+        "load a scene file (default scenes/paper.yaml); overrides are --set KEY=VALUE strings");
+  m.def("render", &Render, py::arg("scene"), py::arg("frame"),
+        "render a frame: (HxWx3 uint8 RGB image, dict of truth: pose, uv, depth, in_view, "
+        "visible)");
+  m.def(
+      "v_channel",
+      [](const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& rgb) {
+        cv::Mat v;
+        VChannel(MatOf(rgb), &v);
+        return View(v.data == MatOf(rgb).data ? v.clone() : v);
+      },
+      py::arg("image"), "the V channel (max of R, G, B) every detector works on");
+  m.def("detect", &Detect, py::arg("name"), py::arg("v"),
+        py::arg("options") = std::map<std::string, double>(), py::arg("with_response") = false,
+        "run a registered detector on a V channel: Nx2 float64 pixels, strongest first "
+        "(and the responses with with_response=True)");
+  m.def("detector_names", &DetectorNames, "the registered detector names");
+  m.def("estimate", &Estimate, py::arg("scene"), py::arg("points"), py::arg("initial"),
+        py::arg("frames_since_trusted") = 1, py::arg("estimator") = "mvrp",
+        "the MVRP estimator (or solvePnP on its final pairs) on one frame's points from an "
+        "initial pose: dict of pose, status, n_extracted, n_matched, n_rejected, iterations, "
+        "reproj_rms_px, pairs");
+}

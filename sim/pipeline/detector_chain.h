@@ -1,0 +1,90 @@
+// One detector's pipeline along a sequence of frames (§4.3): feature extraction on the V channel
+// (step 3; or the points a source gives), then the MVRP estimator (steps 1-2, 4, 5) from the
+// chain's initial value, and solvePnP on the same final correspondences. Frame 0 starts from the
+// GPS/INS prior (PriorPose); the chain continues from an estimate UsableAsInitialValue
+// (estimator/mvrp.h: ok, unavailable, unchecked); a lost, diverged or inconsistent frame carries
+// its initial value forward. Under the paper's rule (estimator.integrity: 0) that is `ok`.
+//
+// Besides the vision registry, two references computed from the truth: `oracle` (the exact
+// projections of the visible beacons) and `oracle-int` (the same rounded to whole pixels). They
+// separate the error the detector adds from the error the estimator adds. The estimator gets the
+// detector's nominal sigma_px (vision/detector.h; oracle 0.01 px, oracle-int 1/sqrt(12) px, the
+// rounding's).
+//
+// A chain consumes one SourceFrame at a time (sim/pipeline/frame_source.h): this is where an
+// acquisition stage or a filter plugs in.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "estimator/mvrp.h"
+#include "sim/scene/calibration.h"
+#include "sim/scene/scene.h"
+#include "sim/scene/truth.h"
+
+namespace mvrp {
+
+struct SourceFrame;
+
+// The §4.3 prior for the first frame: truth plus the scene's seeded GPS/INS noise.
+Pose PriorPose(const Scene& scene, const Pose& truth);
+
+// What one chain made of one frame.
+struct ChainFrame {
+  std::vector<Eigen::Vector2d> extracted;  // the detector's points (or the oracle's, or given)
+  Pose initial;                            // the estimate chain's value going in
+  FrameEstimate mvrp, pnp;
+  int n_visible = 0, n_miss = 0;
+  double t_fe_ms = 0;
+};
+
+class DetectorChain {
+ public:
+  // nullptr and *error when the detector name or its parameters are invalid. The scene is
+  // referenced, not copied: it must outlive the chain.
+  static std::unique_ptr<DetectorChain> Create(const Scene& scene, const std::string& name,
+                                               const Pose& prior, std::string* error);
+  // A chain named `name` whose points come from outside (an external detector's CSV): Step takes
+  // the frame's given points. Its nominal pixel noise is the scene's detectors.NAME.sigma_px, else
+  // the registry's default by name (1 px for a name the registry does not know).
+  static std::unique_ptr<DetectorChain> CreateExternal(const Scene& scene, const std::string& name,
+                                                       const Pose& prior);
+  // A built-in detector on recorded frames: its points are undistorted to the calibration's
+  // pinhole K (cv::undistortPoints) before the estimator sees them; the pixel noise is chosen as
+  // for CreateExternal. `calibration` must outlive the chain.
+  static std::unique_ptr<DetectorChain> CreateRecorded(const Scene& scene, const std::string& name,
+                                                       const Pose& prior,
+                                                       const Calibration* calibration,
+                                                       std::string* error);
+  ~DetectorChain();
+
+  // Runs one frame: its V channel (or given points), its truth (for the oracles and N_miss). A
+  // frame marked bad is stepped without points (its estimate carried forward as a lost frame's).
+  const ChainFrame& Step(const SourceFrame& frame);
+  // The same on given points (pixels); t_fe_ms is reported as the extraction time.
+  const ChainFrame& StepPoints(const std::vector<Eigen::Vector2d>& points,
+                               const std::vector<BeaconTruth>& truth, double t_fe_ms = 0);
+  const std::string& name() const { return name_; }
+  // The nominal pixel noise the chain's estimator uses.
+  double sigma_px() const;
+
+ private:
+  struct Impl;
+  DetectorChain() = default;
+  void Extract(const cv::Mat& v, const std::vector<BeaconTruth>& truth);
+  const ChainFrame& Estimate(const std::vector<BeaconTruth>& truth);
+  std::string name_;
+  std::unique_ptr<Impl> impl_;
+  ChainFrame frame_;
+};
+
+// Names `--detectors all` expands to: the vision registry (paper's first) and the oracles.
+std::vector<std::string> AllDetectorNames();
+// Parses "a,b,c" or "all"; "" and *names on success, else the error.
+std::string ParseDetectorList(const std::string& text, std::vector<std::string>* names);
+
+}  // namespace mvrp

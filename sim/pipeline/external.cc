@@ -1,0 +1,181 @@
+#include "sim/pipeline/external.h"
+#include "sim/scene/scene.h"
+#include "util/input_file.h"
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "estimator/mvrp.h"
+#include "sim/pipeline/scoring.h"
+#include "sim/scene/truth.h"
+#include "util/output.h"
+#include "util/text.h"
+
+namespace mvrp {
+namespace {
+
+struct Field {
+  std::string text;
+  int column = 1;  // 1-based
+};
+
+std::vector<Field> SplitCsv(const std::string& line) {
+  std::vector<Field> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    std::string t =
+        line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    int col = static_cast<int>(start) + 1;
+    // Trim spaces (the column points at the first non-space character).
+    size_t a = t.find_first_not_of(" \t"), b = t.find_last_not_of(" \t");
+    if (a == std::string::npos) {
+      t.clear();
+    } else {
+      col += static_cast<int>(a);
+      t = t.substr(a, b - a + 1);
+    }
+    out.push_back({t, col});
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+bool ParseWhole(const std::string& s, long* v) {
+  if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  *v = std::strtol(s.c_str(), nullptr, 10);
+  return true;
+}
+
+std::string Located(const std::string& path, int line, int col, const std::string& what) {
+  return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what;
+}
+
+}  // namespace
+
+std::string ReadPointsCsv(const std::string& path, int n_frames,
+                          std::map<int, std::vector<ExternalPoint>>* points) {
+  points->clear();
+  std::vector<std::string> lines;
+  if (std::string err = ReadInputLines(path, 256u << 20, &lines); !err.empty()) return err;
+  const char* keys[4] = {"frame", "u", "v", "score"};
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const int ln = static_cast<int>(i) + 1;
+    const std::string& line = lines[i];
+    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+    const auto fields = SplitCsv(line);
+    if (fields[0].text == "frame" && points->empty()) continue;  // a header
+    if (fields.size() < 3 || fields.size() > 4)
+      return Located(
+          path, ln, 1,
+          "expected 3 or 4 columns (frame,u,v[,score]), got " + std::to_string(fields.size()));
+    long frame = 0;
+    if (!ParseWhole(fields[0].text, &frame) || frame >= n_frames)
+      return Located(path, ln, fields[0].column,
+                     "frame: expected a frame number within 0.." + std::to_string(n_frames - 1) +
+                         ", got '" + fields[0].text + "'");
+    ExternalPoint p;
+    double v[3] = {0, 0, 0};
+    for (size_t k = 1; k < fields.size(); ++k)
+      if (!ParseDecimal(fields[k].text, &v[k - 1]))
+        return Located(
+            path, ln, fields[k].column,
+            std::string(keys[k]) + ": expected a finite number, got '" + fields[k].text + "'");
+    p.uv = Eigen::Vector2d(v[0], v[1]);
+    p.score = v[2];
+    (*points)[static_cast<int>(frame)].push_back(p);
+  }
+  return "";
+}
+
+std::string ReadVisibilityCsv(const std::string& path, int n_beacons, Visibility* visible) {
+  visible->clear();
+  std::map<int, int> count;
+  std::vector<std::string> lines;
+  if (std::string err = ReadInputLines(path, 256u << 20, &lines); !err.empty()) return err;
+  if (lines.empty() || lines[0].rfind("frame,beacon,u,v,depth,visible", 0) != 0)
+    return Located(path, 1, 1,
+                   "expected the header frame,beacon,u,v,depth,visible (a truth.csv of "
+                   "`mvrp render --all`)");
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const int ln = static_cast<int>(i) + 1;
+    if (lines[i].empty()) continue;
+    const auto f = SplitCsv(lines[i]);
+    if (f.size() != 6)
+      return Located(path, ln, 1, "expected 6 columns, got " + std::to_string(f.size()));
+    long frame = 0, beacon = 0;
+    if (!ParseWhole(f[0].text, &frame))
+      return Located(path, ln, f[0].column,
+                     "frame: expected a frame number, got '" + f[0].text + "'");
+    if (!ParseWhole(f[1].text, &beacon) || beacon >= n_beacons)
+      return Located(path, ln, f[1].column,
+                     "beacon: expected a beacon of the scene (0.." + std::to_string(n_beacons - 1) +
+                         "), got '" + f[1].text + "'");
+    if (f[5].text != "0" && f[5].text != "1")
+      return Located(path, ln, f[5].column, "visible: expected 0 or 1, got '" + f[5].text + "'");
+    auto& v = (*visible)[static_cast<int>(frame)];
+    if (v.empty()) v.assign(n_beacons, false);
+    v[beacon] = f[5].text == "1";
+    ++count[static_cast<int>(frame)];
+  }
+  for (const auto& [frame, n] : count)
+    if (n != n_beacons)
+      return path + ": frame " + std::to_string(frame) + ": expected " + std::to_string(n_beacons) +
+             " beacons (the scene's), got " + std::to_string(n);
+  return "";
+}
+
+std::string CheckVisibilityCovers(const std::string& path, const Visibility& visible,
+                                  const std::vector<int>& frames) {
+  for (int f : frames)
+    if (!visible.count(f)) return path + ": no rows for frame " + std::to_string(f);
+  return "";
+}
+
+std::string CheckDetectorName(const std::string& name) {
+  if (name.empty()) return "expected a detector name, got ''";
+  for (char c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '+' &&
+        c != '.')
+      return "expected letters, digits, '-', '_', '+' or '.', got '" + name + "'";
+  return "";
+}
+
+PointsSource::PointsSource(const Scene& scene, const std::vector<int>& frames,
+                           const std::map<int, std::vector<ExternalPoint>>& points,
+                           const Visibility& visible, double min_score, std::string description)
+    : scene_(scene),
+      frames_(FramesOrAll(scene, frames)),
+      points_(points),
+      visible_(visible),
+      min_score_(min_score),
+      description_(std::move(description)) {}
+
+bool PointsSource::Next(SourceFrame* f, std::string* error) {
+  if (next_ >= frames_.size()) return false;
+  if (Interrupted()) {
+    *error = "interrupted (nothing written)";
+    return false;
+  }
+  f->index = frames_[next_++];
+  f->time_s = f->index / scene_.render.frame_rate_hz;
+  f->has_truth = true;
+  f->truth_pose = scene_.trajectory[f->index];
+  f->truth = FrameTruth(scene_, f->truth_pose, visible_.empty() ? nullptr : &visible_.at(f->index));
+  f->crb = CrbUnitSigma(scene_, f->truth_pose, f->truth);
+  f->has_points = true;
+  f->points.clear();
+  if (auto it = points_.find(f->index); it != points_.end())
+    for (const auto& p : it->second)
+      if (p.score >= min_score_) f->points.push_back(p.uv);
+  return true;
+}
+
+}  // namespace mvrp

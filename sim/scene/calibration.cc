@@ -1,0 +1,219 @@
+#include "sim/scene/calibration.h"
+#include "util/format.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <sstream>
+
+#include "sim/scene/scene.h"
+
+namespace mvrp {
+namespace {
+
+// Where `key:` starts a line (after indentation) in text; (1, 1) when it does not.
+std::pair<int, int> KeyPosition(const std::string& text, const std::string& key) {
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const size_t a = line.find_first_not_of(" \t");
+    if (a != std::string::npos && line.compare(a, key.size() + 1, key + ":") == 0)
+      return {n, static_cast<int>(a) + 1};
+  }
+  return {1, 1};
+}
+
+bool ValidDistortionCount(size_t n) {
+  return n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14;
+}
+
+// K's layout: fx 0 cx / 0 fy cy / 0 0 1. "" or what is wrong.
+std::string FromMatrix(const double* m, int width, int height, Intrinsics* k) {
+  if (m[1] != 0 || m[3] != 0 || m[6] != 0 || m[7] != 0 || m[8] != 1)
+    return "expected [fx, 0, cx, 0, fy, cy, 0, 0, 1] (no skew)";
+  k->width = width;
+  k->height = height;
+  k->fx = m[0];
+  k->fy = m[4];
+  k->cx = m[2];
+  k->cy = m[5];
+  return k->Check();
+}
+
+std::string ReadOpenCvCalibration(const std::string& path, const std::string& text,
+                                  Calibration* out) {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    const auto [l, c] = KeyPosition(text, key);
+    return Located(path, l, c, key + ": " + what);
+  };
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(path, cv::FileStorage::READ))
+      return Located(path, 1, 1, "expected an OpenCV FileStorage YAML file (cannot open it)");
+  } catch (const cv::Exception& e) {
+    std::string msg = e.what();
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    return Located(path, 1, 1, "expected an OpenCV FileStorage YAML file (" + msg + ")");
+  }
+  int size[2] = {0, 0};
+  const char* size_keys[2] = {"image_width", "image_height"};
+  for (int i = 0; i < 2; ++i) {
+    const cv::FileNode n = fs[size_keys[i]];
+    if (n.empty()) return fail(size_keys[i], "expected a whole number of pixels (required)");
+    if (!n.isInt() || static_cast<int>(n) <= 0)
+      return fail(size_keys[i], "expected a positive whole number of pixels");
+    size[i] = static_cast<int>(n);
+  }
+  cv::Mat k, d;
+  try {
+    fs["camera_matrix"] >> k;
+    fs["distortion_coefficients"] >> d;
+  } catch (const cv::Exception&) {
+    return fail("camera_matrix", "expected an opencv-matrix");
+  }
+  if (k.empty() || k.total() != 9 || k.channels() != 1)
+    return fail("camera_matrix", "expected a 3x3 opencv-matrix (required)");
+  k.convertTo(k, CV_64F);
+  k = k.reshape(1, 1).clone();
+  if (std::string e = FromMatrix(k.ptr<double>(), size[0], size[1], &out->intrinsics); !e.empty())
+    return fail("camera_matrix", e);
+  if (!d.empty()) {
+    if (d.channels() != 1 || !ValidDistortionCount(d.total()))
+      return fail("distortion_coefficients",
+                  "expected 4, 5, 8, 12 or 14 coefficients, got " + std::to_string(d.total()));
+    d.convertTo(d, CV_64F);
+    d = d.reshape(1, 1).clone();
+    out->distortion.assign(d.ptr<double>(), d.ptr<double>() + d.total());
+  }
+  out->format = "opencv";
+  return "";
+}
+
+std::string ReadRosCalibration(const std::string& path, Calibration* out) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    return Located(path, e.mark.line + 1, e.mark.column + 1, "malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    return path + ": cannot read (" + e.msg + ")";
+  }
+  auto at = [&](const YAML::Node& n, const std::string& key, const std::string& what) {
+    const YAML::Mark m = n.IsDefined() && !n.IsNull() ? n.Mark() : root.Mark();
+    return Located(path, std::max(0, m.line) + 1, std::max(0, m.column) + 1, key + ": " + what);
+  };
+  if (!root.IsMap())
+    return Located(path, 1, 1,
+                   "expected a camera calibration (OpenCV FileStorage YAML or ROS camera_info)");
+  int size[2] = {0, 0};
+  const char* size_keys[2] = {"image_width", "image_height"};
+  for (int i = 0; i < 2; ++i) {
+    const YAML::Node n = root[size_keys[i]];
+    if (!n) return at(n, size_keys[i], "expected a whole number of pixels (required)");
+    try {
+      size[i] = n.as<int>();
+    } catch (const YAML::Exception&) {
+      size[i] = 0;
+    }
+    if (size[i] <= 0)
+      return at(n, size_keys[i],
+                "expected a positive whole number of pixels, got '" +
+                    (n.IsScalar() ? n.Scalar() : std::string("?")) + "'");
+  }
+  auto numbers = [&](const YAML::Node& n, const std::string& key, std::vector<double>* v) {
+    if (!n || !n.IsMap() || !n["data"] || !n["data"].IsSequence())
+      return at(n, key, "expected a map with a data list");
+    for (const auto& x : n["data"]) {
+      try {
+        v->push_back(x.as<double>());
+      } catch (const YAML::Exception&) {
+        return at(x, key + ".data", "expected numbers");
+      }
+      if (!std::isfinite(v->back())) return at(x, key + ".data", "expected finite numbers");
+    }
+    return std::string();
+  };
+  std::vector<double> k, d;
+  const YAML::Node kn = root["camera_matrix"];
+  if (!kn)
+    return at(kn, "camera_matrix", "expected {rows: 3, cols: 3, data: [9 values]} (required)");
+  if (std::string e = numbers(kn, "camera_matrix", &k); !e.empty()) return e;
+  if (k.size() != 9)
+    return at(kn, "camera_matrix", "expected 9 values, got " + std::to_string(k.size()));
+  if (std::string e = FromMatrix(k.data(), size[0], size[1], &out->intrinsics); !e.empty())
+    return at(kn, "camera_matrix", e);
+  std::string model = "plumb_bob";
+  if (const YAML::Node m = root["distortion_model"]) {
+    model = m.IsScalar() ? m.Scalar() : "";
+    if (model != "plumb_bob" && model != "rational_polynomial")
+      return at(m, "distortion_model",
+                "expected plumb_bob or rational_polynomial, got '" + model + "'");
+  }
+  if (const YAML::Node dn = root["distortion_coefficients"]) {
+    if (std::string e = numbers(dn, "distortion_coefficients", &d); !e.empty()) return e;
+    const size_t want = model == "plumb_bob" ? 5 : 8;
+    if (!d.empty() && d.size() != want)
+      return at(dn, "distortion_coefficients",
+                "expected " + std::to_string(want) + " values for " + model + ", got " +
+                    std::to_string(d.size()));
+  }
+  out->distortion = d;
+  out->format = "ros";
+  return "";
+}
+}  // namespace
+
+bool Calibration::HasDistortion() const {
+  return std::any_of(distortion.begin(), distortion.end(), [](double d) { return d != 0; });
+}
+
+std::string ReadCalibration(const std::string& path, Calibration* out) {
+  *out = Calibration();
+  std::ifstream in(path);
+  if (!in) return path + ": cannot read (" + std::strerror(errno) + ")";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (text.rfind("%YAML:", 0) == 0) return ReadOpenCvCalibration(path, text, out);
+  return ReadRosCalibration(path, out);
+}
+
+void UndistortToPinhole(const Calibration& c, std::vector<Eigen::Vector2d>* points) {
+  if (!c.HasDistortion() || points->empty()) return;
+  std::vector<cv::Point2d> in, out;
+  for (const auto& p : *points) in.emplace_back(p.x(), p.y());
+  cv::Mat K = (cv::Mat_<double>(3, 3) << c.intrinsics.fx, 0, c.intrinsics.cx, 0, c.intrinsics.fy,
+               c.intrinsics.cy, 0, 0, 1);
+  // OpenCV's default is 5 fixed-point iterations (~0.005 px off at the corners of a strong lens);
+  // iterate to convergence instead.
+  cv::undistortPoints(
+      in, out, K, c.distortion, cv::noArray(), K,
+      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+  for (size_t i = 0; i < out.size(); ++i) (*points)[i] = Eigen::Vector2d(out[i].x, out[i].y);
+}
+
+std::string LoadCameraCalibration(const std::string& path, Intrinsics* K) {
+  if (std::string e = CheckInputFile(path, 1u << 20); !e.empty())
+    return path + ": cannot read the calibration file (" + e + ")";
+  Calibration c;
+  if (std::string e = ReadCalibration(path, &c); !e.empty()) return e;
+  for (size_t i = 5; i < c.distortion.size(); ++i)
+    if (c.distortion[i] != 0)
+      return path + ": distortion_coefficients: coefficient " + std::to_string(i + 1) +
+             " is not 0 (the imaging model has k1, k2, p1, p2, k3)";
+  Intrinsics out = c.intrinsics;
+  double* coef[5] = {&out.distortion.k1, &out.distortion.k2, &out.distortion.p1, &out.distortion.p2,
+                     &out.distortion.k3};
+  for (size_t i = 0; i < c.distortion.size() && i < 5; ++i) *coef[i] = c.distortion[i];
+  if (std::string e = out.Check(); !e.empty()) return path + ": " + e;
+  *K = out;
+  return "";
+}
+
+}  // namespace mvrp

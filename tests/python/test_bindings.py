@@ -1,0 +1,95 @@
+"""`import mvrp` (issue 14 part 3): the bindings give what the CLI gives on the same scene.
+
+    PYTHONPATH=build/python MVRP_EXE=build/app/mvrp /usr/bin/python3 -m pytest tests/python
+"""
+import csv
+import json
+import os
+import subprocess
+import tempfile
+
+import cv2
+import numpy as np
+import pytest
+
+import mvrp
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+EXE = os.environ.get("MVRP_EXE", os.path.join(ROOT, "build", "app", "mvrp"))
+SCENE = os.path.join(ROOT, "scenes", "paper.yaml")
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return mvrp.load_scene(SCENE)
+
+
+def cli(*args):
+    r = subprocess.run([EXE, *args], capture_output=True, text=True, check=True,
+                       env=dict(os.environ, MPLBACKEND="Agg"))
+    return r.stdout
+
+
+def test_load_scene_matches_mvrp_scene(scene):
+    j = json.loads(cli("scene", SCENE))
+    assert (scene.name, scene.width, scene.height) == (j["name"], j["camera"]["width"],
+                                                        j["camera"]["height"])
+    assert scene.K[0, 0] == pytest.approx(j["camera"]["fx"], abs=1e-6)
+    assert scene.trajectory.shape == (len(j["trajectory"]), 6)
+    assert np.allclose(scene.trajectory, np.array(j["trajectory"]), atol=1e-9)
+    assert scene.beacons.shape == (len(j["beacons"]), 3)
+    with pytest.raises(ValueError, match="estimator.t1_px"):
+        mvrp.load_scene(SCENE, ["estimator.t1_px=-1"])
+
+
+def test_render_gives_the_cli_s_image_and_truth(scene, tmp_path):
+    image, truth = mvrp.render(scene, 35)
+    assert image.shape == (scene.height, scene.width, 3) and image.dtype == np.uint8
+    assert not image.flags["OWNDATA"]  # a view of the renderer's buffer, not a copy
+    png = tmp_path / "f.png"
+    cli("render", SCENE, "--frame", "35", "--out", str(png))
+    assert np.array_equal(image, cv2.cvtColor(cv2.imread(str(png)), cv2.COLOR_BGR2RGB))
+    rows = [r for r in csv.DictReader(cli("truth", SCENE).splitlines()) if r["frame"] == "35"]
+    assert np.allclose(truth["uv"], [[float(r["u"]), float(r["v"])] for r in rows], atol=1e-4)
+    assert list(truth["in_view"]) == [r["in_view"] == "1" for r in rows]
+    with pytest.raises(IndexError):
+        mvrp.render(scene, len(scene))
+
+
+def test_detect_and_estimate_reproduce_the_sweep_s_first_frame(scene, tmp_path):
+    out = tmp_path / "sweep"
+    cli("sweep", SCENE, "--out", str(out), "--frames", "0", "--detectors", "harris", "--quiet",
+        "--no-plots")
+    with open(out / "frames.csv") as f:
+        rows = {r["estimator"]: r for r in csv.DictReader(f)}
+    image, _ = mvrp.render(scene, 0)
+    points = mvrp.detect("harris", mvrp.v_channel(image), scene.detector_options("harris"))
+    assert points.shape == (int(rows["mvrp"]["n_extracted"]), 2)
+    for estimator in ("mvrp", "solvepnp"):
+        r = mvrp.estimate(scene, points, scene.prior(0), estimator=estimator)
+        want = rows[estimator]
+        assert r["status"] == want["status"]
+        assert r["n_matched"] == int(want["n_matched"])
+        assert r["pairs"].shape == (r["n_matched"], 2)
+        got = r["pose"]
+        for i, k in enumerate(("x_est", "y_est", "z_est", "psi_est", "theta_est", "phi_est")):
+            assert got[i] == pytest.approx(float(want[k]), abs=1.5e-6), k
+
+
+def test_detect_takes_any_layout_and_reports_bad_input(scene):
+    image, _ = mvrp.render(scene, 10)
+    v = mvrp.v_channel(image)
+    a = mvrp.detect("fast", v)
+    strided = np.zeros((v.shape[0], v.shape[1] * 2), np.uint8)
+    strided[:, ::2] = v
+    b = mvrp.detect("fast", strided[:, ::2])  # not contiguous: converted, same points
+    assert np.array_equal(a, b)
+    pts, response = mvrp.detect("fast", v, with_response=True)
+    assert len(response) == len(pts) and np.all(np.diff(response) <= 0)  # strongest first
+    with pytest.raises(ValueError, match="treshold"):
+        mvrp.detect("fast", v, {"treshold": 3})
+    with pytest.raises(ValueError, match="unknown|expected a detector name"):
+        mvrp.detect("nope", v)
+    with pytest.raises(ValueError, match="6 values"):
+        mvrp.estimate(scene, a, [0, 80, 60])
+    assert mvrp.estimate(scene, a[:2], scene.prior(0))["status"] == "lost"

@@ -1,0 +1,127 @@
+// External points (issue 14 part 1): the points CSV and visibility readers, and the promise that
+// an external detector whose points equal a built-in detector's gives the sweep's rows.
+#include "sim/pipeline/external.h"
+#include "sim/pipeline/sweep.h"
+#include "sim/report/frames.h"
+#include "sim/report/summary.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/scene/scene_renderer.h"
+#include "tests/sim/frames_csv.h"
+#include "vision/detector.h"
+#include "vision/v_channel.h"
+
+namespace mvrp {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kPaper = std::string(MVRP_SOURCE_DIR) + "/scenes/paper.yaml";
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / ("mvrp_external_" + name);
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(PointsCsv, ReadsFramesInFileOrderWithOptionalScore) {
+  const std::string p =
+      WriteTemp("ok.csv", "frame,u,v,score\n2,10.5,20,3\n0, 1,2\n\n# c\n2,7,8,1\n");
+  std::map<int, std::vector<ExternalPoint>> pts;
+  ASSERT_EQ(ReadPointsCsv(p, 5, &pts), "");
+  ASSERT_EQ(pts.size(), 2u);
+  ASSERT_EQ(pts[2].size(), 2u);
+  EXPECT_EQ(pts[2][0].uv, Eigen::Vector2d(10.5, 20));
+  EXPECT_EQ(pts[2][0].score, 3);
+  EXPECT_EQ(pts[2][1].uv, Eigen::Vector2d(7, 8));
+  EXPECT_EQ(pts[0][0].uv, Eigen::Vector2d(1, 2));
+}
+
+TEST(PointsCsv, ErrorsNameFileLineColumnAndKey) {
+  std::map<int, std::vector<ExternalPoint>> pts;
+  const std::string a = WriteTemp("bad_u.csv", "frame,u,v\n0,1,2\n1,abc,2\n");
+  EXPECT_EQ(ReadPointsCsv(a, 5, &pts), a + ":3:3: u: expected a finite number, got 'abc'");
+  const std::string b = WriteTemp("bad_frame.csv", "9,1,2\n");
+  EXPECT_EQ(ReadPointsCsv(b, 5, &pts),
+            b + ":1:1: frame: expected a frame number within 0..4, got '9'");
+  const std::string c = WriteTemp("bad_cols.csv", "1,2\n");
+  EXPECT_NE(ReadPointsCsv(c, 5, &pts).find(c + ":1:1: expected 3 or 4 columns"), std::string::npos);
+  const std::string d = WriteTemp("nan.csv", "1,2,nan\n");
+  EXPECT_EQ(ReadPointsCsv(d, 5, &pts), d + ":1:5: v: expected a finite number, got 'nan'");
+  EXPECT_NE(ReadPointsCsv("/nonexistent/p.csv", 5, &pts).find("/nonexistent/p.csv: cannot read"),
+            std::string::npos);
+}
+
+TEST(VisibilityCsv, NeedsEveryBeaconOfEachFrameAndTheFramesAsked) {
+  Visibility vis;
+  const std::string a = WriteTemp("vis.csv", "frame,beacon,u,v,depth,visible\n0,0,1,2,3,1\n");
+  EXPECT_EQ(ReadVisibilityCsv(a, 7, &vis),
+            a + ": frame 0: expected 7 beacons (the scene's), got 1");
+  const std::string b = WriteTemp("vis2.csv", "frame,beacon,u,v,depth,in_view\n");
+  EXPECT_NE(ReadVisibilityCsv(b, 7, &vis).find(b + ":1:1: expected the header"), std::string::npos);
+  const std::string c =
+      WriteTemp("vis3.csv", "frame,beacon,u,v,depth,visible\n3,0,1,2,3,0\n3,1,1,2,3,1\n");
+  ASSERT_EQ(ReadVisibilityCsv(c, 2, &vis), "");
+  EXPECT_EQ(vis.at(3), (std::vector<bool>{false, true}));
+  EXPECT_EQ(CheckVisibilityCovers(c, vis, {3}), "");
+  EXPECT_EQ(CheckVisibilityCovers(c, vis, {3, 4}), c + ": no rows for frame 4");
+}
+
+// Points equal to what harris extracts, given as an external detector named harris, give the
+// sweep's harris rows (every column but the timings).
+TEST(EstimateExternal, BuiltInDetectorsPointsGiveTheSweepsRows) {
+  Scene scene;
+  ASSERT_EQ(LoadScene(kPaper, &scene), "");
+  const std::vector<int> frames = {0, 1, 2, 3, 4, 5, 30, 31, 70};
+  SweepConfig sc;
+  sc.detectors = {"harris"};
+  sc.frames = frames;
+  SweepResult sweep;
+  ASSERT_EQ(RunSweep(scene, sc, &sweep), "");
+
+  std::string err;
+  auto renderer = SceneRenderer::Create(scene, &err);
+  ASSERT_TRUE(renderer) << err;
+  auto detector = CreateDetector("harris", DetectorParamsFor(scene, "harris"), &err, nullptr);
+  ASSERT_TRUE(detector) << err;
+  std::string csv = "frame,u,v,score\n";
+  Visibility visible;
+  RenderedFrame frame;
+  cv::Mat v;
+  std::vector<FeaturePoint> pts;
+  char line[128];
+  for (int f : frames) {
+    renderer->Render(f, scene.trajectory[f], &frame);
+    visible[f] = frame.beacon_visible;
+    VChannel(frame.rgb, &v);
+    detector->Detect(v, &pts);
+    for (const auto& p : pts) {
+      std::snprintf(line, sizeof line, "%d,%.9g,%.9g,%.9g\n", f, p.pt.x, p.pt.y, p.response);
+      csv += line;
+    }
+  }
+  std::map<int, std::vector<ExternalPoint>> points;
+  ASSERT_EQ(ReadPointsCsv(WriteTemp("harris.csv", csv), static_cast<int>(scene.trajectory.size()),
+                          &points),
+            "");
+  auto estimate = [&](const std::string& name, SweepResult* out) {
+    PointsSource source(scene, frames, points, visible, -1e300, "points");
+    auto chain = DetectorChain::CreateExternal(scene, name, PriorPose(scene, scene.trajectory[0]));
+    return CollectRows(&source, {chain.get()}, EstimatorOptions(scene), {}, out);
+  };
+  SweepResult given;
+  ASSERT_EQ(estimate("harris", &given), "");
+  EXPECT_EQ(WithoutTimings(FramesCsv(given.rows)), WithoutTimings(FramesCsv(sweep.rows)));
+  EXPECT_EQ(given.truth_csv, sweep.truth_csv);
+  // And a different name only renames the rows.
+  ASSERT_EQ(estimate("my-blob", &given), "");
+  for (const auto& r : given.rows) EXPECT_EQ(r.detector, "my-blob");
+}
+
+}  // namespace
+}  // namespace mvrp
