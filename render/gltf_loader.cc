@@ -85,88 +85,112 @@ bool DeclaredSize(const unsigned char* b, size_t n, std::uint64_t* w, std::uint6
   return false;
 }
 
-// `user` is the model being loaded: tinygltf hands an embedded image's bytes as its buffer view's
-// offset and length without checking them against the buffer, so they are checked here.
-bool DecodeImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
-                 const unsigned char* bytes, int size, void* user) {
-  const std::string what =
-      "image " + std::to_string(index) +
-      (image->uri.empty() || image->uri.size() > 80 || image->uri.rfind("data:", 0) == 0
-           ? std::string()
-           : " ('" + image->uri + "')");
-  if (image->bufferView >= 0) {
-    const auto* model = static_cast<const tinygltf::Model*>(user);
-    const auto& views = model->bufferViews;
-    const bool ok =
-        image->bufferView < static_cast<int>(views.size()) &&
-        views[image->bufferView].buffer >= 0 &&
-        views[image->bufferView].buffer < static_cast<int>(model->buffers.size()) && [&] {
-          const auto& v = views[image->bufferView];
-          const auto& data = model->buffers[v.buffer].data;
-          return v.byteOffset <= data.size() && v.byteLength <= data.size() - v.byteOffset &&
-                 bytes == data.data() + v.byteOffset && size_t(size) == v.byteLength;
-        }();
-    if (!ok) {
-      if (err) *err += what + ": its buffer view lies outside its buffer";
-      return false;
-    }
-  }
-  std::uint64_t w = 0, h = 0;
-  if (!bytes || size <= 0 || !DeclaredSize(bytes, size_t(size), &w, &h)) {
+// How an image is named in errors: its index, and its uri when short and not a data uri.
+std::string ImageName(const tinygltf::Image& image, int index) {
+  return "image " + std::to_string(index) +
+         (image.uri.empty() || image.uri.size() > 80 || image.uri.rfind("data:", 0) == 0
+              ? std::string()
+              : " ('" + image.uri + "')");
+}
+
+// Whether an embedded image's bytes are its buffer view's, inside its buffer (`user` is the model).
+bool ViewInBuffer(const tinygltf::Image& image, const unsigned char* bytes, int size,
+                  const void* user) {
+  const auto* model = static_cast<const tinygltf::Model*>(user);
+  const auto& views = model->bufferViews;
+  return image.bufferView < static_cast<int>(views.size()) && views[image.bufferView].buffer >= 0 &&
+         views[image.bufferView].buffer < static_cast<int>(model->buffers.size()) && [&] {
+           const auto& v = views[image.bufferView];
+           const auto& data = model->buffers[v.buffer].data;
+           return v.byteOffset <= data.size() && v.byteLength <= data.size() - v.byteOffset &&
+                  bytes == data.data() + v.byteOffset && size_t(size) == v.byteLength;
+         }();
+}
+
+// The size the header declares, *w x *h, within the limits; false and *err otherwise.
+bool CheckDeclaredSize(const unsigned char* bytes, int size, const std::string& what,
+                       std::string* err, std::uint64_t* w, std::uint64_t* h) {
+  if (!bytes || size <= 0 || !DeclaredSize(bytes, size_t(size), w, h)) {
     if (err) *err += what + ": expected a PNG or JPEG image";
     return false;
   }
-  if (w == 0 || h == 0 || w > kMaxTextureSide || h > kMaxTextureSide || w * h > kMaxTexels) {
+  if (*w == 0 || *h == 0 || *w > kMaxTextureSide || *h > kMaxTextureSide || *w * *h > kMaxTexels) {
     if (err)
       *err += what + ": expected at most " + std::to_string(kMaxTextureSide) +
               " texels per side and " + std::to_string(kMaxTexels) + " in all, got " +
-              std::to_string(w) + "x" + std::to_string(h);
+              std::to_string(*w) + "x" + std::to_string(*h);
     return false;
   }
-  cv::Mat m;
-  {
-    try {
-      m = cv::imdecode(cv::Mat(1, size, CV_8UC1, const_cast<unsigned char*>(bytes)),
-                       cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception&) {
-      m.release();
-    }
+  return true;
+}
+
+// Decodes the bytes into *m, 8 bits per channel, of the declared size w x h; false and *err
+// otherwise.
+bool DecodeTo8Bit(const unsigned char* bytes, int size, std::uint64_t w, std::uint64_t h,
+                  const std::string& what, std::string* err, cv::Mat* m) {
+  try {
+    *m = cv::imdecode(cv::Mat(1, size, CV_8UC1, const_cast<unsigned char*>(bytes)),
+                      cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    m->release();
   }
-  if (m.empty() || m.dims != 2) {
+  if (m->empty() || m->dims != 2) {
     if (err) *err += what + ": expected a PNG or JPEG image, which could not be decoded";
     return false;
   }
-  if (static_cast<std::uint64_t>(m.cols) != w || static_cast<std::uint64_t>(m.rows) != h) {
+  if (static_cast<std::uint64_t>(m->cols) != w || static_cast<std::uint64_t>(m->rows) != h) {
     if (err) *err += what + ": the decoded size differs from the one its header declares";
     return false;
   }
-  if (m.depth() == CV_16U)
-    m.convertTo(m, CV_8U, 1.0 / 257.0);
-  else if (m.depth() != CV_8U) {
+  if (m->depth() == CV_16U)
+    m->convertTo(*m, CV_8U, 1.0 / 257.0);
+  else if (m->depth() != CV_8U) {
     if (err) *err += what + ": expected 8 or 16 bits per channel";
     return false;
   }
-  cv::Mat rgba;
+  return true;
+}
+
+// The 8-bit image m (grey, grey + alpha, BGR or BGRA) as RGBA in *rgba; false and *err otherwise.
+bool ToRgba(const cv::Mat& m, const std::string& what, std::string* err, cv::Mat* rgba) {
   switch (m.channels()) {
     case 1:
-      cv::cvtColor(m, rgba, cv::COLOR_GRAY2RGBA);
+      cv::cvtColor(m, *rgba, cv::COLOR_GRAY2RGBA);
       break;
     case 2: {  // grey + alpha
       std::vector<cv::Mat> ga;
       cv::split(m, ga);
-      cv::merge(std::vector<cv::Mat>{ga[0], ga[0], ga[0], ga[1]}, rgba);
+      cv::merge(std::vector<cv::Mat>{ga[0], ga[0], ga[0], ga[1]}, *rgba);
       break;
     }
     case 3:
-      cv::cvtColor(m, rgba, cv::COLOR_BGR2RGBA);
+      cv::cvtColor(m, *rgba, cv::COLOR_BGR2RGBA);
       break;
     case 4:
-      cv::cvtColor(m, rgba, cv::COLOR_BGRA2RGBA);
+      cv::cvtColor(m, *rgba, cv::COLOR_BGRA2RGBA);
       break;
     default:
       if (err) *err += what + ": expected 1 to 4 channels";
       return false;
   }
+  return true;
+}
+
+// `user` is the model being loaded: tinygltf hands an embedded image's bytes as its buffer view's
+// offset and length without checking them against the buffer, so they are checked here.
+bool DecodeImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+                 const unsigned char* bytes, int size, void* user) {
+  const std::string what = ImageName(*image, index);
+  if (image->bufferView >= 0 && !ViewInBuffer(*image, bytes, size, user)) {
+    if (err) *err += what + ": its buffer view lies outside its buffer";
+    return false;
+  }
+  std::uint64_t w = 0, h = 0;
+  if (!CheckDeclaredSize(bytes, size, what, err, &w, &h)) return false;
+  cv::Mat m;
+  if (!DecodeTo8Bit(bytes, size, w, h, what, err, &m)) return false;
+  cv::Mat rgba;
+  if (!ToRgba(m, what, err, &rgba)) return false;
   image->width = rgba.cols;
   image->height = rgba.rows;
   image->component = 4;

@@ -344,6 +344,24 @@ struct Renderer::Gpu {
   // Draws a mesh's runs, each with its material's programme (frame uniforms set) and uniforms:
   // factors, texture slots, alpha mode and sides (kLambert: every face two-sided, as always).
   void Draw(const Geometry& m);
+
+  // Create's steps, in order (after the sky and beacon programmes and the empty vertex array).
+  // Uploads a mesh's vertex arrays and runs (`mesh`: the main one, whose materials the runs use).
+  static void Upload(const GlApi& gl, const MeshData& m, const MeshData& mesh, Geometry* out);
+  // The main mesh, then the parts.
+  void UploadGeometry(const MeshData& mesh, const std::vector<MeshData>& parts);
+  // A texture of the main mesh on the GPU, sRGB or linear.
+  static GLuint MakeTexture(const GlApi& gl, const MeshData& mesh, int index, bool srgb);
+  // Every usable texture the materials name, once per (texture, sRGB).
+  void UploadTextures(const MeshData& mesh);
+  void MakeWhiteTexture();
+  // Every run's programme; false and *error on failure.
+  bool MakePrograms(std::string* error);
+  // A framebuffer with colour and depth renderbuffers; false when incomplete.
+  static bool MakeFbo(const GlApi& gl, GLuint* fbo, GLuint color, GLuint depth, int samples,
+                      int width, int height);
+  // The draw target (and resolve target with MSAA); false and *error on failure.
+  bool MakeFramebuffers(const RenderOptions& options, int width, int height, std::string* error);
 };
 
 int Renderer::Gpu::KeyOf(int material) const {
@@ -455,46 +473,198 @@ Renderer::Renderer(GlContext* context, const RenderOptions& options, int width, 
 
 Renderer::~Renderer() = default;
 
-std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& mesh,
-                                           const RenderOptions& options, int width, int height,
-                                           std::string* error, const std::vector<MeshData>& parts,
-                                           const LensRemap& remap) {
+namespace {
+
+// Whether a mesh's arrays and runs agree (`mesh` is the main one: it holds the material table and
+// may not be empty).
+bool MeshConsistent(const MeshData* m, const MeshData& mesh) {
+  const size_t n = m->vertex_count();
+  const auto optional = [n](const std::vector<float>& a, size_t k) {
+    return a.empty() || a.size() == k * n;
+  };
+  bool runs_ok = true;
+  for (const Submesh& r : m->submeshes)
+    runs_ok = runs_ok && r.first_index <= m->indices.size() &&
+              r.index_count <= m->indices.size() - r.first_index &&
+              r.material < static_cast<int>(mesh.materials.size());
+  return !((m == &mesh && m->indices.empty()) || m->positions.size() != m->normals.size() ||
+           m->positions.size() != m->colors.size() || !optional(m->texcoords0, 2) ||
+           !optional(m->texcoords1, 2) || !optional(m->tangents, 4) || !runs_ok);
+}
+
+// Create's inputs: options, size, meshes and lens remap; false and *error when one is bad.
+bool CheckInputs(const MeshData& mesh, const RenderOptions& options, int width, int height,
+                 const std::vector<MeshData>& parts, const LensRemap& remap, std::string* error) {
   if (const std::string e = options.Check(); !e.empty()) {
     *error = e;
-    return nullptr;
+    return false;
   }
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384) {
     *error = "render size must be positive (and at most 16384), got " + std::to_string(width) +
              "x" + std::to_string(height);
-    return nullptr;
+    return false;
   }
   for (const MeshData* m : [&] {
          std::vector<const MeshData*> v{&mesh};
          for (const MeshData& p : parts) v.push_back(&p);
          return v;
        }()) {
-    const size_t n = m->vertex_count();
-    const auto optional = [n](const std::vector<float>& a, size_t k) {
-      return a.empty() || a.size() == k * n;
-    };
-    bool runs_ok = true;
-    for (const Submesh& r : m->submeshes)
-      runs_ok = runs_ok && r.first_index <= m->indices.size() &&
-                r.index_count <= m->indices.size() - r.first_index &&
-                r.material < static_cast<int>(mesh.materials.size());
-    if ((m == &mesh && m->indices.empty()) || m->positions.size() != m->normals.size() ||
-        m->positions.size() != m->colors.size() || !optional(m->texcoords0, 2) ||
-        !optional(m->texcoords1, 2) || !optional(m->tangents, 4) || !runs_ok) {
+    if (!MeshConsistent(m, mesh)) {
       *error = "the mesh is empty or inconsistent";
-      return nullptr;
+      return false;
     }
   }
   if (!remap.empty() && (remap.map_x.size() != cv::Size(remap.width, remap.height) ||
                          remap.map_y.size() != remap.map_x.size() ||
                          remap.map_x.type() != CV_32FC1 || remap.map_y.type() != CV_32FC1)) {
     *error = "the lens remap must be two CV_32FC1 maps of the output size";
-    return nullptr;
+    return false;
   }
+  return true;
+}
+
+// Whether material slot `t` names a texture whose image is present and whole.
+bool TextureUsable(const MeshData& mesh, int t) {
+  if (t < 0 || t >= static_cast<int>(mesh.textures.size())) return false;
+  const int image = mesh.textures[t].image;
+  return !(image < 0 || image >= static_cast<int>(mesh.images.size()) ||
+           mesh.images[image].rgba.size() !=
+               size_t(mesh.images[image].width) * mesh.images[image].height * 4 ||
+           mesh.images[image].rgba.empty());
+}
+
+}  // namespace
+
+void Renderer::Gpu::Upload(const GlApi& gl, const MeshData& m, const MeshData& mesh,
+                           Geometry* out) {
+  gl.GenVertexArrays(1, &out->vao);
+  gl.BindVertexArray(out->vao);
+  gl.GenBuffers(6, out->vbo);
+  const std::vector<float>* attrs[6] = {&m.positions,  &m.normals,    &m.colors,
+                                        &m.texcoords0, &m.texcoords1, &m.tangents};
+  const int sizes[6] = {3, 3, 3, 2, 2, 4};
+  for (int i = 0; i < 6; ++i) {
+    if (attrs[i]->empty()) {  // the attribute's constant value: (0, 0, 0, 0)
+      gl.VertexAttrib4f(i, 0, 0, 0, 0);
+      continue;
+    }
+    gl.BindBuffer(GL_ARRAY_BUFFER, out->vbo[i]);
+    gl.BufferData(GL_ARRAY_BUFFER, attrs[i]->size() * sizeof(float), attrs[i]->data(),
+                  GL_STATIC_DRAW);
+    gl.VertexAttribPointer(i, sizes[i], GL_FLOAT, GL_FALSE, 0, nullptr);
+    gl.EnableVertexAttribArray(i);
+  }
+  gl.GenBuffers(1, &out->ibo);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, out->ibo);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, m.indices.size() * sizeof(std::uint32_t), m.indices.data(),
+                GL_STATIC_DRAW);
+  gl.BindVertexArray(0);
+  out->runs = m.submeshes;
+  if (out->runs.empty() && !m.indices.empty()) {
+    Submesh all;
+    all.index_count = static_cast<std::uint32_t>(m.indices.size());
+    out->runs.push_back(all);
+  }
+  // Blended runs after the others (stable: the file's order within each group).
+  std::stable_partition(out->runs.begin(), out->runs.end(), [&](const Submesh& s) {
+    return s.material < 0 || mesh.materials[s.material].alpha_mode != AlphaMode::kBlend;
+  });
+}
+
+void Renderer::Gpu::UploadGeometry(const MeshData& mesh, const std::vector<MeshData>& parts) {
+  Upload(*gl, mesh, mesh, &this->mesh);
+  this->parts.resize(parts.size());
+  for (size_t i = 0; i < parts.size(); ++i) Upload(*gl, parts[i], mesh, &this->parts[i]);
+}
+
+GLuint Renderer::Gpu::MakeTexture(const GlApi& gl, const MeshData& mesh, int index, bool srgb) {
+  const MeshTexture& t = mesh.textures[index];
+  const MeshImage& im = mesh.images[t.image];
+  GLuint id = 0;
+  gl.GenTextures(1, &id);
+  gl.BindTexture(GL_TEXTURE_2D, id);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, im.width, im.height, 0,
+                GL_RGBA, GL_UNSIGNED_BYTE, im.rgba.data());
+  const bool mips = t.min_filter >= GL_NEAREST_MIPMAP_NEAREST;
+  if (mips) gl.GenerateMipmap(GL_TEXTURE_2D);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, t.min_filter);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t.mag_filter);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, t.wrap_s);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, t.wrap_t);
+  return id;
+}
+
+void Renderer::Gpu::UploadTextures(const MeshData& mesh) {
+  for (const MeshMaterial& m : mesh.materials) {
+    const TextureSlot* slots[5] = {&m.base_color, &m.metallic_roughness, &m.normal, &m.occlusion,
+                                   &m.emissive_map};
+    for (int k = 0; k < 5; ++k) {
+      const int t = slots[k]->texture;
+      if (!TextureUsable(mesh, t)) continue;
+      const bool srgb = k == 0 || k == 4;
+      if (!textures.count({t, srgb})) textures[{t, srgb}] = MakeTexture(*gl, mesh, t, srgb);
+    }
+  }
+}
+
+void Renderer::Gpu::MakeWhiteTexture() {
+  const unsigned char white[4] = {255, 255, 255, 255};
+  gl->GenTextures(1, &this->white);
+  gl->BindTexture(GL_TEXTURE_2D, this->white);
+  gl->TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
+  gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+}
+
+bool Renderer::Gpu::MakePrograms(std::string* error) {
+  for (Geometry* m : All())
+    for (const Submesh& run : m->runs) {
+      const GLuint p = ProgramOf(KeyOf(run.material), error);
+      if (!p) return false;
+      m->programs.push_back(p);
+    }
+  return true;
+}
+
+bool Renderer::Gpu::MakeFbo(const GlApi& gl, GLuint* fbo, GLuint color, GLuint depth, int samples,
+                            int width, int height) {
+  gl.GenFramebuffers(1, fbo);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, *fbo);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, color);
+  if (samples > 1)
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA32F, width, height);
+  else
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width, height);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, depth);
+  if (samples > 1)
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, width,
+                                      height);
+  else
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  return gl.CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+}
+
+bool Renderer::Gpu::MakeFramebuffers(const RenderOptions& options, int width, int height,
+                                     std::string* error) {
+  msaa = options.msaa_samples >= 2;
+  gl->GenRenderbuffers(4, rb);
+  if (!MakeFbo(*gl, &fbo_draw, rb[0], rb[1], msaa ? options.msaa_samples : 1, width, height) ||
+      (msaa && !MakeFbo(*gl, &fbo_resolve, rb[2], rb[3], 1, width, height))) {
+    *error = "the GL context cannot create a " + std::to_string(options.msaa_samples) +
+             "-sample float framebuffer of " + std::to_string(width) + "x" + std::to_string(height);
+    return false;
+  }
+  return true;
+}
+
+std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& mesh,
+                                           const RenderOptions& options, int width, int height,
+                                           std::string* error, const std::vector<MeshData>& parts,
+                                           const LensRemap& remap) {
+  if (!CheckInputs(mesh, options, width, height, parts, remap, error)) return nullptr;
   std::unique_ptr<Renderer> r(new Renderer(context, options, width, height));
   r->remap_ = remap;
   Gpu& g = *r->gpu_;
@@ -504,125 +674,17 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
   if (!(g.sky = Program(gl, kSkyVs, kSkyFs, error)) ||
       !(g.beacon = Program(gl, kBeaconVs, kBeaconFs, error)))
     return nullptr;
-
   gl.GenVertexArrays(1, &g.empty_vao);
   g.materials = mesh.materials;
-  const auto upload = [&](const MeshData& m, Gpu::Geometry* out) {
-    gl.GenVertexArrays(1, &out->vao);
-    gl.BindVertexArray(out->vao);
-    gl.GenBuffers(6, out->vbo);
-    const std::vector<float>* attrs[6] = {&m.positions,  &m.normals,    &m.colors,
-                                          &m.texcoords0, &m.texcoords1, &m.tangents};
-    const int sizes[6] = {3, 3, 3, 2, 2, 4};
-    for (int i = 0; i < 6; ++i) {
-      if (attrs[i]->empty()) {  // the attribute's constant value: (0, 0, 0, 0)
-        gl.VertexAttrib4f(i, 0, 0, 0, 0);
-        continue;
-      }
-      gl.BindBuffer(GL_ARRAY_BUFFER, out->vbo[i]);
-      gl.BufferData(GL_ARRAY_BUFFER, attrs[i]->size() * sizeof(float), attrs[i]->data(),
-                    GL_STATIC_DRAW);
-      gl.VertexAttribPointer(i, sizes[i], GL_FLOAT, GL_FALSE, 0, nullptr);
-      gl.EnableVertexAttribArray(i);
-    }
-    gl.GenBuffers(1, &out->ibo);
-    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, out->ibo);
-    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, m.indices.size() * sizeof(std::uint32_t),
-                  m.indices.data(), GL_STATIC_DRAW);
-    gl.BindVertexArray(0);
-    out->runs = m.submeshes;
-    if (out->runs.empty() && !m.indices.empty()) {
-      Submesh all;
-      all.index_count = static_cast<std::uint32_t>(m.indices.size());
-      out->runs.push_back(all);
-    }
-    // Blended runs after the others (stable: the file's order within each group).
-    std::stable_partition(out->runs.begin(), out->runs.end(), [&](const Submesh& s) {
-      return s.material < 0 || mesh.materials[s.material].alpha_mode != AlphaMode::kBlend;
-    });
-  };
-  upload(mesh, &g.mesh);
-  g.parts.resize(parts.size());
-  for (size_t i = 0; i < parts.size(); ++i) upload(parts[i], &g.parts[i]);
-
-  // Textures, with mipmaps when the sampler filters through them.
-  const auto texture = [&](int index, bool srgb) {
-    const MeshTexture& t = mesh.textures[index];
-    const MeshImage& im = mesh.images[t.image];
-    GLuint id = 0;
-    gl.GenTextures(1, &id);
-    gl.BindTexture(GL_TEXTURE_2D, id);
-    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    gl.TexImage2D(GL_TEXTURE_2D, 0, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, im.width, im.height, 0,
-                  GL_RGBA, GL_UNSIGNED_BYTE, im.rgba.data());
-    const bool mips = t.min_filter >= GL_NEAREST_MIPMAP_NEAREST;
-    if (mips) gl.GenerateMipmap(GL_TEXTURE_2D);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, t.min_filter);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, t.mag_filter);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, t.wrap_s);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, t.wrap_t);
-    return id;
-  };
-  for (const MeshMaterial& m : mesh.materials) {
-    const TextureSlot* slots[5] = {&m.base_color, &m.metallic_roughness, &m.normal, &m.occlusion,
-                                   &m.emissive_map};
-    for (int k = 0; k < 5; ++k) {
-      const int t = slots[k]->texture;
-      if (t < 0 || t >= static_cast<int>(mesh.textures.size())) continue;
-      const int image = mesh.textures[t].image;
-      if (image < 0 || image >= static_cast<int>(mesh.images.size()) ||
-          mesh.images[image].rgba.size() !=
-              size_t(mesh.images[image].width) * mesh.images[image].height * 4 ||
-          mesh.images[image].rgba.empty())
-        continue;
-      const bool srgb = k == 0 || k == 4;
-      if (!g.textures.count({t, srgb})) g.textures[{t, srgb}] = texture(t, srgb);
-    }
-  }
-  {
-    const unsigned char white[4] = {255, 255, 255, 255};
-    gl.GenTextures(1, &g.white);
-    gl.BindTexture(GL_TEXTURE_2D, g.white);
-    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, white);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  }
+  g.UploadGeometry(mesh, parts);
+  // Textures, with mipmaps when the sampler filters through them; white on every unused unit.
+  g.UploadTextures(mesh);
+  g.MakeWhiteTexture();
   // One programme per feature key in use (textures are on the GPU now, so the keys are final).
-  for (Gpu::Geometry* m : g.All())
-    for (const Submesh& run : m->runs) {
-      const GLuint p = g.ProgramOf(g.KeyOf(run.material), error);
-      if (!p) return nullptr;
-      m->programs.push_back(p);
-    }
-
+  if (!g.MakePrograms(error)) return nullptr;
   // Framebuffers: linear float colour and 32-bit float depth; multisampled draw target plus a
   // single-sample resolve target when MSAA is on.
-  g.msaa = options.msaa_samples >= 2;
-  gl.GenRenderbuffers(4, g.rb);
-  auto make_fbo = [&](GLuint* fbo, GLuint color, GLuint depth, int samples) {
-    gl.GenFramebuffers(1, fbo);
-    gl.BindFramebuffer(GL_FRAMEBUFFER, *fbo);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, color);
-    if (samples > 1)
-      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA32F, width, height);
-    else
-      gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width, height);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, depth);
-    if (samples > 1)
-      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, width,
-                                        height);
-    else
-      gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-    return gl.CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
-  };
-  if (!make_fbo(&g.fbo_draw, g.rb[0], g.rb[1], g.msaa ? options.msaa_samples : 1) ||
-      (g.msaa && !make_fbo(&g.fbo_resolve, g.rb[2], g.rb[3], 1))) {
-    *error = "the GL context cannot create a " + std::to_string(options.msaa_samples) +
-             "-sample float framebuffer of " + std::to_string(width) + "x" + std::to_string(height);
-    return nullptr;
-  }
+  if (!g.MakeFramebuffers(options, width, height, error)) return nullptr;
   if (const GLenum e = gl.GetError(); e != GL_NO_ERROR) {
     *error = "GL error " + std::to_string(e) + " while setting up the renderer";
     return nullptr;

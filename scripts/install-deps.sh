@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libopencv-dev libtinygltf-dev libglfw3-dev libosmesa6-dev libgl-dev libglm-dev
   libceres-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev
   python3 python3-matplotlib python3-numpy python3-scipy python3-yaml python3-opencv python3-pytest
-  pybind11-dev xvfb xauth clang-format
+  pybind11-dev xvfb xauth clang-format ccache
   parallel slurmctld slurmd slurm-client
   clang-14 libclang-rt-14-dev
 )

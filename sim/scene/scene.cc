@@ -646,18 +646,34 @@ void ReadBoom(MapReader& root, Scene* s) {
 }
 
 // The impairments of render: (README "Renderer"); every key has its range, all off by default.
-void ReadImpairments(MapReader& root, MapReader& r, Scene* s) {
-  RenderOptions& o = s->render;
-  o.frame_rate_hz =
-      r.Double("frame_rate_hz", o.frame_rate_hz, 1e-3, 10000, "a frame rate in [0.001, 10000] Hz");
-  o.jpeg_quality =
-      r.Int("jpeg_quality", o.jpeg_quality, 0, 100, "0 (off) or a quality in [1, 100]");
-  const auto section = [&](const char* key, const auto& read) {
-    if (!r.Has(key)) return;
-    MapReader m(root.file(), r.Node(key), std::string("render.") + key);
+// render.KEY, when given, read by `read` from its own MapReader (unknown keys refused).
+template <typename Read>
+void ReadSection(MapReader& root, MapReader& r, const char* key, const Read& read) {
+  if (!r.Has(key)) return;
+  MapReader m(root.file(), r.Node(key), std::string("render.") + key);
+  read(m);
+  m.RejectUnknown();
+}
+
+// render.KEY, a list of at most `most` maps, each read by `read`.
+template <typename Read>
+void ReadList(MapReader& root, MapReader& r, const char* key, size_t most, const Read& read) {
+  if (!r.Has(key)) return;
+  YAML::Node l = r.Node(key);
+  const std::string name = std::string("render.") + key;
+  if (!l.IsSequence() || l.size() > most)
+    r.Fail(l, name, "a list of at most " + std::to_string(most) + " entries",
+           l.IsSequence() ? std::to_string(l.size()) : Shown(l));
+  for (size_t i = 0; i < l.size(); ++i) {
+    MapReader m(root.file(), l[i], name + "[" + std::to_string(i) + "]");
     read(m);
     m.RejectUnknown();
-  };
+  }
+}
+
+// Haze, glare, vignetting and bloom: what the optics add to the image.
+void ReadOptics(MapReader& root, MapReader& r, RenderOptions& o) {
+  const auto section = [&](const char* key, const auto& read) { ReadSection(root, r, key, read); };
   section("haze", [&](MapReader& m) {
     o.haze.color = o.sky_horizon;
     o.haze.visibility_m = m.Double("visibility_m", 0, 0, 1e6, "a range in [0, 1e6] m (0 = off)");
@@ -681,6 +697,12 @@ void ReadImpairments(MapReader& root, MapReader& r, Scene* s) {
     o.bloom.streak_px =
         m.Double("streak_px", o.bloom.streak_px, 0, 50, "a sigma in [0, 50] pixels");
   });
+}
+
+// Auto-exposure, motion blur and the rolling shutter: what the exposure adds.
+void ReadExposure(MapReader& root, MapReader& r, Scene* s) {
+  RenderOptions& o = s->render;
+  const auto section = [&](const char* key, const auto& read) { ReadSection(root, r, key, read); };
   section("auto_exposure", [&](MapReader& m) {
     AutoExposureOptions& a = o.auto_exposure;
     a.enabled = m.Bool("enabled", true);
@@ -713,18 +735,13 @@ void ReadImpairments(MapReader& root, MapReader& r, Scene* s) {
         m.Int("bands", std::min(o.rolling_shutter.bands, h), 1, h,
               ("a band count in [1, camera.height = " + std::to_string(h) + "]").c_str());
   });
+}
+
+// Distractor lights (strobes) and faulty beacons.
+void ReadLightsAndFaults(MapReader& root, MapReader& r, Scene* s) {
+  RenderOptions& o = s->render;
   const auto list = [&](const char* key, size_t most, const auto& read) {
-    if (!r.Has(key)) return;
-    YAML::Node l = r.Node(key);
-    const std::string name = std::string("render.") + key;
-    if (!l.IsSequence() || l.size() > most)
-      r.Fail(l, name, "a list of at most " + std::to_string(most) + " entries",
-             l.IsSequence() ? std::to_string(l.size()) : Shown(l));
-    for (size_t i = 0; i < l.size(); ++i) {
-      MapReader m(root.file(), l[i], name + "[" + std::to_string(i) + "]");
-      read(m);
-      m.RejectUnknown();
-    }
+    ReadList(root, r, key, most, read);
   };
   list("lights", 64, [&](MapReader& m) {
     LightSpec l;
@@ -758,6 +775,17 @@ void ReadImpairments(MapReader& root, MapReader& r, Scene* s) {
     f.depth = m.Double("depth", f.depth, 0, 1, "a modulation depth in [0, 1]");
     o.beacon_faults.push_back(f);
   });
+}
+
+void ReadImpairments(MapReader& root, MapReader& r, Scene* s) {
+  RenderOptions& o = s->render;
+  o.frame_rate_hz =
+      r.Double("frame_rate_hz", o.frame_rate_hz, 1e-3, 10000, "a frame rate in [0.001, 10000] Hz");
+  o.jpeg_quality =
+      r.Int("jpeg_quality", o.jpeg_quality, 0, 100, "0 (off) or a quality in [1, 100]");
+  ReadOptics(root, r, o);
+  ReadExposure(root, r, s);
+  ReadLightsAndFaults(root, r, s);
 }
 
 void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
@@ -1079,11 +1107,11 @@ std::string Scene::Locate(const std::string& key) const {
   return (it != locations.end() ? it->second : path) + ": " + key;
 }
 
-std::string SceneToJson(const Scene& s) {
-  std::ostringstream j;
+namespace {
+
+// "camera": {...} (without its closing brace).
+void AppendCameraJson(const Scene& s, std::ostringstream& j) {
   const Intrinsics& k = s.intrinsics;
-  j << "{\n  \"name\": " << Quote(s.name) << ",\n  \"path\": " << Quote(s.path)
-    << ",\n  \"seed\": " << s.seed << ",\n  \"max_frames\": " << s.max_frames << ",\n";
   j << "  \"camera\": {\"width\": " << k.width << ", \"height\": " << k.height
     << ", \"fx\": " << Num(k.fx) << ", \"fy\": " << Num(k.fy) << ", \"cx\": " << Num(k.cx)
     << ", \"cy\": " << Num(k.cy) << ", \"pitch_deg\": " << Num(s.pitch_deg);
@@ -1093,6 +1121,10 @@ std::string SceneToJson(const Scene& s) {
     j << ", \"k1\": " << Num(d.k1) << ", \"k2\": " << Num(d.k2) << ", \"p1\": " << Num(d.p1)
       << ", \"p2\": " << Num(d.p2) << ", \"k3\": " << Num(d.k3);
   if (!s.calibration.empty()) j << ", \"calibration\": " << Quote(s.calibration);
+}
+
+// "beacons", "trajectory" and "prior".
+void AppendBeaconsTrajectoryPriorJson(const Scene& s, std::ostringstream& j) {
   j << "},\n  \"beacons\": [";
   for (size_t i = 0; i < s.beacons.size(); ++i) j << (i ? ", " : "") << Vec(s.beacons[i]);
   j << "],\n  \"trajectory\": [\n";
@@ -1105,6 +1137,10 @@ std::string SceneToJson(const Scene& s) {
   j << "  ],\n  \"prior\": {\"sigma\": [";
   for (int c = 0; c < 6; ++c) j << (c ? ", " : "") << Num(s.prior.sigma[c]);
   j << "], \"seed\": " << s.prior.seed << "},\n";
+}
+
+// "estimator" and every registered detector's resolved parameters.
+void AppendEstimatorDetectorsJson(const Scene& s, std::ostringstream& j) {
   j << "  \"estimator\": " << Params(MvrpOptionValues(EstimatorOptions(s)))
     << ",\n  \"detectors\": {";
   bool first = true;
@@ -1117,6 +1153,10 @@ std::string SceneToJson(const Scene& s) {
     first = false;
   }
   j << "\n  ";
+}
+
+// "render": {...: the mesh, shading, sun, sky, beacons and sensor.
+void AppendRenderJson(const Scene& s, std::ostringstream& j) {
   const RenderOptions& r = s.render;
   j << "},\n  \"render\": {\"mesh\": " << Quote(r.mesh)
     << ", \"shading\": " << (r.shading == Shading::kPbr ? "\"pbr\"" : "\"lambert\"")
@@ -1133,6 +1173,11 @@ std::string SceneToJson(const Scene& s) {
     << ", \"sensor\": {\"exposure\": " << Num(r.sensor.exposure)
     << ", \"gamma\": " << Num(r.sensor.gamma) << ", \"noise_sigma\": " << Num(r.sensor.noise_sigma)
     << ", \"seed\": " << s.sensor_seed << "}";
+}
+
+// The rest of "render": frame rate, JPEG, haze ... the lights and beacon faults.
+void AppendImpairmentsJson(const Scene& s, std::ostringstream& j) {
+  const RenderOptions& r = s.render;
   j << ", \"frame_rate_hz\": " << Num(r.frame_rate_hz) << ", \"jpeg_quality\": " << r.jpeg_quality
     << ", \"haze\": {\"visibility_m\": " << Num(r.haze.visibility_m)
     << ", \"color\": " << Vec(r.haze.color) << "}, \"glare\": {\"veil\": " << Num(r.glare.veil)
@@ -1166,6 +1211,10 @@ std::string SceneToJson(const Scene& s) {
       << (f.failed ? "failed" : "flicker") << "\", \"flicker_hz\": " << Num(f.flicker_hz)
       << ", \"depth\": " << Num(f.depth) << "}";
   }
+}
+
+// "boom", and the closing brace of the whole.
+void AppendBoomJson(const Scene& s, std::ostringstream& j) {
   j << "]},\n  \"boom\": {\"enabled\": " << (s.boom.enabled ? "true" : "false")
     << ", \"follow\": " << (s.boom.follow ? "true" : "false")
     << ", \"receptacle\": " << Vec(s.boom.receptacle_uav) << ", \"from\": ["
@@ -1176,6 +1225,20 @@ std::string SceneToJson(const Scene& s) {
     << ", \"max_pitch_deg\": " << Num(s.boom.max_pitch_deg)
     << ", \"max_roll_deg\": " << Num(s.boom.max_roll_deg)
     << ", \"max_extension_m\": " << Num(s.boom.max_extension_m) << "}\n}\n";
+}
+
+}  // namespace
+
+std::string SceneToJson(const Scene& s) {
+  std::ostringstream j;
+  j << "{\n  \"name\": " << Quote(s.name) << ",\n  \"path\": " << Quote(s.path)
+    << ",\n  \"seed\": " << s.seed << ",\n  \"max_frames\": " << s.max_frames << ",\n";
+  AppendCameraJson(s, j);
+  AppendBeaconsTrajectoryPriorJson(s, j);
+  AppendEstimatorDetectorsJson(s, j);
+  AppendRenderJson(s, j);
+  AppendImpairmentsJson(s, j);
+  AppendBoomJson(s, j);
   return j.str();
 }
 

@@ -216,7 +216,11 @@ TEST(MvrpEstimator, FarStartIsNeverOkWithAWrongPoseWhenOverdetermined) {
     }
   }
   EXPECT_GT(not_ok, 350);  // nearly all far starts are lost or diverged
+  // The known limitation stays rare: at most 2% of the 400 far starts (measured: see below).
   RecordProperty("ok_wrong_three_pairs", ok_wrong_three_pairs);
+  EXPECT_LE(ok_wrong_three_pairs, 8);
+  std::printf("far starts: %d not ok, %d ok and wrong with 3 pairs\n", not_ok,
+              ok_wrong_three_pairs);
 }
 
 // With the step bounds opened up, the RMS bound alone has to catch wrong minima; it catches those
@@ -229,7 +233,7 @@ TEST(MvrpEstimator, RmsBoundAppliesWithOpenStepBounds) {
   o.diverged_step_m = 1e3;
   o.diverged_step_deg = 180;
   const auto est = PaperEstimator(o);
-  int diverged = 0;
+  int diverged = 0, ok = 0;
   for (const Pose& truth : {PreContact(), Contact()}) {
     const auto uv = testing::ProjectBeacons(truth, PaperBeacons());
     for (int trial = 0; trial < 200; ++trial) {
@@ -238,13 +242,22 @@ TEST(MvrpEstimator, RmsBoundAppliesWithOpenStepBounds) {
       const Pose start =
           Offset(truth, dir.x(), dir.y(), dir.z(), 20 * unit(rng), 20 * unit(rng), 20 * unit(rng));
       const FrameEstimate f = est.Estimate(uv, start);
-      if (f.status == FrameStatus::kOk) {
-        EXPECT_LE(f.reproj_rms_px, o.diverged_rms_px);
-      }
       if (f.status == FrameStatus::kDiverged) ++diverged;
+      if (f.status != FrameStatus::kOk) continue;
+      ++ok;
+      // The RMS of the final pairs at the returned pose, recomputed here from the projections.
+      const auto at = testing::ProjectBeacons(f.pose, PaperBeacons());
+      double sq = 0;
+      for (const Match& m : f.pairs) sq += (uv[m.point] - at[m.beacon]).squaredNorm();
+      ASSERT_FALSE(f.pairs.empty());
+      EXPECT_LE(std::sqrt(sq / f.pairs.size()), o.diverged_rms_px + 1e-9);
     }
   }
   RecordProperty("diverged", diverged);
+  std::printf("open step bounds: %d ok, %d diverged of 400\n", ok, diverged);
+  // Some far starts do converge (8 of 400 when measured; the rest are lost at matching), so the
+  // checks above ran.
+  EXPECT_GT(ok, 0);
 }
 
 TEST(MvrpEstimator, DivergedReportsTheSolversPose) {
