@@ -109,6 +109,10 @@ struct CompareCommandOptions {
 };
 int RunCompareCommand(const CompareCommandOptions& o);
 
+// `mvrp options`: the option tables of docs/scenes.md (Markdown), from the declarations.
+std::string OptionTablesMarkdown();
+int RunOptionsCommand();
+
 // `mvrp view ARGS...`: runs the live viewer, the mvrp-view executable beside this one (it links
 // GLFW, mvrp does not), with ARGS (execv; returns only when that fails, with kExitFailure).
 int RunViewCommand(int argc, char** argv);

@@ -169,6 +169,9 @@ const std::vector<Command>& Commands() {
       {"compare", "compare two sweep directories (Markdown); exit 1 when a metric got worse",
        DeclareCompare,
        [](CLI::App*, Options* o, const std::string&) { return RunCompareCommand(o->compare); }},
+      {"options", "print the estimator's and detectors' option tables (Markdown)",
+       [](CLI::App*, Options*) {},
+       [](CLI::App*, Options*, const std::string&) { return RunOptionsCommand(); }},
       {"view", "live viewer: play the trajectory with the pipeline's overlays (GLFW)",
        [](CLI::App* c, Options*) { c->allow_extras(); }, nullptr},
   };

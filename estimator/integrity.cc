@@ -83,20 +83,6 @@ double LargestEigenvalue(const Eigen::Matrix3d& m) {
   return eig.eigenvalues()[2];
 }
 
-std::string CheckPositive(const char* key, double v) {
-  if (std::isfinite(v) && v > 0) return "";
-  std::ostringstream e;
-  e << "expected a finite number > 0 for " << key << ", got " << v;
-  return e.str();
-}
-
-std::string CheckProbability(const char* key, double v) {
-  if (std::isfinite(v) && v > 0 && v < 1) return "";
-  std::ostringstream e;
-  e << "expected a probability > 0 and < 1 for " << key << ", got " << v;
-  return e.str();
-}
-
 }  // namespace
 
 double RegularizedGammaP(double a, double x) {
@@ -137,12 +123,31 @@ double ChiSquareQuantile(double p, int dof) {
   return x;
 }
 
+std::string CheckOptionValue(const char* key, double value, double lower, bool lower_inclusive,
+                             double upper, bool integral) {
+  std::ostringstream e;
+  e.precision(15);  // integers print whole (3000000000, not 3e+09)
+  const bool finite = std::isfinite(value);
+  const bool integral_ok = !integral || (finite && value == std::floor(value) && value <= 1e9);
+  const bool range_ok =
+      finite && (lower_inclusive ? value >= lower : value > lower) && value <= upper;
+  if (integral_ok && range_ok) return "";
+  e << "expected " << (integral ? "an integer " : "a finite number ")
+    << (lower_inclusive ? ">= " : "> ") << lower;
+  if (upper < 1e300) e << " and <= " << upper;
+  e << " for " << key << ", got " << value;
+  return e.str();
+}
+
 std::string IntegrityOptions::Check() const {
-  std::string e = CheckPositive("sigma_px", sigma_px);
-  if (e.empty()) e = CheckProbability("integrity_risk", integrity_risk);
-  if (e.empty()) e = CheckProbability("false_alarm", false_alarm);
-  if (e.empty()) e = CheckPositive("alert_limit_m", alert_limit_m);
-  if (e.empty()) e = CheckPositive("alert_limit_deg", alert_limit_deg);
+  std::string e = CheckOptionValue("sigma_px", sigma_px, 0.0, false, 1e300, false);
+  Visit(*this,
+        [&](const char* key, const auto& field, double lo, bool lo_in, double hi, const char*) {
+          using T = std::decay_t<decltype(field)>;
+          if (e.empty())
+            e = CheckOptionValue(key, static_cast<double>(field), lo, lo_in, hi,
+                                 !std::is_floating_point_v<T>);
+        });
   return e;
 }
 

@@ -51,17 +51,39 @@ double ChiSquareCdf(double x, int dof);
 double ChiSquareQuantile(double p, int dof);
 
 struct IntegrityOptions {
-  double sigma_px = 1.0;         // nominal per-axis pixel noise (the detector's; > 0)
-  double integrity_risk = 1e-3;  // P(error beyond the protection level), position + attitude
-  double false_alarm = 1e-3;     // P(test fails | no fault)
-  double alert_limit_m = 2.0;    // position protection level above this: unavailable
-  double alert_limit_deg = 3.0;  // attitude protection level above this: unavailable
-  bool exclusion = true;         // fault detection and exclusion (above)
-  bool fault_pl = true;          // protection levels that also bound a single wrong pair (above)
+  double sigma_px = 1.0;  // nominal per-axis pixel noise (the detector's; > 0; not a scene key)
+  double integrity_risk = 1e-3;
+  double false_alarm = 1e-3;
+  double alert_limit_m = 2.0;
+  double alert_limit_deg = 3.0;
+  bool exclusion = true;
+  bool fault_pl = true;
 
-  // "" when valid, else the first problem ("expected ..., got ...").
+  // The scene keys (the estimator's section), each declared once: key, field, range (lower
+  // bound, whether it is included, upper bound), meaning. The estimator's own table
+  // (estimator/mvrp.cc) visits these too, nested, as PoseLib nests RansacOptions.
+  template <class O, class V>
+  static void Visit(O& o, V&& v) {
+    constexpr double kNoUpper = 1e300;
+    v("integrity_risk", o.integrity_risk, 0.0, false, 0.5,
+      "P(error beyond the protection level), position + attitude");
+    v("false_alarm", o.false_alarm, 0.0, false, 0.5, "P(the residual test fails given no fault)");
+    v("alert_limit_m", o.alert_limit_m, 0.0, false, kNoUpper,
+      "position protection level above this: unavailable");
+    v("alert_limit_deg", o.alert_limit_deg, 0.0, false, kNoUpper,
+      "attitude protection level above this: unavailable");
+    v("exclusion", o.exclusion, 0.0, true, 1.0, "fault detection and exclusion of one pair");
+    v("fault_pl", o.fault_pl, 0.0, true, 1.0,
+      "protection levels that also bound a single wrong pair (solution separation)");
+  }
+  // "" when valid, else the first problem ("expected ... for <key>, got ...").
   std::string Check() const;
 };
+
+// "" or "expected an integer >= 3 and <= 1000 for KEY, got V" (integral: whole numbers only;
+// the lower bound included or not), the one check of the estimator's declared options.
+std::string CheckOptionValue(const char* key, double value, double lower, bool lower_inclusive,
+                             double upper, bool integral);
 
 // Why a solution is or is not usable (the estimator maps it to its frame status).
 enum class IntegrityVerdict {

@@ -20,50 +20,6 @@ double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// The option keys, listed once: v(key, field, lower, lower_inclusive, upper) for every scene key,
-// in declaration order (O is MvrpOptions or const MvrpOptions). Integral fields need whole
-// numbers; booleans are 0 or 1.
-template <class O, class V>
-void VisitOptions(O& o, V&& v) {
-  constexpr double kNoUpper = 1e300;
-  v("t1_px", o.t1_px, 0.0, true, kNoUpper);
-  v("t2_percent", o.t2_percent, 0.0, true, kNoUpper);
-  v("max_iterations", o.max_iterations, 1.0, true, kNoUpper);
-  v("tolerance", o.tolerance, 0.0, false, kNoUpper);
-  v("lm_max_iterations", o.lm_max_iterations, 1.0, true, kNoUpper);
-  v("diverged_rms_px", o.diverged_rms_px, 0.0, false, kNoUpper);
-  v("diverged_step_m", o.diverged_step_m, 0.0, false, kNoUpper);
-  v("diverged_step_deg", o.diverged_step_deg, 0.0, false, kNoUpper);
-  v("gross_error_worst_only", o.gross_error_worst_only, 0.0, true, 1.0);
-  v("min_pairs", o.min_pairs, 3.0, true, 1000.0);
-  v("integrity", o.integrity, 0.0, true, 1.0);
-  v("integrity_risk", o.integrity_risk, 0.0, false, 0.5);
-  v("false_alarm", o.false_alarm, 0.0, false, 0.5);
-  v("alert_limit_m", o.alert_limit_m, 0.0, false, kNoUpper);
-  v("alert_limit_deg", o.alert_limit_deg, 0.0, false, kNoUpper);
-  v("exclusion", o.exclusion, 0.0, true, 1.0);
-  v("fault_pl", o.fault_pl, 0.0, true, 1.0);
-}
-
-// "" or "expected ..., got ..." for a value of the given key.
-template <class T>
-std::string CheckValue(const char* key, double value, double lower, bool lower_inclusive,
-                       double upper) {
-  constexpr bool integral = !std::is_floating_point_v<T>;
-  std::ostringstream e;
-  e.precision(15);  // integers print whole (3000000000, not 3e+09)
-  const bool finite = std::isfinite(value);
-  const bool integral_ok = !integral || (finite && value == std::floor(value) && value <= 1e9);
-  const bool range_ok =
-      finite && (lower_inclusive ? value >= lower : value > lower) && value <= upper;
-  if (integral_ok && range_ok) return "";
-  e << "expected " << (integral ? "an integer " : "a finite number ")
-    << (lower_inclusive ? ">= " : "> ") << lower;
-  if (upper < 1e300) e << " and <= " << upper;
-  e << " for " << key << ", got " << value;
-  return e.str();
-}
-
 // Largest parameter change, metres and radians.
 double PoseChange(const Pose& a, const Pose& b) {
   return (a.Params() - b.Params()).cwiseAbs().maxCoeff();
@@ -127,50 +83,91 @@ void Finish(const Intrinsics& K, double pitch_deg, const std::vector<Eigen::Vect
 
 }  // namespace
 
+template <class O, class V>
+void MvrpOptions::Visit(O& o, V&& v) {
+  constexpr double kNoUpper = 1e300;
+  v("t1_px", o.t1_px, 0.0, true, kNoUpper, "§4.2 T1: matching radius, px");
+  v("t2_percent", o.t2_percent, 0.0, true, kNoUpper, "§4.2 T2: gross-error bound, percent");
+  v("max_iterations", o.max_iterations, 1.0, true, kNoUpper,
+    "cap on the outer loop of §4 steps 1-5");
+  v("tolerance", o.tolerance, 0.0, false, kNoUpper,
+    "stop when the pose change (metres; radians) is below this");
+  v("lm_max_iterations", o.lm_max_iterations, 1.0, true, kNoUpper, "Ceres LM iterations per solve");
+  v("diverged_rms_px", o.diverged_rms_px, 0.0, false, kNoUpper,
+    "final reprojection RMS above this: diverged");
+  v("diverged_step_m", o.diverged_step_m, 0.0, false, kNoUpper,
+    "position change from the initial value above this: diverged");
+  v("diverged_step_deg", o.diverged_step_deg, 0.0, false, kNoUpper,
+    "any angle change above this: diverged");
+  v("gross_error_worst_only", o.gross_error_worst_only, 0.0, true, 1.0,
+    "remove only the worst flagged pair per pass (0: every flagged pair, the paper)");
+  v("min_pairs", o.min_pairs, 3.0, true, 1000.0, "fewer surviving pairs than this: lost");
+  v("integrity", o.integrity, 0.0, true, 1.0,
+    "the status rule: 1 the integrity rule, 0 the paper's");
+  IntegrityOptions::Visit(o.monitor, v);
+}
+
+std::string MvrpOptionsMarkdown() {
+  std::string out = "| key | default | range | meaning |\n|---|---|---|---|\n";
+  const MvrpOptions o;
+  MvrpOptions::Visit(o, [&](const char* key, const auto& field, double lo, bool lo_in, double hi,
+                            const char* meaning) {
+    std::ostringstream row;
+    row.precision(10);
+    row << "| `" << key << "` | " << static_cast<double>(field) << " | " << (lo_in ? ">= " : "> ")
+        << lo;
+    if (hi < 1e300) row << " and <= " << hi;
+    if (!std::is_floating_point_v<std::decay_t<decltype(field)>>) row << ", whole";
+    row << " | " << meaning << " |\n";
+    out += row.str();
+  });
+  return out;
+}
+
 std::string MvrpOptions::Check() const {
   std::string e;
-  VisitOptions(*this, [&](const char* key, const auto& field, double lo, bool lo_in, double hi) {
-    using T = std::decay_t<decltype(field)>;
-    if (e.empty()) e = CheckValue<T>(key, static_cast<double>(field), lo, lo_in, hi);
-  });
+  Visit(*this,
+        [&](const char* key, const auto& field, double lo, bool lo_in, double hi, const char*) {
+          using T = std::decay_t<decltype(field)>;
+          if (e.empty())
+            e = CheckOptionValue(key, static_cast<double>(field), lo, lo_in, hi,
+                                 !std::is_floating_point_v<T>);
+        });
   if (e.empty() && !(std::isfinite(sigma_px) && sigma_px > 0))
     e = "expected a finite number > 0 for sigma_px, got " + std::to_string(sigma_px);
   return e;
 }
 
 IntegrityOptions MvrpOptions::Integrity() const {
-  IntegrityOptions o;
+  IntegrityOptions o = monitor;
   o.sigma_px = sigma_px;
-  o.integrity_risk = integrity_risk;
-  o.false_alarm = false_alarm;
-  o.alert_limit_m = alert_limit_m;
-  o.alert_limit_deg = alert_limit_deg;
-  o.exclusion = exclusion && integrity;
-  o.fault_pl = fault_pl && integrity;
+  o.exclusion = monitor.exclusion && integrity;
+  o.fault_pl = monitor.fault_pl && integrity;
   return o;
 }
 
 std::string SetMvrpOption(MvrpOptions* o, const std::string& key, double value) {
   bool found = false;
   std::string e;
-  VisitOptions(*o, [&](const char* k, auto& field, double lo, bool lo_in, double hi) {
-    using T = std::decay_t<decltype(field)>;
-    if (found || key != k) return;
-    found = true;
-    e = CheckValue<T>(k, value, lo, lo_in, hi);
-    if (e.empty()) field = static_cast<T>(value);
-  });
+  MvrpOptions::Visit(
+      *o, [&](const char* k, auto& field, double lo, bool lo_in, double hi, const char*) {
+        using T = std::decay_t<decltype(field)>;
+        if (found || key != k) return;
+        found = true;
+        e = CheckOptionValue(k, value, lo, lo_in, hi, !std::is_floating_point_v<T>);
+        if (e.empty()) field = static_cast<T>(value);
+      });
   if (found) return e;
   std::ostringstream u;
   u << "expected one of";
-  VisitOptions(*o, [&](const char* k, auto&, double, bool, double) { u << " " << k; });
+  MvrpOptions::Visit(*o, [&](const char* k, auto&&...) { u << " " << k; });
   u << ", got '" << key << "'";
   return u.str();
 }
 
 std::map<std::string, double> MvrpOptionValues(const MvrpOptions& o) {
   std::map<std::string, double> values;
-  VisitOptions(o, [&](const char* k, const auto& field, double, bool, double) {
+  MvrpOptions::Visit(o, [&](const char* k, const auto& field, auto&&...) {
     values[k] = static_cast<double>(field);
   });
   return values;

@@ -71,21 +71,26 @@ struct MvrpOptions {
   int min_pairs = 3;
   // The status rule: true the integrity rule (above), false the paper's.
   bool integrity = true;
-  double integrity_risk = 1e-3;  // estimator/integrity.h IntegrityOptions
-  double false_alarm = 1e-3;
-  double alert_limit_m = 2.0;
-  double alert_limit_deg = 3.0;
-  bool exclusion = true;
-  bool fault_pl = true;  // single-fault protection levels (solution separation)
+  // The residual test, protection levels, exclusion and alert limits (estimator/integrity.h),
+  // nested once; its sigma_px is set from the one below (Integrity()).
+  IntegrityOptions monitor;
   // The detector's nominal per-axis pixel noise. Not a scene key: the caller sets it from the
   // detector (the detectors' `sigma_px` option, vision/detector.h).
   double sigma_px = 1.0;
 
   // "" when valid, else the first problem ("expected ... for <key>, got ...").
   std::string Check() const;
-  // The integrity options these carry.
+  // The integrity options these carry: `monitor` with this sigma_px, exclusion and fault_pl only
+  // under the integrity rule.
   IntegrityOptions Integrity() const;
+  // Every scene key of the estimator's section, declared once: key, field, range, meaning (the
+  // reader SetMvrpOption, Check, MvrpOptionValues and the docs' table all come from it).
+  template <class O, class V>
+  static void Visit(O& o, V&& v);
 };
+
+// The documentation table of the estimator's keys: key | default | range | meaning (Markdown).
+std::string MvrpOptionsMarkdown();
 
 // Scene files set options by key (the field names above except sigma_px; booleans as 0/1).
 // Returns "" or "expected ..., got ..."; *o is unchanged on error. Integer keys need an integral

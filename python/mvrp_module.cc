@@ -1,17 +1,25 @@
 // `import mvrp`: the harness from Python, a thin layer over the same library calls as the CLI
-// (sim/scene.h, sim/scene_renderer.h, vision/detector.h, estimator/mvrp.h), never a second
-// implementation.
+// (sim/scene.h, sim/pipeline/frame_source.h, sim/pipeline/detector_chain.h, vision/detector.h,
+// estimator/mvrp.h), never a second implementation.
 //
-//   scene = mvrp.load_scene(path="", overrides=[])      # sim/scene.h LoadScene; ValueError on
-//   error image, truth = mvrp.render(scene, frame)            # HxWx3 uint8 RGB, dict of beacon
-//   truth v = mvrp.v_channel(image)                           # HxW uint8, V = max(R, G, B) points
-//   = mvrp.detect(name, v, options={})           # Nx2 float64 pixels, strongest first r =
-//   mvrp.estimate(scene, points, initial)           # dict: pose, status, counts, pairs
+//   scene = mvrp.load_scene(path="", overrides=[])   # sim/scene.h LoadScene; ValueError on error
+//   image, truth = mvrp.render(scene, frame)         # HxWx3 uint8 RGB, dict of beacon truth
+//   for f in mvrp.frames(scene, frames=None, v_channel=True):  # the scene's RenderedSource:
+//       f["frame"], f["time_s"], f["image"], f["v"], f["truth"]  # (frames: list, "A:B[:S]", None)
+//   v = mvrp.v_channel(image)                        # HxW uint8, V = max(R, G, B)
+//   points = mvrp.detect(name, v, options={})        # Nx2 float64 pixels, strongest first
+//   r = mvrp.estimate(scene, points, initial)        # dict: pose, status, counts, pairs
+//   chain = mvrp.Chain(scene, detector, prior=None)  # DetectorChain from a prior (default
+//   r = chain.step(f)                                #   scene.prior(0)): a frames() dict -> the
+//                                                    #   dict estimate returns, chained on
 //
-// Arrays: images come out of render without a copy (the array views the renderer's cv::Mat);
-// images go into detect without a copy when they are C-contiguous uint8 (else they are converted);
-// points are copied (the estimator takes a std::vector). Poses are 6-vectors (x, y, z, psi, theta,
-// phi) in metres and degrees, the tanker in the UAV frame (estimator/imaging_model.h).
+// render and frames pull the scene's frames from a RenderedSource (sim/pipeline/frame_source.h),
+// as the sweep and the CLI do; a scene's sources share one renderer (one GL context).
+// Arrays: images come out of render and frames without a further copy (the array views a cv::Mat
+// it owns: the RGB is cloned from the source's reused buffer); images go into detect and
+// Chain.step without a copy when they are C-contiguous uint8 (else they are converted); points are
+// copied (the estimator takes a std::vector). Poses are 6-vectors (x, y, z, psi, theta, phi) in
+// metres and degrees, the tanker in the UAV frame (estimator/imaging_model.h).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -20,6 +28,8 @@
 #include <opencv2/core.hpp>
 
 #include "estimator/mvrp.h"
+#include "sim/pipeline/detector_chain.h"
+#include "sim/pipeline/frame_source.h"
 #include "sim/pipeline/sweep.h"
 #include "sim/scene/scene.h"
 #include "sim/scene/scene_renderer.h"
@@ -32,10 +42,30 @@ namespace py = pybind11;
 namespace mvrp {
 namespace {
 
-// A loaded scene and, once render() is called, its renderer (the GL context lives with it).
+// A loaded scene and, once render() or frames() is called, its renderer (the GL context lives
+// with it; render/ makes no context current per call, so a scene keeps one) and the source of all
+// its frames that render() seeks in. frames() iterates its own source over the same renderer.
 struct PyScene {
   Scene scene;
   std::unique_ptr<SceneRenderer> renderer;
+  std::unique_ptr<RenderedSource> source;  // declared after the renderer: destroyed before it
+
+  SceneRenderer* Renderer() {
+    if (!renderer) {
+      std::string err;
+      renderer = SceneRenderer::Create(scene, &err);
+      if (!renderer) throw std::runtime_error(err);
+    }
+    return renderer.get();
+  }
+  RenderedSource* Source() {
+    if (!source) {
+      RenderedSourceOptions options;  // all frames, as `mvrp render --frame K` draws them
+      options.v_channel = options.crb = false;
+      source = std::make_unique<RenderedSource>(scene, Renderer(), options);
+    }
+    return source.get();
+  }
 };
 
 py::array_t<double> Vector6(const Pose& p) {
@@ -87,20 +117,15 @@ std::shared_ptr<PyScene> LoadSceneForPython(const std::string& path,
   return s;
 }
 
-py::tuple Render(PyScene& s, int frame) {
-  const int n = static_cast<int>(s.scene.trajectory.size());
+void CheckFrame(const Scene& scene, int frame) {
+  const int n = static_cast<int>(scene.trajectory.size());
   if (frame < 0 || frame >= n)
     throw py::index_error("frame " + std::to_string(frame) + ": the scene has frames 0.." +
                           std::to_string(n - 1));
-  if (!s.renderer) {
-    std::string err;
-    s.renderer = SceneRenderer::Create(s.scene, &err);
-    if (!s.renderer) throw std::runtime_error(err);
-  }
-  RenderedFrame out;  // fresh buffers: the returned array owns them
-  const Pose& pose = s.scene.trajectory[frame];
-  s.renderer->Render(frame, pose, &out);
-  const auto truth = FrameTruth(s.scene, pose, &out.beacon_visible);
+}
+
+// The truth dict of render() and frames(): frame, pose, and per beacon uv, depth, in_view, visible.
+py::dict TruthDict(int frame, const Pose& pose, const std::vector<BeaconTruth>& truth) {
   const py::ssize_t nb = static_cast<py::ssize_t>(truth.size());
   py::array_t<double> uv({nb, py::ssize_t(2)}), depth(nb);
   py::array_t<bool> in_view(nb), visible(nb);
@@ -118,8 +143,83 @@ py::tuple Render(PyScene& s, int frame) {
   t["depth"] = depth;
   t["in_view"] = in_view;
   t["visible"] = visible;
-  return py::make_tuple(View(out.rgb), t);
+  return t;
 }
+
+// The inverse of TruthDict (for Chain.step): the beacons' truth of a frames()/render() dict.
+std::vector<BeaconTruth> TruthFrom(const py::dict& t) {
+  auto uv = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t["uv"]);
+  auto depth = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(t["depth"]);
+  auto in_view = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(t["in_view"]);
+  auto visible = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(t["visible"]);
+  if (!uv || !depth || !in_view || !visible || uv.ndim() != 2 || uv.shape(1) != 2 ||
+      depth.size() != uv.shape(0) || in_view.size() != uv.shape(0) || visible.size() != uv.shape(0))
+    throw py::value_error("truth: expected uv (Nx2), depth, in_view, visible (N) as render gives");
+  std::vector<BeaconTruth> out(uv.shape(0));
+  for (size_t b = 0; b < out.size(); ++b) {
+    out[b].uv = {uv.at(b, 0), uv.at(b, 1)};
+    out[b].depth = depth.data()[b];
+    out[b].in_view = in_view.data()[b];
+    out[b].visible = visible.data()[b];
+  }
+  return out;
+}
+
+// The next frame of `source` into *f, or false at its end; RuntimeError when it cannot go on.
+bool NextFrame(RenderedSource* source, SourceFrame* f) {
+  std::string err;
+  if (source->Next(f, &err)) return true;
+  if (!err.empty()) throw std::runtime_error(err);
+  return false;
+}
+
+py::tuple Render(PyScene& s, int frame) {
+  CheckFrame(s.scene, frame);
+  RenderedSource* source = s.Source();
+  source->Seek(frame);  // the source holds every frame: position == index
+  SourceFrame f;
+  if (!NextFrame(source, &f)) throw std::runtime_error("frame " + std::to_string(frame));
+  // The source reuses its buffer: the returned array owns a copy.
+  return py::make_tuple(View(f.rendered->rgb.clone()), TruthDict(f.index, f.truth_pose, f.truth));
+}
+
+// mvrp.frames(): an iterator over a RenderedSource of the scene's frames.
+class PyFrames {
+ public:
+  PyFrames(std::shared_ptr<PyScene> scene, const py::object& frames, bool v_channel)
+      : scene_(std::move(scene)) {
+    const int n = static_cast<int>(scene_->scene.trajectory.size());
+    RenderedSourceOptions options;
+    if (py::isinstance<py::str>(frames)) {
+      const std::string err = ParseFrameRange(frames.cast<std::string>(), n, &options.frames);
+      if (!err.empty()) throw py::value_error(err.substr(2));  // "frames ...", not "--frames ..."
+    } else if (!frames.is_none()) {
+      options.frames = frames.cast<std::vector<int>>();
+      if (options.frames.empty()) throw py::value_error("frames: empty (None for all)");
+      for (int f : options.frames) CheckFrame(scene_->scene, f);
+    }
+    options.v_channel = v_channel;
+    options.crb = false;
+    source_ = std::make_unique<RenderedSource>(scene_->scene, scene_->Renderer(), options);
+  }
+
+  py::dict Next() {
+    SourceFrame f;  // fresh: its V channel is the returned array's own
+    if (!NextFrame(source_.get(), &f)) throw py::stop_iteration();
+    py::dict d;
+    d["frame"] = f.index;
+    d["time_s"] = f.time_s;
+    d["image"] = View(f.rendered->rgb.clone());  // the source reuses its buffer
+    if (!f.v.empty()) d["v"] = View(f.v);
+    d["truth"] = TruthDict(f.index, f.truth_pose, f.truth);
+    return d;
+  }
+  int Count() const { return source_->Count(); }
+
+ private:
+  std::shared_ptr<PyScene> scene_;  // keeps the scene and its renderer alive
+  std::unique_ptr<RenderedSource> source_;
+};
 
 py::object Detect(const std::string& name,
                   const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& v,
@@ -147,6 +247,25 @@ py::object Detect(const std::string& name,
   return uv;
 }
 
+// What mvrp.estimate and Chain.step return for one frame's estimate.
+py::dict EstimateDict(const FrameEstimate& e, size_t n_extracted) {
+  py::array_t<int> pairs({static_cast<py::ssize_t>(e.pairs.size()), py::ssize_t(2)});
+  for (size_t i = 0; i < e.pairs.size(); ++i) {
+    pairs.mutable_at(i, 0) = e.pairs[i].point;
+    pairs.mutable_at(i, 1) = e.pairs[i].beacon;
+  }
+  py::dict r;
+  r["pose"] = Vector6(e.pose);
+  r["status"] = ToString(e.status);
+  r["n_extracted"] = n_extracted;
+  r["n_matched"] = e.pairs.size();
+  r["n_rejected"] = e.rejected.size();
+  r["iterations"] = e.iterations;
+  r["reproj_rms_px"] = e.reproj_rms_px;
+  r["pairs"] = pairs;  // rows (point index, beacon index)
+  return r;
+}
+
 py::dict Estimate(const PyScene& s,
                   const py::array_t<double, py::array::c_style | py::array::forcecast>& points,
                   py::array_t<double, py::array::c_style | py::array::forcecast> initial,
@@ -171,22 +290,63 @@ py::dict Estimate(const PyScene& s,
       e.rejected.resize(rejected);
     }
   }
-  py::array_t<int> pairs({static_cast<py::ssize_t>(e.pairs.size()), py::ssize_t(2)});
-  for (size_t i = 0; i < e.pairs.size(); ++i) {
-    pairs.mutable_at(i, 0) = e.pairs[i].point;
-    pairs.mutable_at(i, 1) = e.pairs[i].beacon;
-  }
-  py::dict r;
-  r["pose"] = Vector6(e.pose);
-  r["status"] = ToString(e.status);
-  r["n_extracted"] = uv.size();
-  r["n_matched"] = e.pairs.size();
-  r["n_rejected"] = e.rejected.size();
-  r["iterations"] = e.iterations;
-  r["reproj_rms_px"] = e.reproj_rms_px;
-  r["pairs"] = pairs;  // rows (point index, beacon index)
-  return r;
+  return EstimateDict(e, uv.size());
 }
+
+// mvrp.Chain: one detector's chain (sim/pipeline/detector_chain.h) stepped on frames() dicts.
+class PyChain {
+ public:
+  PyChain(std::shared_ptr<PyScene> scene, const std::string& detector, const py::object& prior)
+      : scene_(std::move(scene)) {
+    const Scene& sc = scene_->scene;
+    if (sc.trajectory.empty()) throw py::value_error("the scene has no frames");
+    const Pose p =
+        prior.is_none()
+            ? PriorPose(sc, sc.trajectory[0])
+            : PoseFrom(
+                  prior.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>());
+    std::string err;
+    chain_ = DetectorChain::Create(sc, detector, p, &err);
+    if (!chain_) throw py::value_error("detector " + detector + ": " + err);
+  }
+
+  // One frame: a dict with frame, v (or image) and optionally time_s and truth (the oracles and
+  // N_miss need it), as frames() yields.
+  py::dict Step(const py::dict& d, const std::string& estimator) {
+    if (estimator != "mvrp" && estimator != "solvepnp")
+      throw py::value_error("estimator: expected mvrp or solvepnp, got '" + estimator + "'");
+    SourceFrame f;
+    if (d.contains("frame")) f.index = d["frame"].cast<int>();
+    if (d.contains("time_s")) f.time_s = d["time_s"].cast<double>();
+    if (d.contains("truth")) {
+      const py::dict t = d["truth"].cast<py::dict>();
+      f.has_truth = true;
+      f.truth_pose = PoseFrom(
+          t["pose"].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>());
+      f.truth = TruthFrom(t);
+    }
+    using Image = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>;
+    Image image;  // holds the pixels f.v points at for the Step
+    if (d.contains("v")) {
+      image = d["v"].cast<Image>();
+      if (image.ndim() != 2) throw py::value_error("v: expected an HxW uint8 image");
+      f.v = MatOf(image);
+    } else if (d.contains("image")) {
+      image = d["image"].cast<Image>();
+      if (image.ndim() != 3) throw py::value_error("image: expected an HxWx3 uint8 RGB image");
+      VChannel(MatOf(image), &f.v);
+    } else {
+      throw py::value_error("expected a frame dict with v or image (as mvrp.frames yields)");
+    }
+    const ChainFrame& c = chain_->Step(f);
+    return EstimateDict(estimator == "mvrp" ? c.mvrp : c.pnp, c.extracted.size());
+  }
+  const std::string& name() const { return chain_->name(); }
+
+ private:
+  std::shared_ptr<PyScene> scene_;  // the chain references the scene
+  std::unique_ptr<DetectorChain> chain_;
+};
 
 }  // namespace
 }  // namespace mvrp
@@ -248,6 +408,28 @@ PYBIND11_MODULE(mvrp, m) {
   m.def("render", &Render, py::arg("scene"), py::arg("frame"),
         "render a frame: (HxWx3 uint8 RGB image, dict of truth: pose, uv, depth, in_view, "
         "visible)");
+  py::class_<PyFrames>(m, "Frames")
+      .def("__iter__", [](PyFrames& f) -> PyFrames& { return f; })
+      .def("__next__", &PyFrames::Next)
+      .def("__len__", &PyFrames::Count);
+  m.def(
+      "frames",
+      [](std::shared_ptr<PyScene> scene, const py::object& frames, bool v_channel) {
+        return PyFrames(std::move(scene), frames, v_channel);
+      },
+      py::arg("scene"), py::arg("frames") = py::none(), py::arg("v_channel") = true,
+      "iterate the scene's frames (a list of indices, \"START:END[:STEP]\", or None for all): "
+      "dicts "
+      "of frame, time_s, image (HxWx3 uint8 RGB), v (HxW uint8, with v_channel) and truth (as "
+      "render's)");
+  py::class_<PyChain>(m, "Chain")
+      .def(py::init<std::shared_ptr<PyScene>, const std::string&, const py::object&>(),
+           py::arg("scene"), py::arg("detector"), py::arg("prior") = py::none(),
+           "a detector's chain from a prior pose (default scene.prior(0)), as the sweep runs it")
+      .def("step", &PyChain::Step, py::arg("frame"), py::arg("estimator") = "mvrp",
+           "one frame (a dict as frames() yields): the dict estimate returns, for the mvrp "
+           "estimate or solvePnP on its final pairs; the chain goes on from the mvrp estimate")
+      .def_property_readonly("name", &PyChain::name);
   m.def(
       "v_channel",
       [](const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& rgb) {

@@ -109,3 +109,6 @@ if(MVRP_CLANG_FORMAT)
   add_test(NAME lint.ClangFormat COMMAND ${MVRP_CLANG_FORMAT} --dry-run --Werror ${MVRP_FORMATTED})
   set_tests_properties(lint.ClangFormat PROPERTIES LABELS unit)
 endif()
+
+# The option tables in docs/scenes.md are what `mvrp options` prints (scripts/gen_option_docs.py).
+mvrp_script_test(app.OptionsDoc cli app/options_doc_test.py $<TARGET_FILE:mvrp>)

@@ -10,17 +10,7 @@
 
 namespace mvrp {
 
-std::string BeaconFitOptions::Check() const {
-  std::string e;
-  if (!(e = CheckRange("radius", radius, 3, 12)).empty()) return e;
-  if (!(e = CheckRange("max_iterations", max_iterations, 1, 100)).empty()) return e;
-  if (!(e = CheckRange("saturation", saturation, 1, 255)).empty()) return e;
-  if (!(e = CheckRange("min_contrast", min_contrast, 0, 255)).empty()) return e;
-  if (!(e = CheckRange("min_step", min_step, 0, 255)).empty()) return e;
-  if (!(e = CheckOpenRange("robust_scale", robust_scale, 0, 1000)).empty()) return e;
-  if (!(e = CheckRange("max_shift", max_shift, 0, 100)).empty()) return e;
-  return CheckOpenRange("max_rms", max_rms, 0, 1000);
-}
+std::string BeaconFitOptions::Check() const { return CheckFields(*this); }
 
 namespace {
 

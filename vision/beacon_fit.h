@@ -36,6 +36,8 @@
 // and never loses a beacon the base detector found.
 #pragma once
 
+#include "util/options.h"
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,9 +62,18 @@ struct BeaconFitOptions {
   std::string Check() const;
   template <class V>
   void Visit(V&& v) {
-    v("radius", radius), v("max_iterations", max_iterations), v("saturation", saturation);
-    v("min_contrast", min_contrast), v("min_step", min_step), v("robust_scale", robust_scale);
-    v("max_shift", max_shift), v("max_rms", max_rms), v("drop_rejected", drop_rejected);
+    v("radius", radius, Closed(3, 12), "window half-size, px (the light and a ring of background)");
+    v("max_iterations", max_iterations, Closed(1, 100), "Levenberg-Marquardt iterations");
+    v("saturation", saturation, Closed(1, 255), "DN at and above which a pixel is censored");
+    v("min_contrast", min_contrast, Closed(0, 255),
+      "DN the peak must exceed the perimeter's 90th percentile by");
+    v("min_step", min_step, Closed(0, 255),
+      "DN between the two sides of the best split to fit a step");
+    v("robust_scale", robust_scale, OpenLow(0, 1000), "DN, Cauchy loss scale");
+    v("max_shift", max_shift, Closed(0, 100), "px from the detection");
+    v("max_rms", max_rms, OpenLow(0, 1000), "DN, RMS residual over the light's pixels");
+    v("drop_rejected", drop_rejected, AnyValue(),
+      "remove rejected detections instead of keeping them unrefined");
   }
 };
 

@@ -56,15 +56,17 @@ std::unique_ptr<Detector> Make(const DetectorParams& params, std::string* error,
 struct Entry {
   const char* name;
   Factory make;
+  std::vector<OptionDoc> (*describe)(const std::string& prefix);
 };
 
 const Entry kBases[] = {
-    {"harris", &Make<HarrisOptions, HarrisDetector>},
-    {"susan", &Make<SusanOptions, SusanDetector>},
-    {"fast", &Make<FastOptions, FastDetector>},
-    {"fast9-cv", &Make<Fast9CvOptions, Fast9CvDetector>},
-    {"harris-cv", &Make<HarrisCvOptions, HarrisCvDetector>},
-    {"shi-tomasi-cv", &Make<ShiTomasiCvOptions, ShiTomasiCvDetector>},
+    {"harris", &Make<HarrisOptions, HarrisDetector>, &DescribeOptions<HarrisOptions>},
+    {"susan", &Make<SusanOptions, SusanDetector>, &DescribeOptions<SusanOptions>},
+    {"fast", &Make<FastOptions, FastDetector>, &DescribeOptions<FastOptions>},
+    {"fast9-cv", &Make<Fast9CvOptions, Fast9CvDetector>, &DescribeOptions<Fast9CvOptions>},
+    {"harris-cv", &Make<HarrisCvOptions, HarrisCvDetector>, &DescribeOptions<HarrisCvOptions>},
+    {"shi-tomasi-cv", &Make<ShiTomasiCvOptions, ShiTomasiCvDetector>,
+     &DescribeOptions<ShiTomasiCvOptions>},
 };
 
 const Entry* FindBase(const std::string& name) {
@@ -202,6 +204,20 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
   }
   detector->set_nominal_sigma_px(sigma_px);
   return detector;
+}
+
+std::string DetectorOptionsMarkdown() {
+  std::string out;
+  for (const Entry& e : kBases)
+    out += "#### `" + std::string(e.name) + "`\n\n" + OptionsMarkdownTable(e.describe("")) + "\n";
+  out += "#### `NAME+subpix` (vision/subpixel.h), keys prefixed `subpix_`\n\n" +
+         OptionsMarkdownTable(DescribeOptions<SubpixelOptions>("subpix_")) + "\n";
+  out += "#### `NAME+fit` (vision/beacon_fit.h), keys prefixed `fit_`\n\n" +
+         OptionsMarkdownTable(DescribeOptions<BeaconFitOptions>("fit_")) + "\n";
+  out +=
+      "Every detector also takes `sigma_px` (> 0): its nominal per-axis pixel noise for the "
+      "estimator's integrity (default by name, `DefaultSigmaPx`).\n";
+  return out;
 }
 
 }  // namespace mvrp

@@ -56,6 +56,10 @@ double DefaultSigmaPx(const std::string& name);
 // All registered names, including the +subpix and +fit variants.
 std::vector<std::string> DetectorNames();
 
+// The documentation tables of every base detector's keys and of the +subpix and +fit stages
+// (key | default | range | meaning, Markdown), from their declarations (util/options.h).
+std::string DetectorOptionsMarkdown();
+
 // Creates a registered detector; params override its defaults. On failure returns nullptr, sets
 // *error to "expected ..., got ..." text and *bad_key to the offending parameter key (empty when
 // the name itself is unknown; then *error lists the known names). Unknown parameter keys are

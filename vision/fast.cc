@@ -12,14 +12,7 @@
 
 namespace mvrp {
 
-std::string FastOptions::Check() const {
-  std::string e;
-  if (!(e = CheckRange("threshold", threshold, 0, 254)).empty()) return e;
-  if (!(e = CheckRange("arc", arc, 9, 16)).empty()) return e;
-  if (!(e = CheckRange("nms_radius", nms_radius, 1, 10)).empty()) return e;
-  if (!(e = CheckRange("border", border, 3, 1000)).empty()) return e;
-  return CheckRange("max_points", max_points, 1, 1000000);
-}
+std::string FastOptions::Check() const { return CheckFields(*this); }
 
 const std::array<cv::Point, 16>& FastCircle() {
   static const std::array<cv::Point, 16> circle = {

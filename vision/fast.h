@@ -19,6 +19,8 @@
 // definition, fires only on corners sharper than about 90° and on blobs.
 #pragma once
 
+#include "util/options.h"
+
 #include <array>
 #include <string>
 #include <vector>
@@ -39,8 +41,11 @@ struct FastOptions {
   std::string Check() const;
   template <class V>
   void Visit(V&& v) {
-    v("threshold", threshold), v("arc", arc), v("nms_radius", nms_radius), v("border", border);
-    v("max_points", max_points);
+    v("threshold", threshold, Closed(0, 254), "epsilon, grey levels");
+    v("arc", arc, Closed(9, 16), "t_F, contiguous pixels of the 16-pixel circle");
+    v("nms_radius", nms_radius, Closed(1, 10), "non-maximum suppression radius (1: 3x3)");
+    v("border", border, Closed(3, 1000), "px from the image edge; at least the circle radius 3");
+    v("max_points", max_points, Closed(1, 1000000), "keep the strongest");
   }
 };
 

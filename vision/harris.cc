@@ -11,16 +11,7 @@
 
 namespace mvrp {
 
-std::string HarrisOptions::Check() const {
-  std::string e;
-  if (!(e = CheckRange("k", k, 0.04, 0.06)).empty()) return e;
-  if (!(e = CheckOpenRange("sigma", sigma, 0, 10)).empty()) return e;
-  if (!(e = CheckRange("threshold_rel", threshold_rel, 0, 1)).empty()) return e;
-  if (!(e = CheckRange("threshold_abs", threshold_abs, 0, 1e30)).empty()) return e;
-  if (!(e = CheckRange("nms_radius", nms_radius, 1, 10)).empty()) return e;
-  if (!(e = CheckRange("border", border, 1, 1000)).empty()) return e;
-  return CheckRange("max_points", max_points, 1, 1000000);
-}
+std::string HarrisOptions::Check() const { return CheckFields(*this); }
 
 int HarrisWindowSize(double sigma) { return 2 * static_cast<int>(std::ceil(2.5 * sigma)) + 1; }
 

@@ -19,6 +19,8 @@
 // R = −k·Tr² < 0: no corners. k = 0.04, the lower end of the paper's 0.04–0.06.
 #pragma once
 
+#include "util/options.h"
+
 #include <string>
 #include <vector>
 
@@ -40,9 +42,14 @@ struct HarrisOptions {
   std::string Check() const;
   template <class V>
   void Visit(V&& v) {
-    v("k", k), v("sigma", sigma), v("threshold_rel", threshold_rel);
-    v("threshold_abs", threshold_abs), v("nms_radius", nms_radius), v("border", border);
-    v("max_points", max_points);
+    v("k", k, Closed(0.04, 0.06), "k_H of R = det M - k_H (tr M)^2 (§3.1)");
+    v("sigma", sigma, OpenLow(0, 10), "sigma of the Gaussian window w(u,v), px");
+    v("threshold_rel", threshold_rel, Closed(0, 1), "R > threshold_rel x (the image's max R)");
+    v("threshold_abs", threshold_abs, Closed(0, 1e30),
+      "and R > threshold_abs (grey levels^4/px^4)");
+    v("nms_radius", nms_radius, Closed(1, 10), "non-maximum suppression in a (2r+1)^2 window");
+    v("border", border, Closed(1, 1000), "points closer to the image edge are dropped, px");
+    v("max_points", max_points, Closed(1, 1000000), "keep the strongest");
   }
 };
 

@@ -11,47 +11,17 @@
 namespace mvrp {
 namespace {
 
-std::string CheckOdd(const char* key, int value, int lo, int hi) {
-  std::string e = CheckRange(key, value, lo, hi);
-  if (!e.empty() || value % 2 == 1) return e;
-  return std::string(key) + ": expected an odd number, got " + FormatNumber(value);
-}
-
 bool Inside(const cv::Point2f& p, int border, int cols, int rows) {
   return p.x >= border && p.y >= border && p.x < cols - border && p.y < rows - border;
 }
 
 }  // namespace
 
-std::string Fast9CvOptions::Check() const {
-  std::string e;
-  if (!(e = CheckRange("threshold", threshold, 0, 254)).empty()) return e;
-  if (!(e = CheckRange("border", border, 3, 1000)).empty()) return e;
-  return CheckRange("max_points", max_points, 1, 1000000);
-}
+std::string Fast9CvOptions::Check() const { return CheckFields(*this); }
 
-std::string HarrisCvOptions::Check() const {
-  std::string e;
-  if (!(e = CheckRange("block_size", block_size, 2, 31)).empty()) return e;
-  if (!(e = CheckOdd("ksize", ksize, 1, 7)).empty()) return e;
-  if (!(e = CheckRange("k", k, 0.04, 0.06)).empty()) return e;
-  if (!(e = CheckRange("threshold_rel", threshold_rel, 0, 1)).empty()) return e;
-  if (!(e = CheckRange("threshold_abs", threshold_abs, 0, 1e30)).empty()) return e;
-  if (!(e = CheckRange("nms_radius", nms_radius, 1, 10)).empty()) return e;
-  if (!(e = CheckRange("border", border, 1, 1000)).empty()) return e;
-  return CheckRange("max_points", max_points, 1, 1000000);
-}
+std::string HarrisCvOptions::Check() const { return CheckFields(*this); }
 
-std::string ShiTomasiCvOptions::Check() const {
-  std::string e;
-  if (!(e = CheckOpenRange("quality", quality, 0, 1)).empty()) return e;
-  if (!(e = CheckRange("min_distance", min_distance, 0, 1000)).empty()) return e;
-  if (!(e = CheckRange("block_size", block_size, 2, 31)).empty()) return e;
-  if (!(e = CheckOdd("gradient_size", gradient_size, 1, 7)).empty()) return e;
-  if (!(e = CheckRange("min_response", min_response, 0, 1e30)).empty()) return e;
-  if (!(e = CheckRange("border", border, 1, 1000)).empty()) return e;
-  return CheckRange("max_points", max_points, 1, 1000000);
-}
+std::string ShiTomasiCvOptions::Check() const { return CheckFields(*this); }
 
 Fast9CvDetector::Fast9CvDetector(const Fast9CvOptions& options, std::string name)
     : options_(options), name_(std::move(name)) {}

@@ -13,6 +13,8 @@
 // of equal scores (a pixel-aligned square corner, some small discs) gives no point at all.
 #pragma once
 
+#include "util/options.h"
+
 #include <string>
 #include <vector>
 
@@ -31,8 +33,10 @@ struct Fast9CvOptions {
   std::string Check() const;
   template <class V>
   void Visit(V&& v) {
-    v("threshold", threshold), v("nonmax", nonmax), v("border", border);
-    v("max_points", max_points);
+    v("threshold", threshold, Closed(0, 254), "epsilon, grey levels");
+    v("nonmax", nonmax, AnyValue(), "OpenCV's 3x3 non-maximum suppression");
+    v("border", border, Closed(3, 1000), "px (cv::FAST itself skips 3)");
+    v("max_points", max_points, Closed(1, 1000000), "keep the strongest");
   }
 };
 
@@ -49,9 +53,14 @@ struct HarrisCvOptions {
   std::string Check() const;
   template <class V>
   void Visit(V&& v) {
-    v("block_size", block_size), v("ksize", ksize), v("k", k), v("threshold_rel", threshold_rel);
-    v("threshold_abs", threshold_abs), v("nms_radius", nms_radius), v("border", border);
-    v("max_points", max_points);
+    v("block_size", block_size, Closed(2, 31), "side of cv::cornerHarris's box window");
+    v("ksize", ksize, OddIn(1, 7), "Sobel aperture");
+    v("k", k, Closed(0.04, 0.06), "k_H");
+    v("threshold_rel", threshold_rel, Closed(0, 1), "R > threshold_rel x max R");
+    v("threshold_abs", threshold_abs, Closed(0, 1e30), "and R > threshold_abs (OpenCV's units)");
+    v("nms_radius", nms_radius, Closed(1, 10), "non-maximum suppression in a (2r+1)^2 window");
+    v("border", border, Closed(1, 1000), "points closer to the image edge are dropped, px");
+    v("max_points", max_points, Closed(1, 1000000), "keep the strongest");
   }
 };
 
@@ -68,9 +77,14 @@ struct ShiTomasiCvOptions {
   std::string Check() const;
   template <class V>
   void Visit(V&& v) {
-    v("quality", quality), v("min_distance", min_distance), v("block_size", block_size);
-    v("gradient_size", gradient_size), v("min_response", min_response), v("border", border);
-    v("max_points", max_points);
+    v("quality", quality, OpenLow(0, 1), "min eigenvalue > quality x (largest min eigenvalue)");
+    v("min_distance", min_distance, Closed(0, 1000), "px between kept points");
+    v("block_size", block_size, Closed(2, 31), "window side");
+    v("gradient_size", gradient_size, OddIn(1, 7), "Sobel aperture");
+    v("min_response", min_response, Closed(0, 1e30),
+      "floor on the min eigenvalue (OpenCV's units)");
+    v("border", border, Closed(1, 1000), "points closer to the image edge are dropped, px");
+    v("max_points", max_points, Closed(1, 1000000), "keep the strongest");
   }
 };
 

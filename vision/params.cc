@@ -6,24 +6,6 @@
 
 namespace mvrp {
 
-std::string FormatNumber(double value) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.10g", value);
-  return buf;
-}
-
-std::string CheckRange(const char* key, double value, double lo, double hi) {
-  if (value >= lo && value <= hi) return "";
-  return std::string(key) + ": expected " + FormatNumber(lo) + " to " + FormatNumber(hi) +
-         ", got " + FormatNumber(value);
-}
-
-std::string CheckOpenRange(const char* key, double value, double lo, double hi) {
-  if (value > lo && value <= hi) return "";
-  return std::string(key) + ": expected > " + FormatNumber(lo) + " and <= " + FormatNumber(hi) +
-         ", got " + FormatNumber(value);
-}
-
 namespace internal {
 
 std::string SetField(double value, double* field) {

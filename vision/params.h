@@ -1,7 +1,7 @@
-// Option binding shared by the detectors (vision/detector.h): every options struct lists its fields
-// once, as (key, field) pairs, in a `template <class V> void Visit(V&& v)` member; these helpers
-// set the fields from a DetectorParams map (the scene file's `detectors:` entry) and read them
-// back.
+// Option binding shared by the detectors (vision/detector.h): every options struct declares each
+// field once in its Visit member (key, field, range, meaning: util/options.h); these helpers set
+// the fields from a DetectorParams map (the scene file's `detectors:` entry) and read them back;
+// Check() is CheckFields of the same declaration.
 //
 // Field types: double (any finite value), int (a whole number), bool (0 or 1). An options struct's
 // Check() returns "" or "KEY: expected ..., got ..." so that the offending key can be reported.
@@ -11,17 +11,10 @@
 #include <string>
 #include <type_traits>
 
+#include "util/options.h"
 #include "vision/detector.h"
 
 namespace mvrp {
-
-// "%g"-style text of a number, for error messages.
-std::string FormatNumber(double value);
-
-// For Check(): "" when lo <= value <= hi, else "KEY: expected lo to hi, got value".
-std::string CheckRange(const char* key, double value, double lo, double hi);
-// For Check(): "" when value > lo and value <= hi, else "KEY: expected > lo and <= hi, got value".
-std::string CheckOpenRange(const char* key, double value, double lo, double hi);
 
 namespace internal {
 std::string SetField(double value, double* field);
@@ -35,7 +28,9 @@ bool SplitKeyedError(const std::string& text, std::string* key, std::string* mes
 template <class Options>
 std::string ParamKeys(Options opts, const std::string& prefix = "") {
   std::string keys;
-  opts.Visit([&](const char* key, auto&) { keys += (keys.empty() ? "" : ", ") + prefix + key; });
+  opts.Visit([&](const char* key, auto&, auto&&...) {
+    keys += (keys.empty() ? "" : ", ") + prefix + key;
+  });
   return keys;
 }
 
@@ -43,8 +38,9 @@ std::string ParamKeys(Options opts, const std::string& prefix = "") {
 template <class Options>
 DetectorParams ToParams(Options opts, const std::string& prefix = "") {
   DetectorParams params;
-  opts.Visit(
-      [&](const char* key, auto& field) { params[prefix + key] = static_cast<double>(field); });
+  opts.Visit([&](const char* key, auto& field, auto&&...) {
+    params[prefix + key] = static_cast<double>(field);
+  });
   return params;
 }
 
@@ -58,7 +54,7 @@ std::string ApplyParams(const DetectorParams& params, Options* opts, std::string
     const auto& value = kv.second;
     bool found = false;
     std::string error;
-    opts->Visit([&](const char* field_key, auto& field) {
+    opts->Visit([&](const char* field_key, auto& field, auto&&...) {
       if (found || key != prefix + field_key) return;
       found = true;
       error = internal::SetField(value, &field);

@@ -8,13 +8,7 @@
 
 namespace mvrp {
 
-std::string SubpixelOptions::Check() const {
-  std::string e;
-  if (!(e = CheckRange("radius", radius, 1, 15)).empty()) return e;
-  if (!(e = CheckRange("iterations", iterations, 1, 10)).empty()) return e;
-  if (!(e = CheckRange("max_shift", max_shift, 0, 100)).empty()) return e;
-  return CheckRange("max_rim_fraction", max_rim_fraction, 0, 1);
-}
+std::string SubpixelOptions::Check() const { return CheckFields(*this); }
 
 namespace {
 

@@ -13,6 +13,8 @@
 // lets a detection on the rim of a small flat disc (SUSAN's, vision/susan.h) move to its centre.
 #pragma once
 
+#include "util/options.h"
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,8 +34,11 @@ struct SubpixelOptions {
   std::string Check() const;
   template <class V>
   void Visit(V&& v) {
-    v("radius", radius), v("iterations", iterations), v("max_shift", max_shift);
-    v("max_rim_fraction", max_rim_fraction);
+    v("radius", radius, Closed(1, 15), "window half-size, px");
+    v("iterations", iterations, Closed(1, 10), "re-centring passes");
+    v("max_shift", max_shift, Closed(0, 100), "px; a larger move keeps the detection unrefined");
+    v("max_rim_fraction", max_rim_fraction, Closed(0, 1),
+      "of the weight on the window's perimeter, else unrefined");
   }
 };
 

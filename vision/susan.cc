@@ -14,15 +14,7 @@ namespace {
 constexpr double kOne = 1 << 20;  // fixed-point scale of the comparison table
 }  // namespace
 
-std::string SusanOptions::Check() const {
-  std::string e;
-  if (!(e = CheckOpenRange("t", t, 0, 255)).empty()) return e;
-  if (!(e = CheckOpenRange("g", g, 1, 37)).empty()) return e;
-  if (!(e = CheckRange("min_response", min_response, 0, 37)).empty()) return e;
-  if (!(e = CheckRange("nms_radius", nms_radius, 1, 10)).empty()) return e;
-  if (!(e = CheckRange("border", border, 3, 1000)).empty()) return e;
-  return CheckRange("max_points", max_points, 1, 1000000);
-}
+std::string SusanOptions::Check() const { return CheckFields(*this); }
 
 const std::array<cv::Point, 37>& SusanMask() {
   static const std::array<cv::Point, 37> mask = [] {

@@ -45,6 +45,8 @@
 // step n ≈ 22 ≥ g: no corner. A beacon seen against the bright sky (contrast < t) is not found.
 #pragma once
 
+#include "util/options.h"
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -68,9 +70,14 @@ struct SusanOptions {
   std::string Check() const;
   template <class V>
   void Visit(V&& v) {
-    v("t", t), v("g", g), v("false_corner_tests", false_corner_tests);
-    v("min_response", min_response), v("nms_radius", nms_radius), v("border", border),
-        v("max_points", max_points);
+    v("t", t, OpenLow(0, 255), "brightness difference threshold t, grey levels");
+    v("g", g, OpenLow(1, 37), "geometric threshold, half the max n of the 37-pixel mask");
+    v("false_corner_tests", false_corner_tests, AnyValue(),
+      "Smith's centroid and contiguity tests");
+    v("min_response", min_response, Closed(0, 37), "R > min_response (R <= g)");
+    v("nms_radius", nms_radius, Closed(1, 10), "non-maximum suppression radius (2: 5x5, §3.2)");
+    v("border", border, Closed(3, 1000), "px from the image edge; at least the mask radius 3");
+    v("max_points", max_points, Closed(1, 1000000), "keep the strongest");
   }
 };
 

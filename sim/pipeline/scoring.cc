@@ -43,7 +43,8 @@ void ScoreIntegrity(const FrameEstimate& e, const MvrpOptions& o, FrameRow* r) {
   const bool ok = e.status == FrameStatus::kOk;
   r->hmi =
       ok && in.has_covariance && (r->pos_error_m > in.pl_pos_m || r->att_error_deg > in.pl_att_deg);
-  r->misleading = ok && (r->pos_error_m > o.alert_limit_m || r->att_error_deg > o.alert_limit_deg);
+  r->misleading = ok && (r->pos_error_m > o.monitor.alert_limit_m ||
+                         r->att_error_deg > o.monitor.alert_limit_deg);
 }
 
 // The rows (mvrp, then solvepnp) of one chain's frame.

@@ -164,7 +164,7 @@ TEST(Integrity, BiasedPointThroughTheEstimator) {
   EXPECT_GT(testing::MaxError(g.pose, Contact()), 0.01);
 
   MvrpOptions no_exclusion = o;
-  no_exclusion.exclusion = false;
+  no_exclusion.monitor.exclusion = false;
   EXPECT_EQ(estimate(no_exclusion).status, FrameStatus::kInconsistent);
 
   // The same through solvePnP on given pairs.

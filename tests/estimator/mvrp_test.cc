@@ -372,7 +372,7 @@ TEST(MvrpOptions, ValuesListEveryKeyAndRoundTrip) {
   o.gross_error_worst_only = 1;
   o.min_pairs = 4;
   o.integrity = false;
-  o.alert_limit_m = 0.75;
+  o.monitor.alert_limit_m = 0.75;
   const auto values = MvrpOptionValues(o);
   EXPECT_EQ(values.size(), 17u);
   MvrpOptions copy;
@@ -392,7 +392,7 @@ TEST(MvrpOptions, ValuesListEveryKeyAndRoundTrip) {
   EXPECT_NE(SetMvrpOption(&copy, "false_alarm", 1), "");
   EXPECT_NE(SetMvrpOption(&copy, "alert_limit_deg", 0), "");
   EXPECT_EQ(SetMvrpOption(&copy, "exclusion", 0), "");
-  EXPECT_FALSE(copy.exclusion);
+  EXPECT_FALSE(copy.monitor.exclusion);
 }
 
 // min_pairs = 4: an exactly determined 3-pair fit (which cannot be checked) is lost, not ok.

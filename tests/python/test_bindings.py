@@ -93,3 +93,58 @@ def test_detect_takes_any_layout_and_reports_bad_input(scene):
     with pytest.raises(ValueError, match="6 values"):
         mvrp.estimate(scene, a, [0, 80, 60])
     assert mvrp.estimate(scene, a[:2], scene.prior(0))["status"] == "lost"
+
+
+def test_frames_and_chain_reproduce_the_sweep(scene, tmp_path):
+    out = tmp_path / "sweep"
+    cli("sweep", SCENE, "--out", str(out), "--frames", "0:2", "--detectors", "harris", "--quiet",
+        "--no-plots")
+    with open(out / "frames.csv") as f:
+        rows = {int(r["frame"]): r for r in csv.DictReader(f) if r["estimator"] == "mvrp"}
+    assert sorted(rows) == [0, 1, 2]
+    chain = mvrp.Chain(scene, "harris")  # from scene.prior(0), as the sweep from frame 0
+    frames = mvrp.frames(scene, [0, 1, 2])
+    assert len(frames) == 3
+    seen = []
+    for f in frames:
+        seen.append(f["frame"])
+        image, truth = mvrp.render(scene, f["frame"])
+        assert f["image"].shape == (scene.height, scene.width, 3) and f["image"].dtype == np.uint8
+        assert np.array_equal(f["image"], image)
+        assert np.array_equal(f["v"], mvrp.v_channel(image))
+        assert f["truth"]["frame"] == truth["frame"] == f["frame"]
+        for k in ("pose", "uv", "depth", "in_view", "visible"):
+            assert np.array_equal(f["truth"][k], truth[k]), k
+        r = chain.step(f)
+        want = rows[f["frame"]]
+        assert r["status"] == want["status"]
+        assert r["n_extracted"] == int(want["n_extracted"])
+        assert r["n_matched"] == int(want["n_matched"])
+        for i, k in enumerate(("x_est", "y_est", "z_est", "psi_est", "theta_est", "phi_est")):
+            assert r["pose"][i] == pytest.approx(float(want[k]), abs=1.5e-6), k
+    assert seen == [0, 1, 2]
+
+
+def test_frames_own_their_buffers_and_report_bad_frames(scene):
+    a, b = list(mvrp.frames(scene, "3:4", v_channel=False))
+    assert "v" not in a and (a["frame"], b["frame"]) == (3, 4)
+    assert a["time_s"] == pytest.approx(3 * b["time_s"] / 4)
+    assert not np.array_equal(a["image"], b["image"])  # frame 3 not overwritten by frame 4
+    assert np.array_equal(a["image"], mvrp.render(scene, 3)[0])
+    image, _ = mvrp.render(scene, 5)
+    mvrp.render(scene, 6)
+    assert np.array_equal(image, mvrp.render(scene, 5)[0])  # render's array is its own too
+    with pytest.raises(IndexError, match="frame -1"):
+        mvrp.frames(scene, [0, -1])
+    with pytest.raises(IndexError, match=f"frame {len(scene)}"):
+        mvrp.frames(scene, [len(scene)])
+    with pytest.raises(ValueError, match="empty"):
+        mvrp.frames(scene, [])
+    with pytest.raises(ValueError, match="out of range"):
+        mvrp.frames(scene, f"0:{len(scene)}")
+    with pytest.raises(ValueError, match="unknown|expected a detector name"):
+        mvrp.Chain(scene, "nope")
+    with pytest.raises(ValueError, match="6 values"):
+        mvrp.Chain(scene, "harris", [0, 80, 60])
+    with pytest.raises(ValueError, match="v or image"):
+        mvrp.Chain(scene, "harris").step({"frame": 0})

@@ -35,7 +35,7 @@ TEST(Scoring, HandMadeEstimateGivesHandComputedErrorsNeesAndFlags) {
   cf.pnp.pose = in.truth_pose;  // exact
   cf.pnp.integrity.pl_pos_m = 0.45;
   MvrpOptions options = EstimatorOptions(scene);
-  options.alert_limit_m = 0.4;  // the mvrp error is beyond it too: misleading
+  options.monitor.alert_limit_m = 0.4;  // the mvrp error is beyond it too: misleading
   std::vector<FrameRow> rows;
   AppendFrameRows(in, *chain, cf, options, &rows);
   ASSERT_EQ(rows.size(), 2u);
