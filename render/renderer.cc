@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/gtc/type_ptr.hpp>
 #include <map>
 #include <random>
 #include <thread>
 
 #include "render/auto_exposure.h"
+#include "render/gl_math.h"
 #include "render/haze.h"
 #include "render/jpeg.h"
 #include "render/optics.h"
@@ -431,14 +433,17 @@ GLuint Program(const GlApi& gl, const char* vs, const char* fs, std::string* err
   return p;
 }
 
-void SetMat(const GlApi& gl, GLint loc, const Eigen::Matrix4d& m) {
-  const Eigen::Matrix4f f = m.cast<float>();  // column-major, as GL expects
-  gl.UniformMatrix4fv(loc, 1, GL_FALSE, f.data());
+void SetMat(const GlApi& gl, GLint loc, const glm::dmat4& m) {
+  const glm::mat4 f(m);  // column-major, as GL expects
+  gl.UniformMatrix4fv(loc, 1, GL_FALSE, glm::value_ptr(f));
 }
 
-void SetVec(const GlApi& gl, GLint loc, const Eigen::Vector3d& v) {
-  gl.Uniform3f(loc, float(v.x()), float(v.y()), float(v.z()));
+void SetVec(const GlApi& gl, GLint loc, const glm::dvec3& v) {
+  gl.Uniform3f(loc, float(v.x), float(v.y), float(v.z));
 }
+
+// Colours and other plain vectors of the options (no GL-side math on them).
+void SetVec(const GlApi& gl, GLint loc, const Eigen::Vector3d& v) { SetVec(gl, loc, ToGlm(v)); }
 
 }  // namespace
 
@@ -692,42 +697,56 @@ std::unique_ptr<Renderer> Renderer::Create(GlContext* context, const MeshData& m
   return r;
 }
 
+// A pose, as the GL passes take it.
+struct Renderer::GlPose {
+  glm::dmat4 camera_from_tanker;
+};
+
+// The frame's GL-side view: RenderView's poses and unit vectors, converted once (GLM).
+struct Renderer::GlView {
+  glm::dmat4 clip_from_camera;  // render/gl_math.h
+  GlPose centre;
+  std::vector<GlPose> subframes, bands;
+  std::vector<glm::dmat4> part_tanker_from_rest;
+  glm::dvec3 up, sun;  // unit, camera frame
+};
+
 void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>& beacons,
                       RenderedFrame* out) {
-  const int W = width_, H = height_;
   context_->MakeCurrent();
-  // Clip from camera (x right, y down, z forward), so that NDC x = 2 (u + 0.5) / W - 1 and
-  // NDC y = 1 - 2 (v + 0.5) / H for the pinhole pixel (u, v).
-  Eigen::Matrix4d& p = clip_from_camera_;
-  p.setZero();
-  p(0, 0) = 2.0 * view.fx / W;
-  p(0, 2) = 2.0 * (view.cx + 0.5) / W - 1.0;
-  p(1, 1) = -2.0 * view.fy / H;
-  p(1, 2) = 1.0 - 2.0 * (view.cy + 0.5) / H;
-  p(2, 2) = (kFar + kNear) / (kFar - kNear);
-  p(2, 3) = -2.0 * kFar * kNear / (kFar - kNear);
-  p(3, 2) = 1.0;
+  // The boundary: the view's Eigen poses and vectors become the GL side's GLM ones, once.
+  GlView gl_view;
+  gl_view.clip_from_camera =
+      ClipFromCamera(view.fx, view.fy, view.cx, view.cy, width_, height_, kNear, kFar);
+  gl_view.centre.camera_from_tanker = ToGlm(view.camera_from_tanker);
+  for (const Eigen::Matrix4d& m : view.subframe_camera_from_tanker)
+    gl_view.subframes.push_back({ToGlm(m)});
+  for (const Eigen::Matrix4d& m : view.band_camera_from_tanker) gl_view.bands.push_back({ToGlm(m)});
+  for (const Eigen::Matrix4d& m : view.part_tanker_from_rest)
+    gl_view.part_tanker_from_rest.push_back(ToGlm(m));
+  gl_view.up = Normalized(ToGlm(view.up_camera));
+  gl_view.sun = Normalized(ToGlm(view.sun_camera));
 
-  SkyPass(view);
-  MeshPass(view, view.camera_from_tanker);
+  SkyPass(view, gl_view);
+  MeshPass(gl_view, gl_view.centre);
   DepthPass(out);
   BeaconTruthPass(view, beacons, out);
   if (!gpu_->parts.empty()) {  // the boom, after the beacon truth; the depth output includes it
-    PartsPass(view, view.camera_from_tanker);
+    PartsPass(gl_view, gl_view.centre);
     DepthPass(out);
   }
   const auto& subframes = view.subframe_camera_from_tanker;  // motion blur
   if (!view.band_camera_from_tanker.empty()) {
-    RollingShutterPass(view, beacons, *out);
+    RollingShutterPass(view, gl_view, beacons, *out);
     ReadColorPass(/*accumulate=*/false);
   } else if (subframes.empty() || options_.motion_blur.hull) {
     LightsPass(view, view.camera_from_tanker, beacons, *out, 1.0);
     ReadColorPass(/*accumulate=*/false);
-    for (const Eigen::Matrix4d& sub : subframes) {
-      SkyPass(view);
-      MeshPass(view, sub);
-      PartsPass(view, sub);
-      LightsPass(view, sub, beacons, *out, 1.0);
+    for (size_t i = 0; i < subframes.size(); ++i) {
+      SkyPass(view, gl_view);
+      MeshPass(gl_view, gl_view.subframes[i]);
+      PartsPass(gl_view, gl_view.subframes[i]);
+      LightsPass(view, subframes[i], beacons, *out, 1.0);
       ReadColorPass(/*accumulate=*/true);
     }
     if (!subframes.empty()) linear_ *= 1.0 / (1.0 + subframes.size());
@@ -745,7 +764,7 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
   SensorPass(view, out);
 }
 
-void Renderer::SkyPass(const RenderView& view) {
+void Renderer::SkyPass(const RenderView& view, const GlView& gl_view) {
   const GlApi& gl = context_->gl();
   Gpu& g = *gpu_;
   gl.BindFramebuffer(GL_FRAMEBUFFER, g.fbo_draw);
@@ -760,25 +779,25 @@ void Renderer::SkyPass(const RenderView& view) {
   gl.Uniform4f(g.U(g.sky, "u_intr"), float(view.fx), float(view.fy), float(view.cx),
                float(view.cy));
   gl.Uniform1f(g.U(g.sky, "u_height"), float(height_));
-  SetVec(gl, g.U(g.sky, "u_up"), view.up_camera.normalized());
+  SetVec(gl, g.U(g.sky, "u_up"), gl_view.up);
   SetVec(gl, g.U(g.sky, "u_zenith"), options_.sky_zenith);
   SetVec(gl, g.U(g.sky, "u_horizon"), options_.sky_horizon);
   gl.BindVertexArray(g.empty_vao);
   gl.DrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-void Renderer::MeshPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker) {
+void Renderer::MeshPass(const GlView& gl_view, const GlPose& pose) {
   const GlApi& gl = context_->gl();
   Gpu& g = *gpu_;
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
   g.ForEachProgram([&](GLuint p) {
-    SetMat(gl, g.U(p, "u_clip_from_tanker"), clip_from_camera_ * camera_from_tanker);
-    SetMat(gl, g.U(p, "u_camera_from_tanker"), camera_from_tanker);
-    SetVec(gl, g.U(p, "u_sun"), view.sun_camera.normalized());
+    SetMat(gl, g.U(p, "u_clip_from_tanker"), gl_view.clip_from_camera * pose.camera_from_tanker);
+    SetMat(gl, g.U(p, "u_camera_from_tanker"), pose.camera_from_tanker);
+    SetVec(gl, g.U(p, "u_sun"), gl_view.sun);
     SetVec(gl, g.U(p, "u_sun_color"), options_.sun_color);
     SetVec(gl, g.U(p, "u_ambient"), options_.ambient_color);
-    SetVec(gl, g.U(p, "u_up"), view.up_camera.normalized());
+    SetVec(gl, g.U(p, "u_up"), gl_view.up);
     gl.Uniform1f(g.U(p, "u_haze_beta"), float(HazeExtinction(options_.haze)));
     SetVec(gl, g.U(p, "u_airlight"), options_.haze.color);
     SetVec(gl, g.U(p, "u_zenith"), options_.sky_zenith);
@@ -853,29 +872,28 @@ void Renderer::Gpu::Draw(const Geometry& m) {
 }
 
 // Rolling shutter: the sky once, then each band of rows at its own pose (scissored).
-void Renderer::RollingShutterPass(const RenderView& view,
+void Renderer::RollingShutterPass(const RenderView& view, const GlView& gl_view,
                                   const std::vector<Eigen::Vector3d>& beacons,
                                   const RenderedFrame& out) {
   const GlApi& gl = context_->gl();
   const int W = width_, H = height_;
   const int n = static_cast<int>(view.band_camera_from_tanker.size());
-  SkyPass(view);
+  SkyPass(view, gl_view);
   gl.Enable(GL_SCISSOR_TEST);
   for (int b = 0; b < n; ++b) {
     const int top = b * H / n, bottom = (b + 1) * H / n;  // rows [top, bottom), top row first
     if (bottom <= top) continue;
     gl.Scissor(0, H - bottom, W, bottom - top);
     gl.Clear(GL_DEPTH_BUFFER_BIT);
-    const Eigen::Matrix4d& pose = view.band_camera_from_tanker[b];
-    MeshPass(view, pose);
-    PartsPass(view, pose);
-    LightsPass(view, pose, beacons, out, 1.0);
+    MeshPass(gl_view, gl_view.bands[b]);
+    PartsPass(gl_view, gl_view.bands[b]);
+    LightsPass(view, view.band_camera_from_tanker[b], beacons, out, 1.0);
   }
   gl.Disable(GL_SCISSOR_TEST);
 }
 
 // The movable parts, each at its transform (the mesh pass's programme and uniforms).
-void Renderer::PartsPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker) {
+void Renderer::PartsPass(const GlView& gl_view, const GlPose& pose) {
   const GlApi& gl = context_->gl();
   Gpu& g = *gpu_;
   if (g.parts.empty()) return;
@@ -883,12 +901,12 @@ void Renderer::PartsPass(const RenderView& view, const Eigen::Matrix4d& camera_f
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
   for (size_t i = 0; i < g.parts.size(); ++i) {
-    const Eigen::Matrix4d camera_from_part =
-        i < view.part_tanker_from_rest.size()
-            ? Eigen::Matrix4d(camera_from_tanker * view.part_tanker_from_rest[i])
-            : camera_from_tanker;
+    const glm::dmat4 camera_from_part =
+        i < gl_view.part_tanker_from_rest.size()
+            ? pose.camera_from_tanker * gl_view.part_tanker_from_rest[i]
+            : pose.camera_from_tanker;
     g.ForEachProgram([&](GLuint p) {
-      SetMat(gl, g.U(p, "u_clip_from_tanker"), clip_from_camera_ * camera_from_part);
+      SetMat(gl, g.U(p, "u_clip_from_tanker"), gl_view.clip_from_camera * camera_from_part);
       SetMat(gl, g.U(p, "u_camera_from_tanker"), camera_from_part);
     });
     g.Draw(g.parts[i]);

@@ -112,28 +112,31 @@ class Renderer {
 
  private:
   struct Gpu;
+  // The GL side's view of a frame (render/gl_math.h, GLM): its projection, poses and unit vectors,
+  // converted once from the RenderView at the entry of Render.
+  struct GlPose;
+  struct GlView;
   Renderer(GlContext* context, const RenderOptions& options, int width, int height);
   GlContext* context_;
   RenderOptions options_;
   int width_, height_;
   // The passes of Render, in order.
-  void SkyPass(const RenderView& view);
-  void MeshPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker);
-  void PartsPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker);
+  void SkyPass(const RenderView& view, const GlView& gl_view);
+  void MeshPass(const GlView& gl_view, const GlPose& pose);
+  void PartsPass(const GlView& gl_view, const GlPose& pose);
   void DepthPass(RenderedFrame* out);
   void BeaconTruthPass(const RenderView& view, const std::vector<Eigen::Vector3d>& beacons,
                        RenderedFrame* out);
   void LightsPass(const RenderView& view, const Eigen::Matrix4d& camera_from_tanker,
                   const std::vector<Eigen::Vector3d>& beacons, const RenderedFrame& out,
                   double weight);
-  void RollingShutterPass(const RenderView& view, const std::vector<Eigen::Vector3d>& beacons,
-                          const RenderedFrame& out);
+  void RollingShutterPass(const RenderView& view, const GlView& gl_view,
+                          const std::vector<Eigen::Vector3d>& beacons, const RenderedFrame& out);
   void ReadColorPass(bool accumulate);
   void LinearStagePass(const RenderView& view, const cv::Mat& depth);
   void SensorPass(const RenderView& view, RenderedFrame* out);
 
   std::unique_ptr<Gpu> gpu_;
-  Eigen::Matrix4d clip_from_camera_ = Eigen::Matrix4d::Identity();
   std::vector<float> color_buf_, depth_buf_;
   cv::Mat linear_;              // CV_32FC3 linear RGB, top row first
   LensRemap remap_;             // empty without a lens
