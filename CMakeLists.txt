@@ -38,6 +38,7 @@ find_package(Ceres REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(glm REQUIRED)  # render/: the GL-side matrices and uniforms (render/gl_math.h)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 

@@ -1,7 +1,7 @@
 # Off-screen rendering: GL context (OSMesa), glTF mesh, beacon lights, sky, sensor model.
 # libOSMesa is opened at run time (render/gl_context.cc) and GL functions are loaded through the
 # current context, so no binary links libGL or libOSMesa directly.
-find_package(glm REQUIRED)  # the GL-side matrices and uniforms (render/gl_math.h)
+
 file(GLOB MVRP_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(mvrp_render ${MVRP_RENDER_SOURCES})
 target_include_directories(mvrp_render PUBLIC ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS}

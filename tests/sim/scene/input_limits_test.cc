@@ -355,7 +355,7 @@ TEST_F(InputLimits, UnknownCommandIsNamed) {
   EXPECT_EQ(Run("bogus", &err), 2);
   EXPECT_EQ(err,
             "mvrp: unknown command 'bogus' (expected one of scene, truth, render, sweep, estimate, "
-            "run, compare, view; see mvrp --help)\n");
+            "run, compare, options, view; see mvrp --help)\n");
 }
 
 // Found by fuzz_scene: yaml-cpp's LoadAll never returns on this malformed file (it builds null
