@@ -351,9 +351,11 @@ class PyChain {
 }  // namespace
 }  // namespace mvrp
 
-PYBIND11_MODULE(mvrp, m) {
-  using namespace mvrp;
-  m.doc() = "mvrp-sim: the MVRP harness (scenes, renderer, detectors, estimator) from Python";
+namespace mvrp {
+namespace {
+
+// The Scene class: its camera, beacons, trajectory, prior and detector options.
+void BindScene(py::module_& m) {
   py::class_<PyScene, std::shared_ptr<PyScene>>(m, "Scene")
       .def_property_readonly("name", [](const PyScene& s) { return s.scene.name; })
       .def_property_readonly("path", [](const PyScene& s) { return s.scene.path; })
@@ -402,6 +404,10 @@ PYBIND11_MODULE(mvrp, m) {
             return DetectorParamsFor(s.scene, name);
           },
           "the scene's `detectors:` entry for a detector (what the sweep passes it)");
+}
+
+// Frames and chains: the pull-style frame source and a detector's chain (sim/pipeline/).
+void BindPipeline(py::module_& m) {
   m.def("load_scene", &LoadSceneForPython, py::arg("path") = "",
         py::arg("overrides") = std::vector<std::string>(),
         "load a scene file (default scenes/paper.yaml); overrides are --set KEY=VALUE strings");
@@ -430,6 +436,10 @@ PYBIND11_MODULE(mvrp, m) {
            "one frame (a dict as frames() yields): the dict estimate returns, for the mvrp "
            "estimate or solvePnP on its final pairs; the chain goes on from the mvrp estimate")
       .def_property_readonly("name", &PyChain::name);
+}
+
+// One frame's pieces: the V channel, a detector, the estimator.
+void BindVision(py::module_& m) {
   m.def(
       "v_channel",
       [](const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& rgb) {
@@ -448,4 +458,14 @@ PYBIND11_MODULE(mvrp, m) {
         "the MVRP estimator (or solvePnP on its final pairs) on one frame's points from an "
         "initial pose: dict of pose, status, n_extracted, n_matched, n_rejected, iterations, "
         "reproj_rms_px, pairs");
+}
+
+}  // namespace
+}  // namespace mvrp
+
+PYBIND11_MODULE(mvrp, m) {
+  m.doc() = "mvrp-sim: the MVRP harness (scenes, renderer, detectors, estimator) from Python";
+  mvrp::BindScene(m);
+  mvrp::BindPipeline(m);
+  mvrp::BindVision(m);
 }
