@@ -141,13 +141,7 @@ std::string CheckOptionValue(const char* key, double value, double lower, bool l
 
 std::string IntegrityOptions::Check() const {
   std::string e = CheckOptionValue("sigma_px", sigma_px, 0.0, false, 1e300, false);
-  Visit(*this,
-        [&](const char* key, const auto& field, double lo, bool lo_in, double hi, const char*) {
-          using T = std::decay_t<decltype(field)>;
-          if (e.empty())
-            e = CheckOptionValue(key, static_cast<double>(field), lo, lo_in, hi,
-                                 !std::is_floating_point_v<T>);
-        });
+  Visit(*this, FirstOptionError{&e});
   return e;
 }
 

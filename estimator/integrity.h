@@ -34,6 +34,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "estimator/imaging_model.h"
@@ -84,6 +85,18 @@ struct IntegrityOptions {
 // the lower bound included or not), the one check of the estimator's declared options.
 std::string CheckOptionValue(const char* key, double value, double lower, bool lower_inclusive,
                              double upper, bool integral);
+// A visitor for the estimator's declarations (IntegrityOptions::Visit, MvrpOptions::Visit) that
+// keeps the first field outside its range in *error.
+struct FirstOptionError {
+  std::string* error;
+  template <class T>
+  void operator()(const char* key, const T& field, double lo, bool lo_in, double hi,
+                  const char*) const {
+    if (error->empty())
+      *error = CheckOptionValue(key, static_cast<double>(field), lo, lo_in, hi,
+                                !std::is_floating_point_v<T>);
+  }
+};
 
 // Why a solution is or is not usable (the estimator maps it to its frame status).
 enum class IntegrityVerdict {

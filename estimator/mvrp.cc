@@ -126,13 +126,7 @@ std::string MvrpOptionsMarkdown() {
 
 std::string MvrpOptions::Check() const {
   std::string e;
-  Visit(*this,
-        [&](const char* key, const auto& field, double lo, bool lo_in, double hi, const char*) {
-          using T = std::decay_t<decltype(field)>;
-          if (e.empty())
-            e = CheckOptionValue(key, static_cast<double>(field), lo, lo_in, hi,
-                                 !std::is_floating_point_v<T>);
-        });
+  Visit(*this, FirstOptionError{&e});
   if (e.empty() && !(std::isfinite(sigma_px) && sigma_px > 0))
     e = "expected a finite number > 0 for sigma_px, got " + std::to_string(sigma_px);
   return e;

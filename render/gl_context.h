@@ -1,6 +1,8 @@
-// A current OpenGL context behind a small RAII, move-only interface (pyrender platforms/base.py,
-// Magnum Windowless*Context). The renderer never creates one: it is handed a context and draws
-// through the GlApi the context loaded.
+// A current OpenGL context behind a small RAII interface (pyrender platforms/base.py, Magnum
+// Windowless*Context), held by std::unique_ptr: neither copyable nor movable, because the
+// renderer and the GL loader keep its address (tests/render/gl_math_test.cc checks this). The
+// renderer never creates one: it is handed a context and draws through the GlApi the context
+// loaded.
 //
 // OsMesaContext is the default, headless implementation: Mesa's llvmpipe through libOSMesa,
 // GL 3.3+ core, no display needed. libOSMesa is opened at run time (dlopen) so that a machine

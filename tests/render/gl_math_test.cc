@@ -10,8 +10,10 @@
 #include <Eigen/Geometry>
 #include <cstring>
 #include <glm/gtc/type_ptr.hpp>
+#include <type_traits>
 #include <vector>
 
+#include "render/gl_context.h"
 #include "render/renderer.h"
 
 namespace mvrp {
@@ -120,6 +122,11 @@ TEST(GlMath, NormalMatrixOfARigidPoseIsItsRotation) {
   EXPECT_DOUBLE_EQ(n[1][1], 0.25);
   EXPECT_DOUBLE_EQ(n[2][2], 2.0);
 }
+
+// render/gl_context.h: a context is held by pointer, never copied or moved.
+static_assert(!std::is_copy_constructible_v<GlContext> && !std::is_copy_assignable_v<GlContext>);
+static_assert(!std::is_move_constructible_v<OsMesaContext> &&
+              !std::is_move_assignable_v<OsMesaContext>);
 
 }  // namespace
 }  // namespace mvrp
