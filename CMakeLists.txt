@@ -11,6 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 include(CTest)  # BUILD_TESTING, on by default
 option(MVRP_BUILD_BENCHMARKS "Build the Google Benchmark target mvrp_bench" OFF)
+option(MVRP_PYTHON "Build the Python module mvrp (python/, pybind11)" ON)
 
 # Sanitizers for everything we compile (scripts/sanitize.sh: address,undefined; GCC or Clang).
 set(MVRP_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for all targets, e.g. address,undefined")
@@ -52,8 +53,10 @@ add_subdirectory(vision)
 add_subdirectory(render)
 add_subdirectory(sim)
 add_subdirectory(app)
-# `import mvrp` (pybind11), when pybind11 is installed.
-add_subdirectory(python)
+# `import mvrp` (pybind11), when pybind11 is installed (the sanitizer build leaves it out).
+if(MVRP_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

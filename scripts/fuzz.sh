@@ -7,12 +7,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${MVRP_JOBS:-$(nproc)}
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 seconds=${MVRP_FUZZ_SECONDS:-30}
 targets=("$@")
 ((${#targets[@]})) || targets=(fuzz_scene fuzz_trajectory_csv fuzz_gltf)
 
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
-  -DBUILD_TESTING=OFF -DMVRP_FUZZ=ON >/dev/null
+  -DBUILD_TESTING=OFF -DMVRP_FUZZ=ON "${launcher[@]}" >/dev/null
 cmake --build build-fuzz -j"$jobs" --target "${targets[@]}"
 
 work=$(mktemp -d)
