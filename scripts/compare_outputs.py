@@ -2,7 +2,8 @@
 """Compares two output trees (scripts/reference_outputs.sh) byte for byte, timings aside: every
 file under OLD must exist under NEW with the same bytes, except that frames.csv, estimates.csv and
 summary.csv are compared without their timing columns (t_fe_ms, t_match_ms, t_lm_ms), summary.md
-without Table 2 (timings), and scene.json without git_commit and command_line. Exit 1 when a file
+without Table 2 (timings), and scene.json without git_commit and command_line (and with the
+trees' own paths, which name the inputs of estimate and run, made equal). Exit 1 when a file
 differs, is missing or is extra.
 
     /usr/bin/python3 scripts/compare_outputs.py OLD NEW
@@ -30,8 +31,11 @@ for root, _, files in os.walk(A):
             def t(x): return re.sub(r'## Table 2.*?## Table 3', '', x.decode(), flags=re.S)
             if t(da) == t(db): continue
         if f == 'scene.json':
-            def j(x): return re.sub(r'"(git_commit|command_line)": "[^"]*"', '', x.decode())
-            if j(da) == j(db): continue
+            # The inputs of estimate and run lie in the tree itself: its root is a placeholder.
+            def j(x, root):
+                t = x.decode().replace(os.path.abspath(root), 'ROOT').replace(root, 'ROOT')
+                return re.sub(r'"(git_commit|command_line)": "[^"]*"', '', t)
+            if j(da, A) == j(db, B): continue
         print('DIFF', rel); bad += 1
 for root, _, files in os.walk(B):
     for f in files:
