@@ -28,27 +28,20 @@ void WarnIfLong(const Scene& scene, size_t n_frames, size_t n_detectors) {
 std::string Sweep(const SweepCommandOptions& o, const Scene& scene,
                   const std::vector<std::string>& detectors, const std::vector<int>& frames,
                   const StagedDir& staged) {
-  std::vector<std::unique_ptr<DetectorChain>> owned;
-  std::string err =
-      CreateChains(scene, detectors, PriorPose(scene, scene.trajectory[frames.front()]), &owned);
-  if (!err.empty()) return err;
-  RenderedSourceOptions source_options;
-  source_options.frames = frames;
-  auto source = RenderedSource::Create(scene, source_options, &err);
-  if (!source) return err;
   SweepDirSpec spec;
   spec.scene = &scene;
   spec.detectors = detectors;
   spec.command_line = o.command_line;
-  spec.renderer = source->Description();
   spec.plots = o.output.plots;
   SweepDirWriter writer(staged, spec);
-  std::vector<DetectorChain*> chains;
-  for (auto& c : owned) chains.push_back(c.get());
-  PipelineOptions run;
-  run.jobs = o.jobs > 0 ? o.jobs : DefaultJobs();
-  run.progress = ProgressPrinter("sweep", o.output.quiet);
-  err = RunPipeline(source.get(), chains, EstimatorOptions(scene), run, &writer);
+  SweepConfig config;
+  config.detectors = detectors;
+  config.frames = frames;
+  config.jobs = o.jobs > 0 ? o.jobs : DefaultJobs();
+  config.progress = ProgressPrinter("sweep", o.output.quiet);
+  std::string renderer;
+  const std::string err = RunRenderedSweep(scene, config, &writer, &renderer);
+  writer.set_renderer(renderer);
   return err.empty() ? writer.Finish() : err;
 }
 

@@ -1,5 +1,7 @@
 #include "estimator/mvrp.h"
 
+#include "util/options.h"
+
 #include <algorithm>
 
 #include <chrono>
@@ -108,20 +110,16 @@ void MvrpOptions::Visit(O& o, V&& v) {
 }
 
 std::string MvrpOptionsMarkdown() {
-  std::string out = "| key | default | range | meaning |\n|---|---|---|---|\n";
+  std::vector<OptionDoc> docs;
   const MvrpOptions o;
   MvrpOptions::Visit(o, [&](const char* key, const auto& field, double lo, bool lo_in, double hi,
                             const char* meaning) {
-    std::ostringstream row;
-    row.precision(10);
-    row << "| `" << key << "` | " << static_cast<double>(field) << " | " << (lo_in ? ">= " : "> ")
-        << lo;
-    if (hi < 1e300) row << " and <= " << hi;
-    if (!std::is_floating_point_v<std::decay_t<decltype(field)>>) row << ", whole";
-    row << " | " << meaning << " |\n";
-    out += row.str();
+    std::string range = (lo_in ? ">= " : "> ") + FormatNumber(lo);
+    if (hi < 1e300) range += " and <= " + FormatNumber(hi);
+    if (!std::is_floating_point_v<std::decay_t<decltype(field)>>) range += ", whole";
+    docs.push_back({key, FormatNumber(static_cast<double>(field)), range, meaning});
   });
-  return out;
+  return OptionsMarkdownTable(docs);
 }
 
 std::string MvrpOptions::Check() const {

@@ -2,8 +2,7 @@
 // uniform is handed to GL). The renderer's boundary (RenderView) speaks Eigen; ToGlm converts it
 // once, element for element (both libraries store column-major: Eigen m(r, c) is glm m[c][r]).
 //
-// Frames: camera x right, y down, z forward (OpenCV); pixel (u, v) with integer = pixel centre,
-// origin top-left, v down (estimator/imaging_model.h).
+// Camera frame and pixel convention: estimator/imaging_model.h's.
 //
 // Projection from K (ClipFromCamera), for a camera-frame point (x, y, z, 1):
 //   clip = (2 fx / W x + (2 (cx + 0.5) / W - 1) z,

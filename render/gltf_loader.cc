@@ -395,6 +395,13 @@ struct Loader {
 
   // Materials, textures and images into the main mesh's tables.
   bool Tables() {
+    Images();
+    Textures();
+    return Materials();
+  }
+
+  // The images, decoded ones with their RGBA texels.
+  void Images() {
     for (size_t i = 0; i < model.images.size(); ++i) {
       const auto& im = model.images[i];
       MeshImage out;
@@ -408,6 +415,10 @@ struct Loader {
       }
       tables->images.push_back(std::move(out));
     }
+  }
+
+  // The textures, with their images (after Images) and sampler settings.
+  void Textures() {
     for (size_t i = 0; i < model.textures.size(); ++i) {
       const auto& t = model.textures[i];
       MeshTexture out;
@@ -431,6 +442,10 @@ struct Loader {
         Unsupported("texture extension " + kv.first + " (ignored)");
       tables->textures.push_back(out);
     }
+  }
+
+  // The materials; false (with the error set) when one names a missing texture.
+  bool Materials() {
     for (size_t i = 0; i < model.materials.size(); ++i) {
       const auto& m = model.materials[i];
       const auto& pbr = m.pbrMetallicRoughness;
@@ -546,6 +561,16 @@ struct Loader {
     return true;
   }
 
+  // A primitive's vertex attributes and triangle indices as read from its accessors.
+  struct PrimitiveData {
+    int pos_accessor = -1;  // POSITION's accessor, for messages
+    std::vector<Eigen::Vector3f> pos, nrm;
+    bool has_normals = false;
+    std::vector<float> uv0, uv1, tangent, color;
+    int color_n = 0;  // COLOR_0's floats per vertex (3 or 4); 0 when absent
+    std::vector<std::uint32_t> idx;
+  };
+
   void Primitive(const tinygltf::Primitive& p, const Eigen::Matrix4d& world, int mesh_index,
                  int prim, int node) {
     if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != -1) {
@@ -554,58 +579,10 @@ struct Loader {
       return;
     }
     if (!p.targets.empty()) Unsupported("morph targets (not applied)");
-    const auto pos_it = p.attributes.find("POSITION");
-    std::vector<Eigen::Vector3f> pos, nrm;
-    if (pos_it == p.attributes.end() || !ReadFloat3(model, pos_it->second, &pos)) {
-      error = path + ": " + Name(mesh_index, prim, -1, "") +
-              " has no readable float VEC3 POSITION accessor";
+    PrimitiveData d;
+    if (!PositionsAndNormals(p, mesh_index, prim, &d) ||
+        !OtherAttributes(p, mesh_index, prim, &d) || !Indices(p, mesh_index, prim, &d))
       return;
-    }
-    for (size_t i = 0; i < pos.size(); ++i)
-      if (!pos[i].allFinite()) {
-        error = path + ": " + Name(mesh_index, prim, pos_it->second, "POSITION") + ": vertex " +
-                std::to_string(i) + " is not finite";
-        return;
-      }
-    const auto n_it = p.attributes.find("NORMAL");
-    const bool has_normals = n_it != p.attributes.end() && ReadFloat3(model, n_it->second, &nrm) &&
-                             nrm.size() == pos.size();
-    if (has_normals)
-      for (size_t i = 0; i < nrm.size(); ++i)
-        if (!nrm[i].allFinite()) {
-          error = path + ": " + Name(mesh_index, prim, n_it->second, "NORMAL") + ": normal " +
-                  std::to_string(i) + " is not finite";
-          return;
-        }
-    std::vector<float> uv0, uv1, tangent, color;
-    if (!Attribute(p, "TEXCOORD_0", 2, true, pos.size(), mesh_index, prim, &uv0) ||
-        !Attribute(p, "TEXCOORD_1", 2, true, pos.size(), mesh_index, prim, &uv1) ||
-        !Attribute(p, "TANGENT", 4, false, pos.size(), mesh_index, prim, &tangent))
-      return;
-    int color_n = 0;
-    if (const auto it = p.attributes.find("COLOR_0"); it != p.attributes.end()) {
-      color_n = it->second >= 0 && it->second < static_cast<int>(model.accessors.size()) &&
-                        model.accessors[it->second].type == TINYGLTF_TYPE_VEC4
-                    ? 4
-                    : 3;
-      if (!Attribute(p, "COLOR_0", color_n, true, pos.size(), mesh_index, prim, &color)) return;
-    }
-    std::vector<std::uint32_t> idx;
-    if (p.indices >= 0) {
-      if (!ReadIndices(model, p.indices, &idx)) {
-        error = path + ": " + Name(mesh_index, prim, p.indices, "indices") + " is unreadable";
-        return;
-      }
-    } else {
-      idx.resize(pos.size());
-      for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<std::uint32_t>(i);
-    }
-    for (auto i : idx)
-      if (i >= pos.size()) {
-        error = path + ": " + Name(mesh_index, prim, p.indices, "indices") +
-                ": an index points past the vertices";
-        return;
-      }
     std::array<float, 3> base = default_color;
     int material = -1;
     if (p.material >= 0 && p.material < static_cast<int>(model.materials.size())) {
@@ -614,43 +591,137 @@ struct Loader {
       if (f.size() >= 3) base = {float(f[0]), float(f[1]), float(f[2])};
     }
     const Eigen::Matrix4d to_tanker = Axes() * world;
-    const Eigen::Matrix3d normal_m = to_tanker.block<3, 3>(0, 0).inverse().transpose();
     const bool flip = to_tanker.block<3, 3>(0, 0).determinant() < 0;
     const auto base_vertex = static_cast<std::uint32_t>(mesh->vertex_count());
-    std::vector<Eigen::Vector3f> world_pos(pos.size());
-    for (size_t i = 0; i < pos.size(); ++i) {
-      const Eigen::Vector3d w = (to_tanker * pos[i].cast<double>().homogeneous()).head<3>();
-      if (!w.allFinite() || w.cwiseAbs().maxCoeff() > kMaxCoordinateM) {
+    std::vector<Eigen::Vector3f> world_pos;
+    if (!WorldPositions(d, to_tanker, mesh_index, prim, &world_pos)) return;
+    if (!d.has_normals) FaceNormals(&d);
+    Vertices(d, world_pos, to_tanker, flip, base);
+    Triangles(d.idx, base_vertex, flip, material, node);
+  }
+
+  // POSITION, all finite, and NORMAL where readable and of as many vertices (then all finite);
+  // false (with the error set) otherwise.
+  bool PositionsAndNormals(const tinygltf::Primitive& p, int mesh_index, int prim,
+                           PrimitiveData* d) {
+    const auto pos_it = p.attributes.find("POSITION");
+    if (pos_it == p.attributes.end() || !ReadFloat3(model, pos_it->second, &d->pos)) {
+      error = path + ": " + Name(mesh_index, prim, -1, "") +
+              " has no readable float VEC3 POSITION accessor";
+      return false;
+    }
+    d->pos_accessor = pos_it->second;
+    for (size_t i = 0; i < d->pos.size(); ++i)
+      if (!d->pos[i].allFinite()) {
         error = path + ": " + Name(mesh_index, prim, pos_it->second, "POSITION") + ": vertex " +
+                std::to_string(i) + " is not finite";
+        return false;
+      }
+    const auto n_it = p.attributes.find("NORMAL");
+    d->has_normals = n_it != p.attributes.end() && ReadFloat3(model, n_it->second, &d->nrm) &&
+                     d->nrm.size() == d->pos.size();
+    if (d->has_normals)
+      for (size_t i = 0; i < d->nrm.size(); ++i)
+        if (!d->nrm[i].allFinite()) {
+          error = path + ": " + Name(mesh_index, prim, n_it->second, "NORMAL") + ": normal " +
+                  std::to_string(i) + " is not finite";
+          return false;
+        }
+    return true;
+  }
+
+  // TEXCOORD_0, TEXCOORD_1, TANGENT and COLOR_0 (VEC4 or VEC3); false (with the error set) when
+  // one is present but unreadable.
+  bool OtherAttributes(const tinygltf::Primitive& p, int mesh_index, int prim, PrimitiveData* d) {
+    const size_t count = d->pos.size();
+    if (!Attribute(p, "TEXCOORD_0", 2, true, count, mesh_index, prim, &d->uv0) ||
+        !Attribute(p, "TEXCOORD_1", 2, true, count, mesh_index, prim, &d->uv1) ||
+        !Attribute(p, "TANGENT", 4, false, count, mesh_index, prim, &d->tangent))
+      return false;
+    if (const auto it = p.attributes.find("COLOR_0"); it != p.attributes.end()) {
+      d->color_n = it->second >= 0 && it->second < static_cast<int>(model.accessors.size()) &&
+                           model.accessors[it->second].type == TINYGLTF_TYPE_VEC4
+                       ? 4
+                       : 3;
+      if (!Attribute(p, "COLOR_0", d->color_n, true, count, mesh_index, prim, &d->color))
+        return false;
+    }
+    return true;
+  }
+
+  // The triangle indices (0, 1, 2, ... without an indices accessor), all below the vertex count;
+  // false (with the error set) otherwise.
+  bool Indices(const tinygltf::Primitive& p, int mesh_index, int prim, PrimitiveData* d) {
+    if (p.indices >= 0) {
+      if (!ReadIndices(model, p.indices, &d->idx)) {
+        error = path + ": " + Name(mesh_index, prim, p.indices, "indices") + " is unreadable";
+        return false;
+      }
+    } else {
+      d->idx.resize(d->pos.size());
+      for (size_t i = 0; i < d->idx.size(); ++i) d->idx[i] = static_cast<std::uint32_t>(i);
+    }
+    for (auto i : d->idx)
+      if (i >= d->pos.size()) {
+        error = path + ": " + Name(mesh_index, prim, p.indices, "indices") +
+                ": an index points past the vertices";
+        return false;
+      }
+    return true;
+  }
+
+  // The positions in the tanker frame, each finite and within kMaxCoordinateM; false (with the
+  // error set) otherwise.
+  bool WorldPositions(const PrimitiveData& d, const Eigen::Matrix4d& to_tanker, int mesh_index,
+                      int prim, std::vector<Eigen::Vector3f>* world_pos) {
+    world_pos->resize(d.pos.size());
+    for (size_t i = 0; i < d.pos.size(); ++i) {
+      const Eigen::Vector3d w = (to_tanker * d.pos[i].cast<double>().homogeneous()).head<3>();
+      if (!w.allFinite() || w.cwiseAbs().maxCoeff() > kMaxCoordinateM) {
+        error = path + ": " + Name(mesh_index, prim, d.pos_accessor, "POSITION") + ": vertex " +
                 std::to_string(i) + " lies at (" + std::to_string(w.x()).substr(0, 16) + ", " +
                 std::to_string(w.y()).substr(0, 16) + ", " + std::to_string(w.z()).substr(0, 16) +
                 ") m after the node transforms, outside ±" +
                 std::to_string(static_cast<long>(kMaxCoordinateM)) + " m";
-        return;
+        return false;
       }
-      world_pos[i] = w.cast<float>();
+      (*world_pos)[i] = w.cast<float>();
     }
-    if (!has_normals) {
-      nrm.assign(pos.size(), Eigen::Vector3f::Zero());
-      for (size_t t = 0; t + 2 < idx.size(); t += 3) {
-        const Eigen::Vector3f n =
-            (pos[idx[t + 1]] - pos[idx[t]]).cross(pos[idx[t + 2]] - pos[idx[t]]);
-        for (int k = 0; k < 3; ++k) nrm[idx[t + k]] += n;
-      }
+    return true;
+  }
+
+  // Vertex normals, in the glTF frame, as the sums of the unnormalised normals of the triangles
+  // around each vertex.
+  static void FaceNormals(PrimitiveData* d) {
+    const auto& pos = d->pos;
+    const auto& idx = d->idx;
+    d->nrm.assign(pos.size(), Eigen::Vector3f::Zero());
+    for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+      const Eigen::Vector3f n =
+          (pos[idx[t + 1]] - pos[idx[t]]).cross(pos[idx[t + 2]] - pos[idx[t]]);
+      for (int k = 0; k < 3; ++k) d->nrm[idx[t + k]] += n;
     }
+  }
+
+  // Appends the vertices to the current mesh: positions, normals, colours (the base colour
+  // factor `base` times COLOR_0), texture coordinates and tangents, in the tanker frame.
+  void Vertices(const PrimitiveData& d, const std::vector<Eigen::Vector3f>& world_pos,
+                const Eigen::Matrix4d& to_tanker, bool flip, const std::array<float, 3>& base) {
+    const Eigen::Matrix3d normal_m = to_tanker.block<3, 3>(0, 0).inverse().transpose();
     const Eigen::Matrix3d linear = to_tanker.block<3, 3>(0, 0);
-    for (size_t i = 0; i < pos.size(); ++i) {
-      Eigen::Vector3d n = normal_m * nrm[i].cast<double>();
+    const auto& tangent = d.tangent;
+    for (size_t i = 0; i < d.pos.size(); ++i) {
+      Eigen::Vector3d n = normal_m * d.nrm[i].cast<double>();
       if (n.norm() > 0) n.normalize();
       for (int k = 0; k < 3; ++k) {
         mesh->positions.push_back(world_pos[i][k]);
         mesh->normals.push_back(static_cast<float>(n[k]));
         // The base colour factor times COLOR_0 (the factor itself without vertex colours).
-        mesh->colors.push_back(color_n ? base[k] * color[color_n * i + k] : base[k]);
+        mesh->colors.push_back(d.color_n ? base[k] * d.color[d.color_n * i + k] : base[k]);
       }
       for (int k = 0; k < 2; ++k) {
-        mesh->texcoords0.push_back(uv0.empty() ? 0.0f : uv0[2 * i + k]);
-        mesh->texcoords1.push_back(uv1.empty() ? 0.0f : uv1[2 * i + k]);
+        mesh->texcoords0.push_back(d.uv0.empty() ? 0.0f : d.uv0[2 * i + k]);
+        mesh->texcoords1.push_back(d.uv1.empty() ? 0.0f : d.uv1[2 * i + k]);
       }
       Eigen::Vector3d t = Eigen::Vector3d::Zero();
       float w = 0;
@@ -663,6 +734,12 @@ struct Loader {
       for (int k = 0; k < 3; ++k) mesh->tangents.push_back(static_cast<float>(t[k]));
       mesh->tangents.push_back(w);
     }
+  }
+
+  // Appends the triangles (wound the other way under a mirroring transform) to the current mesh
+  // as a submesh of `material` and `node`, or as more of the last one where they continue it.
+  void Triangles(const std::vector<std::uint32_t>& idx, std::uint32_t base_vertex, bool flip,
+                 int material, int node) {
     Submesh sub;
     sub.first_index = static_cast<std::uint32_t>(mesh->indices.size());
     sub.material = material;

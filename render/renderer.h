@@ -1,10 +1,9 @@
 // Off-screen renderer of the tanker scene: sky gradient, the shaded tanker mesh, the beacon lights,
 // and a sensor model, into an 8-bit RGB image plus linear depth.
 //
-// Geometry: the GL projection is built from the pinhole intrinsics so that a point whose OpenCV
-// pixel coordinates are (u, v) (integer = pixel centre, origin top-left, v down; see
-// estimator/imaging_model.h) is drawn exactly there: window x = u + 0.5, window y = H - (v + 0.5).
-// No half-pixel shift, no flip in the output (top row first).
+// Geometry: the GL projection is built from the pinhole intrinsics so that a point is drawn exactly
+// at its pixel coordinates (estimator/imaging_model.h's convention): no half-pixel shift, no flip
+// in the output (top row first). The equations are render/gl_math.h's.
 //
 // Beacons: each light is an emitting disc of radius r metres facing the camera, blurred by the
 // optics (a Gaussian of psf_sigma_px), i.e. intensity(d) = I * 0.5 * erfc((d - R) / (sqrt(2) s))

@@ -3,13 +3,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "util/format.h"
+
 namespace mvrp {
 
-std::string FormatNumber(double value) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.10g", value);
-  return buf;
-}
+std::string FormatNumber(double value) { return Format("%.10g", value); }
 
 std::string CheckInRange(const char* key, double value, const OptionRange& r) {
   const std::string k(key);

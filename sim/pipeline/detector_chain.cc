@@ -44,6 +44,20 @@ struct DetectorChain::Impl {
   bool external = false;  // CreateExternal
 };
 
+namespace {
+
+// The registered detector `name` with the scene's parameters; nullptr and "detector NAME: KEY: ..."
+// when they are invalid.
+std::unique_ptr<Detector> SceneDetector(const Scene& scene, const std::string& name,
+                                        std::string* error) {
+  std::string err, bad_key;
+  auto detector = CreateDetector(name, DetectorParamsFor(scene, name), &err, &bad_key);
+  if (!detector) *error = "detector " + name + ": " + (bad_key.empty() ? "" : bad_key + ": ") + err;
+  return detector;
+}
+
+}  // namespace
+
 DetectorChain::~DetectorChain() = default;
 
 double DetectorChain::sigma_px() const { return impl_->options.sigma_px; }
@@ -59,12 +73,8 @@ std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const s
   m.options.sigma_px = name == kOracle ? kOracleSigmaPx : kOracleIntSigmaPx;
   m.next_initial = prior;
   if (name != kOracle && name != kOracleInt) {
-    std::string err, bad_key;
-    m.detector = CreateDetector(name, DetectorParamsFor(scene, name), &err, &bad_key);
-    if (!m.detector) {
-      *error = "detector " + name + ": " + (bad_key.empty() ? "" : bad_key + ": ") + err;
-      return nullptr;
-    }
+    m.detector = SceneDetector(scene, name, error);
+    if (!m.detector) return nullptr;
     m.options.sigma_px = m.detector->nominal_sigma_px();
   }
   m.estimator =
@@ -95,12 +105,8 @@ std::unique_ptr<DetectorChain> DetectorChain::CreateRecorded(const Scene& scene,
                                                              const Pose& prior,
                                                              const Calibration* calibration,
                                                              std::string* error) {
-  std::string err, bad_key;
-  auto detector = CreateDetector(name, DetectorParamsFor(scene, name), &err, &bad_key);
-  if (!detector) {
-    *error = "detector " + name + ": " + (bad_key.empty() ? "" : bad_key + ": ") + err;
-    return nullptr;
-  }
+  auto detector = SceneDetector(scene, name, error);
+  if (!detector) return nullptr;
   auto c = CreateExternal(scene, name, prior);
   c->impl_->detector = std::move(detector);
   c->impl_->undistort = calibration;

@@ -149,7 +149,8 @@ std::string CollectRows(FrameSource* source, const std::vector<DetectorChain*>& 
   return RunPipeline(source, chains, options, run, &sink);
 }
 
-std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult* result) {
+std::string RunRenderedSweep(const Scene& scene, const SweepConfig& config, RowSink* sink,
+                             std::string* context) {
   if (config.jobs < 1) return "--jobs: expected at least 1";
   const std::vector<int> frames = FramesOrAll(scene, config.frames);
   std::vector<std::unique_ptr<DetectorChain>> owned;
@@ -160,12 +161,20 @@ std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult*
   source_options.frames = frames;
   auto source = RenderedSource::Create(scene, source_options, &err);
   if (!source) return err;
+  *context = source->Description();
   std::vector<DetectorChain*> chains;
   for (auto& c : owned) chains.push_back(c.get());
   PipelineOptions run;
   run.jobs = config.jobs;
   run.progress = config.progress;
-  return CollectRows(source.get(), chains, EstimatorOptions(scene), run, result);
+  return RunPipeline(source.get(), chains, EstimatorOptions(scene), run, sink);
+}
+
+std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult* result) {
+  result->rows.clear();
+  result->truth_csv = TruthCsvHeader("visible");
+  CollectingSink sink(result, true);
+  return RunRenderedSweep(scene, config, &sink, &result->context);
 }
 
 int DefaultJobs() { return std::max(1u, std::thread::hardware_concurrency()); }

@@ -61,7 +61,12 @@ std::string CollectRows(FrameSource* source, const std::vector<DetectorChain*>& 
 // The chains of a sweep, each from the prior of the first frame. "" or the error.
 std::string CreateChains(const Scene& scene, const std::vector<std::string>& detectors,
                          const Pose& prior, std::vector<std::unique_ptr<DetectorChain>>* chains);
-// "" on success, else a one-line error.
+// The rendered frames of config.frames (all when empty) through one chain per detector, each from
+// the prior of the first frame, into `sink`; *context: the GL renderer's description. "" or a
+// one-line error.
+std::string RunRenderedSweep(const Scene& scene, const SweepConfig& config, RowSink* sink,
+                             std::string* context);
+// RunRenderedSweep into memory. "" on success, else a one-line error.
 std::string RunSweep(const Scene& scene, const SweepConfig& config, SweepResult* result);
 
 // The default of `--jobs`: the number of cores.

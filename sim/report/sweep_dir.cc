@@ -4,7 +4,6 @@
 
 #include "mvrp_git_commit.h"  // generated at build time (sim/git_commit.cmake)
 
-#include <algorithm>
 #include <cctype>
 
 #include "sim/scene/scene.h"
@@ -55,6 +54,7 @@ SweepDirWriter::SweepDirWriter(const StagedDir& staged, SweepDirSpec spec)
     auto t = std::make_unique<Tum>();
     t->mvrp = open("trajectory_" + FileSafe(d) + ".tum", TumHeader());
     t->pnp = open("trajectory_" + FileSafe(d) + "_solvepnp.tum", TumHeader());
+    tum_index_.emplace(d, tum_.size());
     tum_.push_back(std::move(t));
   }
 }
@@ -83,9 +83,9 @@ std::string SweepDirWriter::Add(const SourceFrame& f, const std::vector<FrameRow
   }
   frames_csv_->Append(estimates_ ? estimates_->Apply(text_) : text_);
   for (const FrameRow& r : rows) {
-    const size_t d = std::find(spec_.detectors.begin(), spec_.detectors.end(), r.detector) -
-                     spec_.detectors.begin();
-    if (d == spec_.detectors.size()) continue;
+    const auto it = tum_index_.find(r.detector);
+    if (it == tum_index_.end()) continue;
+    const size_t d = it->second;
     text_.clear();
     AppendTumLine(r.frame, r.estimate, &text_);
     (r.estimator == EstimatorKind::kMvrp ? tum_[d]->mvrp : tum_[d]->pnp)->Append(text_);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <map>
 #include <memory>
 
 #include "sim/pipeline/sweep.h"
@@ -40,6 +41,8 @@ class SweepDirWriter : public RowSink {
   // Closes the streams and writes scene.json, the summaries and the plots. "" or a one-line error;
   // the plot script's failure says so ("interrupted while plotting ..." when interrupted).
   std::string Finish();
+  // What the frames came from (scene.json), when it is known only once the run has started.
+  void set_renderer(std::string renderer) { spec_.renderer = std::move(renderer); }
   int frames() const { return frames_; }  // frames added
   int bad() const { return bad_; }        // of which marked bad
 
@@ -48,7 +51,8 @@ class SweepDirWriter : public RowSink {
   const StagedDir& staged_;
   SweepDirSpec spec_;
   std::unique_ptr<StreamFile> frames_csv_, truth_csv_, inputs_csv_, truth_tum_;
-  std::vector<std::unique_ptr<Tum>> tum_;  // parallel to spec_.detectors
+  std::vector<std::unique_ptr<Tum>> tum_;    // parallel to spec_.detectors
+  std::map<std::string, size_t> tum_index_;  // detector name -> its tum_ entry
   std::unique_ptr<CsvColumnFilter> estimates_;
   SummaryAccumulator summary_;
   std::string text_;

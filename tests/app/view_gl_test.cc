@@ -71,6 +71,71 @@ int CountNear(const cv::Mat& img, const Eigen::Vector2d& uv, double r0, double r
   return n;
 }
 
+// A truth ring around every visible beacon's projection (below the text bar), in a colour the
+// rendered frame itself does not have there.
+void ExpectTruthRings(const cv::Mat& shot, const cv::Mat& reference,
+                      const std::vector<BeaconTruth>& truth, const OverlayStyle& style) {
+  const int bar = style.bar_height_px;
+  int rings = 0;
+  for (const auto& t : truth) {
+    if (!t.visible || t.uv.y() < bar + style.ring_radius_px + 2) continue;
+    ++rings;
+    EXPECT_GT(
+        CountNear(shot, t.uv, style.ring_radius_px - 1.5, style.ring_radius_px + 1.5, style.truth),
+        8)
+        << "no truth ring at " << t.uv.transpose();
+    EXPECT_EQ(CountNear(reference, t.uv, 0, style.ring_radius_px + 1.5, style.truth), 0)
+        << "the rendered frame has the ring colour itself";
+  }
+  EXPECT_GE(rings, 3);
+}
+
+// An extracted-point dot at (most of) the detected points.
+void ExpectPointDots(const cv::Mat& shot, const std::vector<Eigen::Vector2d>& points,
+                     const OverlayStyle& style) {
+  const int bar = style.bar_height_px;
+  int dots = 0, below_bar = 0;
+  for (const auto& p : points) {
+    if (p.y() < bar + 3) continue;
+    ++below_bar;
+    dots += CountNear(shot, p, 0, 1.5, style.extracted) > 0;
+  }
+  EXPECT_GT(below_bar, 0);
+  EXPECT_GE(dots * 4, below_bar * 3) << dots << " of " << below_bar << " points have a dot";
+}
+
+// The dark bar with the text.
+void ExpectTextBar(const cv::Mat& shot, const OverlayStyle& style) {
+  const int bar = style.bar_height_px;
+  int dark = 0;
+  for (int v = 0; v < bar; ++v)
+    for (int u = 0; u < shot.cols; ++u) dark += Is(shot.at<cv::Vec3b>(v, u), style.bar);
+  EXPECT_GT(dark, bar * shot.cols / 2);
+}
+
+// Away from every point the rendered frame shows through unchanged.
+void ExpectUnchangedAwayFromPoints(const cv::Mat& shot, const cv::Mat& reference,
+                                   const std::vector<BeaconTruth>& truth,
+                                   const std::vector<Eigen::Vector2d>& points,
+                                   const OverlayStyle& style) {
+  const int bar = style.bar_height_px;
+  int far = 0, same = 0;
+  for (int v = bar; v < shot.rows; ++v)
+    for (int u = 0; u < shot.cols; ++u) {
+      const Eigen::Vector2d q(u, v);
+      bool near = false;
+      for (const auto& t : truth) near = near || (t.in_view && (t.uv - q).norm() < 12);
+      for (const auto& p : points) near = near || (p - q).norm() < 12;
+      if (near) continue;
+      ++far;
+      const cv::Vec3b a = shot.at<cv::Vec3b>(v, u), b = reference.at<cv::Vec3b>(v, u);
+      same +=
+          std::abs(a[0] - b[0]) <= 2 && std::abs(a[1] - b[1]) <= 2 && std::abs(a[2] - b[2]) <= 2;
+    }
+  EXPECT_GT(far, shot.rows * shot.cols / 2);
+  EXPECT_GE(same, 0.99 * far) << same << " of " << far << " far pixels keep the rendered colours";
+}
+
 TEST(ViewGl, ScreenshotsDrawTheOverlaysWhereThePointsAre) {
   if (!HaveXvfbRun()) GTEST_SKIP() << "xvfb-run is not installed";
   const fs::path dir = fs::temp_directory_path() / ("mvrp_view_gl_" + std::to_string(::getpid()));
@@ -95,7 +160,6 @@ TEST(ViewGl, ScreenshotsDrawTheOverlaysWhereThePointsAre) {
   auto chain = DetectorChain::Create(scene, "fast", PriorPose(scene, scene.trajectory[0]), &e);
   ASSERT_TRUE(chain) << e;
   const OverlayStyle style;
-  const int bar = style.bar_height_px;
   for (int f : frames) {
     SCOPED_TRACE("frame " + std::to_string(f));
     char name[32];
@@ -116,49 +180,10 @@ TEST(ViewGl, ScreenshotsDrawTheOverlaysWhereThePointsAre) {
     cv::Mat reference;
     cv::cvtColor(rendered.rgb, reference, cv::COLOR_RGB2BGR);
 
-    // A truth ring around every visible beacon's projection (below the text bar).
-    int rings = 0;
-    for (const auto& t : truth) {
-      if (!t.visible || t.uv.y() < bar + style.ring_radius_px + 2) continue;
-      ++rings;
-      EXPECT_GT(CountNear(shot, t.uv, style.ring_radius_px - 1.5, style.ring_radius_px + 1.5,
-                          style.truth),
-                8)
-          << "no truth ring at " << t.uv.transpose();
-      EXPECT_EQ(CountNear(reference, t.uv, 0, style.ring_radius_px + 1.5, style.truth), 0)
-          << "the rendered frame has the ring colour itself";
-    }
-    EXPECT_GE(rings, 3);
-    // An extracted-point dot at (most of) the detected points.
-    int dots = 0, below_bar = 0;
-    for (const auto& p : points) {
-      if (p.y() < bar + 3) continue;
-      ++below_bar;
-      dots += CountNear(shot, p, 0, 1.5, style.extracted) > 0;
-    }
-    EXPECT_GT(below_bar, 0);
-    EXPECT_GE(dots * 4, below_bar * 3) << dots << " of " << below_bar << " points have a dot";
-    // The dark bar with the text.
-    int dark = 0;
-    for (int v = 0; v < bar; ++v)
-      for (int u = 0; u < shot.cols; ++u) dark += Is(shot.at<cv::Vec3b>(v, u), style.bar);
-    EXPECT_GT(dark, bar * shot.cols / 2);
-    // Away from every point the rendered frame shows through unchanged.
-    int far = 0, same = 0;
-    for (int v = bar; v < shot.rows; ++v)
-      for (int u = 0; u < shot.cols; ++u) {
-        const Eigen::Vector2d q(u, v);
-        bool near = false;
-        for (const auto& t : truth) near = near || (t.in_view && (t.uv - q).norm() < 12);
-        for (const auto& p : points) near = near || (p - q).norm() < 12;
-        if (near) continue;
-        ++far;
-        const cv::Vec3b a = shot.at<cv::Vec3b>(v, u), b = reference.at<cv::Vec3b>(v, u);
-        same +=
-            std::abs(a[0] - b[0]) <= 2 && std::abs(a[1] - b[1]) <= 2 && std::abs(a[2] - b[2]) <= 2;
-      }
-    EXPECT_GT(far, shot.rows * shot.cols / 2);
-    EXPECT_GE(same, 0.99 * far) << same << " of " << far << " far pixels keep the rendered colours";
+    ExpectTruthRings(shot, reference, truth, style);
+    ExpectPointDots(shot, points, style);
+    ExpectTextBar(shot, style);
+    ExpectUnchangedAwayFromPoints(shot, reference, truth, points, style);
   }
   fs::remove_all(dir);
 }
