@@ -52,7 +52,7 @@ int RunEstimateCommand(const EstimateCommandOptions& o) {
   PointsSource source(scene, frames, points, visible, o.has_min_score ? o.min_score : -1e300,
                       "external points: " + o.points);
   auto chain = DetectorChain::CreateExternal(scene, o.detector,
-                                             PriorPose(scene, scene.trajectory[frames.front()]));
+                                             StartPose(scene, scene.trajectory[frames.front()]));
   SweepDirSpec spec;
   spec.scene = &scene;
   spec.detectors = {o.detector};

@@ -55,7 +55,7 @@ std::string ParseRecordedDetectors(const std::string& text, std::vector<std::str
 // Reads the calibration (which replaces the scene's camera; the pitch and beacons stay the
 // scene's), the truth, the visibility and the prior, and opens the frames. "" or the error.
 std::string ReadRunInputs(const RunCommandOptions& o, Scene* scene, RecordedConfig* config,
-                          std::vector<std::string>* detectors, Pose* prior,
+                          std::vector<std::string>* detectors, std::optional<Pose>* prior,
                           std::unique_ptr<ImageReader>* reader) {
   if (std::string e = ParseRecordedDetectors(o.detectors, detectors); !e.empty()) return e;
   if (o.output.out.empty()) return "--out DIR is required";
@@ -72,11 +72,16 @@ std::string ReadRunInputs(const RunCommandOptions& o, Scene* scene, RecordedConf
       return e;
   }
   if (!o.prior.empty()) {
-    if (std::string e = ParsePrior(o.prior, prior); !e.empty()) return e;
+    Pose given;
+    if (std::string e = ParsePrior(o.prior, &given); !e.empty()) return e;
+    *prior = given;
   } else if (!config->truth.empty()) {
-    *prior = PriorPose(*scene, config->truth.front());  // as the sweep: truth + GPS/INS noise
+    *prior = StartPose(*scene, config->truth.front());  // as the sweep: truth + GPS/INS noise
   } else {
-    return "--prior x,y,z,psi,theta,phi is required without --truth";
+    // No prior and no truth: acquisition from the first frame (estimator/acquisition.h).
+    scene->prior.source = PriorSource::kNone;
+    scene->acquisition.enabled = true;
+    prior->reset();
   }
   std::string err;
   *reader = ImageReader::Open(o.input, &err);
@@ -95,7 +100,7 @@ int RunRecordedCommand(const RunCommandOptions& o) {
   if (!LoadSceneOrReport(o.scene.scene, o.scene.overrides, &scene)) return kExitBadInput;
   RecordedConfig config;
   std::vector<std::string> detectors;
-  Pose prior;
+  std::optional<Pose> prior;
   std::unique_ptr<ImageReader> reader;
   if (std::string e = ReadRunInputs(o, &scene, &config, &detectors, &prior, &reader); !e.empty())
     return ReportBadInput("run", e);

@@ -179,6 +179,8 @@ const char* ToString(FrameStatus s) {
       return "inconsistent";
     case FrameStatus::kUnavailable:
       return "unavailable";
+    case FrameStatus::kAmbiguous:
+      return "ambiguous";
   }
   return "?";
 }

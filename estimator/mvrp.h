@@ -99,8 +99,18 @@ std::string SetMvrpOption(MvrpOptions* o, const std::string& key, double value);
 // Every resolved value by key.
 std::map<std::string, double> MvrpOptionValues(const MvrpOptions& o);
 
-enum class FrameStatus { kOk, kLost, kDiverged, kUnchecked, kInconsistent, kUnavailable };
-// "ok", "lost", "diverged", "unchecked", "inconsistent", "unavailable"
+// kAmbiguous: acquisition (estimator/acquisition.h) found two different poses that both pass the
+// residual test (the symmetric layout's mirror): never ok, never chained.
+enum class FrameStatus {
+  kOk,
+  kLost,
+  kDiverged,
+  kUnchecked,
+  kInconsistent,
+  kUnavailable,
+  kAmbiguous
+};
+// "ok", "lost", "diverged", "unchecked", "inconsistent", "unavailable", "ambiguous"
 const char* ToString(FrameStatus s);
 // Whether a solution may start the next frame (the chain's initial value): ok, unavailable and
 // unchecked (consistent or uncheckable solutions, as the paper's rule chained them), not lost,

@@ -300,11 +300,11 @@ class PyChain {
       : scene_(std::move(scene)) {
     const Scene& sc = scene_->scene;
     if (sc.trajectory.empty()) throw py::value_error("the scene has no frames");
-    const Pose p =
+    const std::optional<Pose> p =
         prior.is_none()
-            ? PriorPose(sc, sc.trajectory[0])
-            : PoseFrom(
-                  prior.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>());
+            ? StartPose(sc, sc.trajectory[0])
+            : std::optional<Pose>(PoseFrom(
+                  prior.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>()));
     std::string err;
     chain_ = DetectorChain::Create(sc, detector, p, &err);
     if (!chain_) throw py::value_error("detector " + detector + ": " + err);
@@ -394,7 +394,8 @@ void BindScene(py::module_& m) {
           [](const PyScene& s, int frame) {
             if (frame < 0 || frame >= static_cast<int>(s.scene.trajectory.size()))
               throw py::index_error("frame out of range");
-            return Vector6(PriorPose(s.scene, s.scene.trajectory[frame]));
+            const auto p = StartPose(s.scene, s.scene.trajectory[frame]);
+            return p ? py::object(Vector6(*p)) : py::object(py::none());
           },
           py::arg("frame") = 0,
           "the sweep's GPS/INS prior for a chain starting at `frame` (truth + seeded noise)")

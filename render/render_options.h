@@ -68,9 +68,12 @@ struct LightSpec {
 };
 // A beacon that misbehaves: failed (no light: not drawn, visible = 0 in the truth) or flickering
 // (radiance scaled by 1 - depth (0.5 + 0.5 sin(2 pi flicker_hz t)); still a visible beacon).
+// A fault may be limited to a window of trajectory frames [first_frame, last_frame] (an outage:
+// every beacon failed for a stretch of the approach, e.g. scenes/dropout.yaml).
 struct BeaconFault {
   int beacon = 0;  // index into the scene's beacon list
   bool failed = true;
+  int first_frame = 0, last_frame = 2147483647;
   double flicker_hz = 0;
   double depth = 1.0;
 };

@@ -154,7 +154,7 @@ Viewer::Track* Viewer::TrackFor(const std::string& name, std::string* error) {
   if (i == detectors_.size()) return nullptr;
   if (!tracks_[i]) {
     auto t = std::make_unique<Track>();
-    t->chain = DetectorChain::Create(scene_, name, PriorPose(scene_, scene_.trajectory[0]), error);
+    t->chain = DetectorChain::Create(scene_, name, StartPose(scene_, scene_.trajectory[0]), error);
     if (!t->chain) return nullptr;
     tracks_[i] = std::move(t);
   }

@@ -32,6 +32,11 @@ Pose PriorPose(const Scene& scene, const Pose& truth) {
   return Pose::FromVector(v);
 }
 
+std::optional<Pose> StartPose(const Scene& scene, const Pose& truth) {
+  if (scene.prior.source == PriorSource::kNone) return std::nullopt;
+  return PriorPose(scene, truth);
+}
+
 struct DetectorChain::Impl {
   const Calibration* undistort = nullptr;  // CreateRecorded
   const Scene* scene = nullptr;
@@ -39,9 +44,16 @@ struct DetectorChain::Impl {
   std::unique_ptr<MvrpEstimator> estimator;
   std::unique_ptr<Detector> detector;  // null for the oracles
   Pose next_initial;
+  bool has_start = true;         // next_initial exists (a prior, or a usable estimate)
   int frames_since_trusted = 1;  // frames since next_initial was estimated
   std::vector<FeaturePoint> points;
   bool external = false;  // CreateExternal
+  // Acquisition (null when off).
+  std::unique_ptr<Acquirer> acquirer;
+  std::optional<AttitudePrior> ins;  // the prior's attitude, for the first frame only
+  bool locked = false;
+  int unusable_run = 0;       // frames in a row without a usable result
+  std::vector<double> scores;  // per extracted point (empty: given order)
 };
 
 namespace {
@@ -63,7 +75,8 @@ DetectorChain::~DetectorChain() = default;
 double DetectorChain::sigma_px() const { return impl_->options.sigma_px; }
 
 std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const std::string& name,
-                                                     const Pose& prior, std::string* error) {
+                                                     const std::optional<Pose>& prior,
+                                                     std::string* error) {
   std::unique_ptr<DetectorChain> c(new DetectorChain);
   c->name_ = name;
   c->impl_ = std::make_unique<Impl>();
@@ -71,7 +84,25 @@ std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const s
   m.scene = &scene;
   m.options = EstimatorOptions(scene);
   m.options.sigma_px = name == kOracle ? kOracleSigmaPx : kOracleIntSigmaPx;
-  m.next_initial = prior;
+  m.has_start = prior.has_value();
+  if (prior) m.next_initial = *prior;
+  if (scene.acquisition.enabled) {
+    std::string err;
+    m.acquirer = std::make_unique<Acquirer>(scene.intrinsics, scene.pitch_deg, scene.beacons,
+                                            scene.acquisition, &err);
+    if (!err.empty()) {
+      *error = err;
+      return nullptr;
+    }
+    if (prior) {
+      AttitudePrior a;
+      a.psi = prior->psi;
+      a.theta = prior->theta;
+      a.phi = prior->phi;
+      for (int i = 0; i < 3; ++i) a.sigma_deg[i] = scene.prior.sigma[3 + i];
+      m.ins = a;
+    }
+  }
   if (name != kOracle && name != kOracleInt) {
     m.detector = SceneDetector(scene, name, error);
     if (!m.detector) return nullptr;
@@ -84,9 +115,10 @@ std::unique_ptr<DetectorChain> DetectorChain::Create(const Scene& scene, const s
 
 std::unique_ptr<DetectorChain> DetectorChain::CreateExternal(const Scene& scene,
                                                              const std::string& name,
-                                                             const Pose& prior) {
+                                                             const std::optional<Pose>& prior) {
   std::string err;
   auto c = Create(scene, kOracle, prior, &err);  // the oracles have no detector
+  if (!c) return nullptr;  // acquisition refused the layout (checked on load already)
   c->name_ = name;
   Impl& m = *c->impl_;
   m.external = true;
@@ -102,7 +134,7 @@ std::unique_ptr<DetectorChain> DetectorChain::CreateExternal(const Scene& scene,
 
 std::unique_ptr<DetectorChain> DetectorChain::CreateRecorded(const Scene& scene,
                                                              const std::string& name,
-                                                             const Pose& prior,
+                                                             const std::optional<Pose>& prior,
                                                              const Calibration* calibration,
                                                              std::string* error) {
   auto detector = SceneDetector(scene, name, error);
@@ -117,6 +149,7 @@ const ChainFrame& DetectorChain::StepPoints(const std::vector<Eigen::Vector2d>& 
                                             const std::vector<BeaconTruth>& truth, double t_fe_ms) {
   frame_.extracted = points;
   frame_.t_fe_ms = t_fe_ms;
+  impl_->scores.clear();
   return Estimate(truth);
 }
 
@@ -133,12 +166,26 @@ void DetectorChain::Extract(const cv::Mat& v, const std::vector<BeaconTruth>& tr
   ChainFrame& f = frame_;
   f.extracted.clear();
   f.t_fe_ms = 0;
+  m.scores.clear();
   if (m.detector) {
     const auto t0 = Clock::now();
     m.detector->Detect(v, &m.points);
     for (const auto& p : m.points) f.extracted.emplace_back(p.pt.x, p.pt.y);
     if (m.undistort) UndistortToPinhole(*m.undistort, &f.extracted);
     f.t_fe_ms = Ms(Clock::now() - t0);
+    if (m.acquirer && v.type() == CV_8UC1) {
+      // Brightness first (the V channel's peak around the point), then the detector's order.
+      const int n = static_cast<int>(m.points.size());
+      for (int i = 0; i < n; ++i) {
+        const int x = static_cast<int>(std::lround(m.points[i].pt.x));
+        const int y = static_cast<int>(std::lround(m.points[i].pt.y));
+        int peak = 0;
+        for (int yy = std::max(0, y - 1); yy <= std::min(v.rows - 1, y + 1); ++yy)
+          for (int xx = std::max(0, x - 1); xx <= std::min(v.cols - 1, x + 1); ++xx)
+            peak = std::max(peak, static_cast<int>(v.at<unsigned char>(yy, xx)));
+        m.scores.push_back(peak + 1.0 - static_cast<double>(i) / n);
+      }
+    }
   } else if (!m.external) {
     for (const auto& t : truth)
       if (t.visible)
@@ -164,17 +211,62 @@ const ChainFrame& DetectorChain::Estimate(const std::vector<BeaconTruth>& truth)
       }
     f.n_miss += !found;
   }
-  f.initial = m.next_initial;
-  f.mvrp = m.estimator->Estimate(f.extracted, f.initial, m.frames_since_trusted);
+  f.initial = m.has_start ? m.next_initial : Pose();
+  f.has_estimate = m.has_start;
+  f.acquisition_ran = f.acquired = f.acq_budget_spent = false;
+  f.acq_hypotheses = 0;
+  f.t_acq_ms = 0;
+  if (m.has_start) {
+    f.mvrp = m.estimator->Estimate(f.extracted, f.initial, m.frames_since_trusted);
+  } else {
+    f.mvrp = FrameEstimate();
+    f.mvrp.pose = f.initial;
+  }
+  MaybeAcquire();
   f.pnp = SolvePnpEstimate(m.scene->intrinsics, m.scene->pitch_deg, m.scene->beacons, f.extracted,
-                           f.mvrp.pairs, f.initial, m.options, m.frames_since_trusted);
+                           f.mvrp.pairs, f.initial, m.options,
+                           f.acquired ? 1 : m.frames_since_trusted);
   if (UsableAsInitialValue(f.mvrp.status)) {
     m.next_initial = f.mvrp.pose;
+    m.has_start = true;
     m.frames_since_trusted = 1;
+    m.unusable_run = 0;
+    if (f.mvrp.status == FrameStatus::kOk) m.locked = true;
   } else {
     ++m.frames_since_trusted;  // the initial value is carried forward; the truth moves on
+    if (++m.unusable_run >= m.scene->acquisition.after_frames) m.locked = false;
   }
+  m.ins.reset();  // the INS attitude is the first frame's prior only
   return f;
+}
+
+void DetectorChain::MaybeAcquire() {
+  Impl& m = *impl_;
+  ChainFrame& f = frame_;
+  if (!m.acquirer) return;
+  const FrameStatus tracked = f.mvrp.status;
+  const bool usable = m.has_start && UsableAsInitialValue(tracked);
+  const bool run = !m.has_start || (!m.locked && tracked != FrameStatus::kOk) ||
+                   (m.locked && !usable && m.unusable_run + 1 >= m.scene->acquisition.after_frames);
+  if (!run) return;
+  const AcquiredEstimate a =
+      m.acquirer->Acquire(*m.estimator, f.extracted, m.scores, m.ins ? &*m.ins : nullptr);
+  f.acquisition_ran = true;
+  f.acq_hypotheses = a.search.hypotheses;
+  f.acq_budget_spent = a.search.budget_spent;
+  f.t_acq_ms = a.t_ms;
+  const FrameStatus got = a.estimate.status;
+  const bool take = !m.has_start ||
+                    (got == FrameStatus::kOk && tracked != FrameStatus::kOk) ||
+                    (UsableAsInitialValue(got) && !usable) ||
+                    (got == FrameStatus::kAmbiguous && !usable);
+  if (!take) return;
+  f.acquired = a.search.found;
+  f.has_estimate = a.search.found || m.has_start;
+  if (a.search.found) {
+    f.mvrp = a.estimate;
+    f.initial = a.search.pose;
+  }
 }
 
 std::vector<std::string> AllDetectorNames() {

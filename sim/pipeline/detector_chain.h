@@ -11,12 +11,24 @@
 // detector's nominal sigma_px (vision/detector.h; oracle 0.01 px, oracle-int 1/sqrt(12) px, the
 // rounding's).
 //
-// A chain consumes one SourceFrame at a time (sim/pipeline/frame_source.h): this is where an
-// acquisition stage or a filter plugs in.
+// A chain consumes one SourceFrame at a time (sim/pipeline/frame_source.h).
+//
+// Acquisition (estimator/acquisition.h; scene section `acquisition:`, on by default exactly when
+// prior.source is none). The chain is `locked` after an ok frame and loses the lock after
+// acquisition.after_frames frames in a row without a usable result. Acquisition runs on a frame
+// when there is no start at all (no prior, nothing usable yet), or the chain is not locked and the
+// tracked result is not ok, or it is locked and the tracked result is the after_frames-th unusable
+// one in a row. The acquired estimate replaces the tracked one when it is ok and the tracked one is
+// not, or it is usable and the tracked one is not (so a tracked solution that fails the integrity
+// test gives way to an acquired one that passes), or there was no start. The first frame's
+// acquisition takes the prior's attitude (an INS attitude) when there is a prior. Points are
+// ranked for acquisition by the V channel's peak in the 3x3 pixels around them (brightness), then
+// by the detector's own order (its response); given points keep their order.
 #pragma once
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -32,12 +44,20 @@ struct SourceFrame;
 
 // The §4.3 prior for the first frame: truth plus the scene's seeded GPS/INS noise.
 Pose PriorPose(const Scene& scene, const Pose& truth);
+// The start of a chain: PriorPose under prior.source truth_noise, nothing under none.
+std::optional<Pose> StartPose(const Scene& scene, const Pose& truth);
 
 // What one chain made of one frame.
 struct ChainFrame {
   std::vector<Eigen::Vector2d> extracted;  // the detector's points (or the oracle's, or given)
-  Pose initial;                            // the estimate chain's value going in
+  Pose initial;                            // the estimate chain's value going in (or acquisition's)
   FrameEstimate mvrp, pnp;
+  bool has_estimate = true;  // false: no start and acquisition found nothing (no pose at all)
+  bool acquisition_ran = false;
+  bool acquired = false;     // the estimate came from acquisition
+  int acq_hypotheses = 0;    // P3P calls of this frame's acquisition
+  bool acq_budget_spent = false;
+  double t_acq_ms = 0;
   int n_visible = 0, n_miss = 0;
   double t_fe_ms = 0;
 };
@@ -47,17 +67,18 @@ class DetectorChain {
   // nullptr and *error when the detector name or its parameters are invalid. The scene is
   // referenced, not copied: it must outlive the chain.
   static std::unique_ptr<DetectorChain> Create(const Scene& scene, const std::string& name,
-                                               const Pose& prior, std::string* error);
+                                               const std::optional<Pose>& prior,
+                                               std::string* error);
   // A chain named `name` whose points come from outside (an external detector's CSV): Step takes
   // the frame's given points. Its nominal pixel noise is the scene's detectors.NAME.sigma_px, else
   // the registry's default by name (1 px for a name the registry does not know).
   static std::unique_ptr<DetectorChain> CreateExternal(const Scene& scene, const std::string& name,
-                                                       const Pose& prior);
+                                                       const std::optional<Pose>& prior);
   // A built-in detector on recorded frames: its points are undistorted to the calibration's
   // pinhole K (cv::undistortPoints) before the estimator sees them; the pixel noise is chosen as
   // for CreateExternal. `calibration` must outlive the chain.
   static std::unique_ptr<DetectorChain> CreateRecorded(const Scene& scene, const std::string& name,
-                                                       const Pose& prior,
+                                                       const std::optional<Pose>& prior,
                                                        const Calibration* calibration,
                                                        std::string* error);
   ~DetectorChain();
@@ -76,6 +97,8 @@ class DetectorChain {
   struct Impl;
   DetectorChain() = default;
   void Extract(const cv::Mat& v, const std::vector<BeaconTruth>& truth);
+  // The acquisition rule above, after the tracked estimate of this frame.
+  void MaybeAcquire();
   const ChainFrame& Estimate(const std::vector<BeaconTruth>& truth);
   std::string name_;
   std::unique_ptr<Impl> impl_;

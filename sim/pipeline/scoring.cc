@@ -87,6 +87,11 @@ void AppendFrameRows(const SourceFrame& in, const DetectorChain& chain, const Ch
     r.pixel_err_sq_sum = err_sq;
     r.pixel_err_count = err_n;
     r.crb_unit_sigma = in.crb;
+    r.has_estimate = cf.has_estimate;
+    r.acquisition_ran = cf.acquisition_ran;
+    r.acquired = cf.acquired;
+    r.acq_hypotheses = cf.acq_hypotheses;
+    r.t_acq_ms = cf.t_acq_ms;
     ScoreIntegrity(*e, options, &r);
     out->push_back(std::move(r));
   }

@@ -52,6 +52,13 @@ struct FrameRow {
   // protection level; misleading: `ok` with an error beyond its alert limit.
   double pos_error_m = 0, att_error_deg = 0, nees = 0;
   bool hmi = false, misleading = false;
+  // Acquisition (sim/pipeline/detector_chain.h): whether there is an estimate at all (false: no
+  // start and nothing acquired; the estimate and error cells are empty), whether acquisition ran
+  // on this frame and whether the estimate came from it, its P3P calls and time.
+  bool has_estimate = true;
+  bool acquisition_ran = false, acquired = false;
+  int acq_hypotheses = 0;
+  double t_acq_ms = 0;
 };
 
 // The Cramér–Rao standard deviations (unit pixel sigma) at the truth with the visible beacons;

@@ -110,7 +110,8 @@ std::string RunPipeline(FrameSource* source, const std::vector<DetectorChain*>& 
 }
 
 std::string CreateChains(const Scene& scene, const std::vector<std::string>& detectors,
-                         const Pose& prior, std::vector<std::unique_ptr<DetectorChain>>* chains) {
+                         const std::optional<Pose>& prior,
+                         std::vector<std::unique_ptr<DetectorChain>>* chains) {
   chains->clear();
   std::string err;
   for (const auto& name : detectors) {
@@ -155,7 +156,7 @@ std::string RunRenderedSweep(const Scene& scene, const SweepConfig& config, RowS
   const std::vector<int> frames = FramesOrAll(scene, config.frames);
   std::vector<std::unique_ptr<DetectorChain>> owned;
   std::string err = CreateChains(scene, config.detectors,
-                                 PriorPose(scene, scene.trajectory[frames.front()]), &owned);
+                                 StartPose(scene, scene.trajectory[frames.front()]), &owned);
   if (!err.empty()) return err;
   RenderedSourceOptions source_options;
   source_options.frames = frames;

@@ -60,7 +60,8 @@ std::string CollectRows(FrameSource* source, const std::vector<DetectorChain*>& 
                         SweepResult* result);
 // The chains of a sweep, each from the prior of the first frame. "" or the error.
 std::string CreateChains(const Scene& scene, const std::vector<std::string>& detectors,
-                         const Pose& prior, std::vector<std::unique_ptr<DetectorChain>>* chains);
+                         const std::optional<Pose>& prior,
+                         std::vector<std::unique_ptr<DetectorChain>>* chains);
 // The rendered frames of config.frames (all when empty) through one chain per detector, each from
 // the prior of the first frame, into `sink`; *context: the GL renderer's description. "" or a
 // one-line error.

@@ -13,8 +13,8 @@ const char* FramesCsvHeader() {
          "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,sigma_"
          "px,"
          "sigma_x,sigma_y,sigma_z,sigma_psi,sigma_theta,sigma_phi,chi2,chi2_dof,chi2_threshold,"
-         "pl_pos_m,pl_att_deg,excluded,pos_error_m,att_error_deg,nees,hmi,misleading,t_fe_ms,"
-         "t_match_ms,t_lm_ms\n";
+         "pl_pos_m,pl_att_deg,excluded,pos_error_m,att_error_deg,nees,hmi,misleading,acquisition,"
+         "acq_hypotheses,t_fe_ms,t_match_ms,t_lm_ms,t_acq_ms\n";
 }
 
 void AppendFramesCsvRow(const FrameRow& r, std::string* out) {
@@ -25,13 +25,15 @@ void AppendFramesCsvRow(const FrameRow& r, std::string* out) {
   };
 
   const auto t = clean(r.truth.Vector(), 1e4), e = clean(r.estimate.Vector(), 1e6);
-  AppendFormat(
-      out,
-      "%d,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,%d,%d,%d,%d,"
-      "%.4f,%d,%s,",
-      r.frame, r.detector.c_str(), ToString(r.estimator), t[0], t[1], t[2], t[3], t[4], t[5], e[0],
-      e[1], e[2], e[3], e[4], e[5], r.n_visible, r.n_extracted, r.n_miss, r.n_matched, r.n_rejected,
-      r.reproj_rms_px, r.iterations, ToString(r.status));
+  AppendFormat(out, "%d,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,", r.frame, r.detector.c_str(),
+               ToString(r.estimator), t[0], t[1], t[2], t[3], t[4], t[5]);
+  // No estimate at all (no prior, nothing acquired yet): empty cells.
+  if (r.has_estimate)
+    AppendFormat(out, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", e[0], e[1], e[2], e[3], e[4], e[5]);
+  else
+    *out += ",,,,,,";
+  AppendFormat(out, "%d,%d,%d,%d,%d,%.4f,%d,%s,", r.n_visible, r.n_extracted, r.n_miss,
+               r.n_matched, r.n_rejected, r.reproj_rms_px, r.iterations, ToString(r.status));
   // Integrity; the covariance's cells are empty without one.
   const auto sd = clean(r.sigma, 1e6);
   AppendFormat(out, "%.4f,", r.sigma_px);
@@ -45,11 +47,15 @@ void AppendFramesCsvRow(const FrameRow& r, std::string* out) {
   else
     *out += ",,";
   for (size_t i = 0; i < r.excluded.size(); ++i) AppendFormat(out, i ? ";%d" : "%d", r.excluded[i]);
-  AppendFormat(out, ",%.6f,%.6f,", r.pos_error_m + 0.0, r.att_error_deg + 0.0);
+  if (r.has_estimate)
+    AppendFormat(out, ",%.6f,%.6f,", r.pos_error_m + 0.0, r.att_error_deg + 0.0);
+  else
+    *out += ",,,";
   if (r.has_covariance) AppendFormat(out, "%.4f", r.nees);
+  AppendFormat(out, ",%d,%d,%s,%d", r.hmi ? 1 : 0, r.misleading ? 1 : 0,
+               r.acquired ? "acquired" : r.acquisition_ran ? "tried" : "none", r.acq_hypotheses);
   // Timings last (measurements, not results).
-  AppendFormat(out, ",%d,%d,%.4f,%.4f,%.4f\n", r.hmi ? 1 : 0, r.misleading ? 1 : 0, r.t_fe_ms,
-               r.t_match_ms, r.t_lm_ms);
+  AppendFormat(out, ",%.4f,%.4f,%.4f,%.4f\n", r.t_fe_ms, r.t_match_ms, r.t_lm_ms, r.t_acq_ms);
 }
 
 std::string FramesCsv(const std::vector<FrameRow>& rows) {
@@ -77,6 +83,7 @@ std::string TumTrajectory(const std::vector<FrameRow>& rows, const std::string& 
     if (truth ? r.frame == last_frame : (r.detector != detector || r.estimator != estimator))
       continue;
     last_frame = r.frame;
+    if (!truth && !r.has_estimate) continue;  // no pose to write
     AppendTumLine(r.frame, truth ? r.truth : r.estimate, &out);
   }
   return out;

@@ -84,7 +84,7 @@ std::string SweepDirWriter::Add(const SourceFrame& f, const std::vector<FrameRow
   frames_csv_->Append(estimates_ ? estimates_->Apply(text_) : text_);
   for (const FrameRow& r : rows) {
     const auto it = tum_index_.find(r.detector);
-    if (it == tum_index_.end()) continue;
+    if (it == tum_index_.end() || !r.has_estimate) continue;
     const size_t d = it->second;
     text_.clear();
     AppendTumLine(r.frame, r.estimate, &text_);

@@ -606,7 +606,58 @@ void ReadPrior(MapReader& root, Scene* s) {
     }
   }
   s->prior.seed = p.Seed("seed", s->seed);
+  const std::string source = p.String("source", "truth_noise");
+  if (source == "none")
+    s->prior.source = PriorSource::kNone;
+  else if (source != "truth_noise")
+    p.Fail(p.Node("source"), "prior.source", "truth_noise or none", "'" + ShownText(source) + "'");
   p.RejectUnknown();
+}
+
+// The acquisition section (estimator/acquisition.h): `method` by name, the rest by the
+// acquisition's own option setter. Enabled by default exactly when there is no prior.
+void ReadAcquisition(MapReader& root, Scene* s) {
+  AcquisitionOptions& o = s->acquisition;
+  o.enabled = s->prior.source == PriorSource::kNone;
+  if (!root.Has("acquisition")) return;
+  MapReader a(root.file(), root.Node("acquisition"), "acquisition");
+  if (a.Has("method")) {
+    const std::string method = a.String("method", "guided");
+    if (const std::string e = ParseAcquisitionMethod(method, &o.method); !e.empty())
+      a.Fail(a.Node("method"), "acquisition.method", "guided or exhaustive",
+             "'" + ShownText(method) + "'");
+  }
+  const auto known = AcquisitionOptionValues(o);
+  std::set<std::string> known_keys = {"method"};
+  for (const auto& kv : known) known_keys.insert(kv.first);
+  YAML::Node section = root.Node("acquisition");
+  for (const auto& kv : section) {
+    const std::string key = kv.first.Scalar();
+    if (key == "method") continue;
+    if (!known_keys.count(key)) {
+      std::string list;
+      for (const auto& k : known_keys) list += (list.empty() ? "" : ", ") + k;
+      throw SceneError(Where(root.file(), kv.first.Mark()) + ": acquisition." + ShownText(key) +
+                       ": unknown key (expected one of " + list + ")");
+    }
+    double value = 0;
+    if (kv.second.IsScalar() && (kv.second.Scalar() == "true" || kv.second.Scalar() == "false"))
+      value = kv.second.Scalar() == "true" ? 1.0 : 0.0;
+    else
+      value = a.Number("acquisition." + key, kv.second);
+    if (const std::string err = SetAcquisitionOption(&o, key, value); !err.empty())
+      throw SceneError(Where(root.file(), kv.first.Mark()) + ": acquisition." + key + ": " + err);
+  }
+  if (const std::string err = o.Check(); !err.empty())
+    throw SceneError(Where(root.file(), a.Mark()) + ": acquisition: " + err);
+  if (s->prior.source == PriorSource::kNone && !o.enabled)
+    throw SceneError(Where(root.file(), a.MarkOf("enabled")) +
+                     ": acquisition.enabled: expected 1 with prior.source none (nothing else "
+                     "gives the first pose), got 0");
+  if (o.enabled && s->beacons.size() > 64)
+    throw SceneError(Where(root.file(), a.Mark()) +
+                     ": acquisition: expected at most 64 beacons, got " +
+                     std::to_string(s->beacons.size()));
 }
 
 // The boom section (sim/boom.h): present = the boom moves and hides beacons.
@@ -773,6 +824,19 @@ void ReadLightsAndFaults(MapReader& root, MapReader& r, Scene* s) {
     f.failed = mode == "failed";
     f.flicker_hz = m.Double("flicker_hz", f.flicker_hz, 0, 1000, "a rate in [0, 1000] Hz");
     f.depth = m.Double("depth", f.depth, 0, 1, "a modulation depth in [0, 1]");
+    if (m.Has("frames")) {
+      YAML::Node w = m.Node("frames");
+      const auto v = m.Numbers(m.Key("frames"), w, 2);
+      const double most = static_cast<double>(kMaxMaxFrames);
+      for (int k = 0; k < 2; ++k)
+        m.Number(m.Key("frames") + "[" + std::to_string(k) + "]", w[k], 0, most,
+                 "a frame index in [0, " + Num(most) + "]");
+      if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || v[1] < v[0])
+        m.Fail(w, m.Key("frames"), "[first, last], whole frame indices with first <= last",
+               Shown(w));
+      f.first_frame = static_cast<int>(v[0]);
+      f.last_frame = static_cast<int>(v[1]);
+    }
     o.beacon_faults.push_back(f);
   });
 }
@@ -910,6 +974,7 @@ std::string ParseScene(const YAML::Node& root, const std::string& path, Scene* s
     ReadBeacons(r, &s);
     ReadTrajectory(r, dir.empty() ? "." : dir, &s, file_alone);
     ReadPrior(r, &s);
+    ReadAcquisition(r, &s);
     ReadRender(r, dir.empty() ? "." : dir, &s);
     ReadBoom(r, &s);
     ReadParamSections(r, &s);
@@ -1082,6 +1147,10 @@ std::string Params(const ParamMap& p) {
 }
 }  // namespace
 
+const char* ToString(PriorSource s) {
+  return s == PriorSource::kTruthNoise ? "truth_noise" : "none";
+}
+
 MvrpOptions EstimatorOptions(const Scene& scene) {
   MvrpOptions o;
   for (const auto& [key, value] : scene.estimator)
@@ -1136,7 +1205,11 @@ void AppendBeaconsTrajectoryPriorJson(const Scene& s, std::ostringstream& j) {
   }
   j << "  ],\n  \"prior\": {\"sigma\": [";
   for (int c = 0; c < 6; ++c) j << (c ? ", " : "") << Num(s.prior.sigma[c]);
-  j << "], \"seed\": " << s.prior.seed << "},\n";
+  j << "], \"seed\": " << s.prior.seed << ", \"source\": " << Quote(ToString(s.prior.source))
+    << "},\n  \"acquisition\": {\"method\": " << Quote(ToString(s.acquisition.method));
+  for (const auto& [k, v] : AcquisitionOptionValues(s.acquisition))
+    j << ", " << Quote(k) << ": " << Num(v);
+  j << "},\n";
 }
 
 // "estimator" and every registered detector's resolved parameters.
@@ -1209,7 +1282,10 @@ void AppendImpairmentsJson(const Scene& s, std::ostringstream& j) {
     const BeaconFault& f = r.beacon_faults[i];
     j << (i ? ", " : "") << "{\"beacon\": " << f.beacon << ", \"mode\": \""
       << (f.failed ? "failed" : "flicker") << "\", \"flicker_hz\": " << Num(f.flicker_hz)
-      << ", \"depth\": " << Num(f.depth) << "}";
+      << ", \"depth\": " << Num(f.depth);
+    if (f.first_frame != 0 || f.last_frame != BeaconFault().last_frame)
+      j << ", \"frames\": [" << f.first_frame << ", " << f.last_frame << "]";
+    j << "}";
   }
 }
 

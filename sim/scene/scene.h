@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "estimator/acquisition.h"
 #include "estimator/imaging_model.h"
 #include "render/render_options.h"
 #include "sim/scene/boom.h"
@@ -23,8 +24,12 @@
 
 namespace mvrp {
 
-// GPS/INS prior for the first frame (§4.3): truth plus Gaussian noise, seeded.
+// GPS/INS prior for the first frame (§4.3): truth plus Gaussian noise, seeded (`truth_noise`,
+// the default), or none at all (`none`: acquisition from the first frame, estimator/acquisition.h).
+enum class PriorSource { kTruthNoise, kNone };
+const char* ToString(PriorSource s);  // "truth_noise", "none"
 struct PriorOptions {
+  PriorSource source = PriorSource::kTruthNoise;
   std::array<double, 6> sigma = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5};  // metres and degrees
   std::uint64_t seed = 1;
 };
@@ -62,6 +67,8 @@ struct Scene {
   // Estimator section: T1 (px) and T2 (%) of §4.2 and the rest of the estimator's options.
   ParamMap estimator;
   PriorOptions prior;
+  // Acquisition (estimator/acquisition.h): enabled by default exactly when prior.source is none.
+  AcquisitionOptions acquisition;
 
   // Detector name -> its options, as given in the `detectors:` section.
   std::map<std::string, ParamMap> detectors;

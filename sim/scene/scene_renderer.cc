@@ -203,7 +203,8 @@ RenderView SceneRenderer::View(int index, const Pose& truth) const {
   if (!s.render.beacon_faults.empty()) {
     v.beacon_gain.assign(s.beacons.size(), 1.0);
     for (const BeaconFault& f : s.render.beacon_faults)
-      v.beacon_gain[f.beacon] =
+      if (index >= f.first_frame && index <= f.last_frame)
+        v.beacon_gain[f.beacon] =
           f.failed ? 0.0 : 1.0 - f.depth * (0.5 + 0.5 * std::sin(kTwoPi * f.flicker_hz * t));
   }
   return v;

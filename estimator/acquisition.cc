@@ -1,0 +1,917 @@
+#include "estimator/acquisition.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <type_traits>
+#include <utility>
+
+#include "estimator/integrity.h"
+#include "estimator/lm_pose.h"
+#include "util/options.h"
+
+namespace mvrp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+constexpr int kMaxAcquisitionBeacons = 64;
+constexpr double kDedupePx = 1.5;  // a point this close to a better one is the same light
+
+// ---------------------------------------------------------------------------------------------
+// Polynomials.
+
+// The largest real root of m^3 + a m^2 + b m + c (Cardano / trigonometric), Newton-polished.
+double LargestCubicRoot(double a, double b, double c) {
+  const double Q = (a * a - 3 * b) / 9, R = (2 * a * a * a - 9 * a * b + 27 * c) / 54;
+  double m;
+  if (R * R < Q * Q * Q) {
+    const double th = std::acos(std::clamp(R / std::sqrt(Q * Q * Q), -1.0, 1.0));
+    m = -2 * std::sqrt(Q) * std::cos(th / 3) - a / 3;
+    m = std::max(m, -2 * std::sqrt(Q) * std::cos((th + 2 * kPi) / 3) - a / 3);
+    m = std::max(m, -2 * std::sqrt(Q) * std::cos((th - 2 * kPi) / 3) - a / 3);
+  } else {
+    const double A = -std::copysign(std::cbrt(std::abs(R) + std::sqrt(R * R - Q * Q * Q)), R);
+    m = A + (A != 0 ? Q / A : 0) - a / 3;
+  }
+  for (int k = 0; k < 2; ++k) {
+    const double f = ((m + a) * m + b) * m + c, df = (3 * m + 2 * a) * m + b;
+    if (df != 0) m -= f / df;
+  }
+  return m;
+}
+
+// The real roots of c4 x^4 + c3 x^3 + c2 x^2 + c1 x + c0 (Ferrari through the resolvent cubic,
+// each root polished by Newton's method on the quartic). Returns how many (at most 4).
+int QuarticRoots(const double c[5], double roots[4]) {
+  if (!(std::abs(c[4]) > 1e-14 * (std::abs(c[0]) + std::abs(c[1]) + std::abs(c[2]) +
+                                  std::abs(c[3]) + std::abs(c[4]))))
+    return 0;
+  const double A = c[3] / c[4], B = c[2] / c[4], C = c[1] / c[4], D = c[0] / c[4];
+  const double p = B - 3 * A * A / 8, q = C - A * B / 2 + A * A * A / 8,
+               r = D - A * C / 4 + A * A * B / 16 - 3 * A * A * A * A / 256;
+  double y[4];
+  int n = 0;
+  const auto quadratic = [&](double b, double cc) {
+    double disc = b * b - 4 * cc;
+    if (disc < 0 && disc > -1e-12 * (b * b + std::abs(cc) + 1e-300)) disc = 0;
+    if (disc < 0) return;
+    const double s = std::sqrt(disc);
+    y[n++] = (-b + s) / 2;
+    y[n++] = (-b - s) / 2;
+  };
+  const double m = LargestCubicRoot(p, p * p / 4 - r, -q * q / 8);
+  if (!(m > 1e-14 * (std::abs(p) + std::sqrt(std::abs(r)) + 1e-300))) {
+    // q ~ 0: the biquadratic y^4 + p y^2 + r.
+    double disc = p * p - 4 * r;
+    if (disc < 0) return 0;
+    for (const double z : {(-p + std::sqrt(disc)) / 2, (-p - std::sqrt(disc)) / 2}) {
+      if (z < 0) continue;
+      y[n++] = std::sqrt(z);
+      y[n++] = -std::sqrt(z);
+    }
+  } else {
+    const double s = std::sqrt(2 * m);
+    quadratic(s, p / 2 + m - q / (2 * s));
+    quadratic(-s, p / 2 + m + q / (2 * s));
+  }
+  for (int i = 0; i < n; ++i) {
+    double x = y[i] - A / 4;
+    for (int k = 0; k < 2; ++k) {
+      const double f = (((c[4] * x + c[3]) * x + c[2]) * x + c[1]) * x + c[0];
+      const double df = ((4 * c[4] * x + 3 * c[3]) * x + 2 * c[2]) * x + c[1];
+      if (df != 0) x -= f / df;
+    }
+    roots[i] = x;
+  }
+  return n;
+}
+
+// Coefficients (ascending) of the product of two polynomials.
+template <int NA, int NB>
+std::array<double, NA + NB - 1> Mul(const std::array<double, NA>& a,
+                                    const std::array<double, NB>& b) {
+  std::array<double, NA + NB - 1> out{};
+  for (int i = 0; i < NA; ++i)
+    for (int j = 0; j < NB; ++j) out[i + j] += a[i] * b[j];
+  return out;
+}
+
+// An orthonormal frame from two edges of a triangle (columns: e1, n x e1, n).
+Eigen::Matrix3d TriangleFrame(const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+  Eigen::Matrix3d F;
+  const Eigen::Vector3d x = e1.normalized();
+  const Eigen::Vector3d z = e1.cross(e2).normalized();
+  F.col(0) = x;
+  F.col(1) = z.cross(x);
+  F.col(2) = z;
+  return F;
+}
+
+double WrapRad(double a) {
+  a = std::fmod(a, 2 * kPi);
+  if (a <= -kPi) a += 2 * kPi;
+  if (a > kPi) a -= 2 * kPi;
+  return a;
+}
+
+}  // namespace
+
+int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings,
+             const std::array<Eigen::Vector3d, 3>& points, std::array<Eigen::Matrix3d, 4>* R,
+             std::array<Eigen::Vector3d, 4>* t) {
+  const Eigen::Vector3d f1 = bearings[0].normalized(), f2 = bearings[1].normalized(),
+                        f3 = bearings[2].normalized();
+  const double b = (points[0] - points[2]).norm();
+  if (!(b > 0)) return 0;
+  // Scaled so that b = 1 (the distances are scaled back below).
+  const double a2 = (points[1] - points[2]).squaredNorm() / (b * b);
+  const double c2 = (points[0] - points[1]).squaredNorm() / (b * b);
+  const double ca = f2.dot(f3), cb = f1.dot(f3), cg = f1.dot(f2);
+  // s2 = u s1, s3 = v s1; the law of cosines on the three sides gives u = N(v) / D(v) and the
+  // quartic b^2 N^2 - 2 b^2 cg N D + (b^2 - c^2 K) D^2 = 0 with K(v) = 1 + v^2 - 2 cb v (b = 1).
+  const std::array<double, 3> K = {1, -2 * cb, 1};
+  const std::array<double, 3> N = {1 + a2 - c2, -2 * (a2 - c2) * cb, -1 + a2 - c2};
+  const std::array<double, 2> D = {2 * cg, -2 * ca};
+  const auto NN = Mul<3, 3>(N, N);
+  const auto ND = Mul<3, 2>(N, D);
+  const auto DD = Mul<2, 2>(D, D);
+  const auto KDD = Mul<3, 3>(K, DD);
+  double q[5];
+  for (int i = 0; i < 5; ++i)
+    q[i] = NN[i] - 2 * cg * (i < 4 ? ND[i] : 0) + (i < 3 ? DD[i] : 0) - c2 * KDD[i];
+  double v[4];
+  const int nv = QuarticRoots(q, v);
+  const Eigen::Matrix3d Fw = TriangleFrame(points[1] - points[0], points[2] - points[0]);
+  if (!Fw.allFinite()) return 0;
+  int out = 0;
+  for (int i = 0; i < nv; ++i) {
+    if (!(v[i] > 0)) continue;
+    const double k = (v[i] - 2 * cb) * v[i] + 1;
+    const double d = D[0] + D[1] * v[i];
+    if (!(k > 0) || std::abs(d) < 1e-12) continue;
+    const double u = ((N[2] * v[i] + N[1]) * v[i] + N[0]) / d;
+    if (!(u > 0)) continue;
+    const double s1 = b / std::sqrt(k), s2 = u * s1, s3 = v[i] * s1;
+    const Eigen::Vector3d P1 = s1 * f1, P2 = s2 * f2, P3 = s3 * f3;
+    const Eigen::Matrix3d Fc = TriangleFrame(P2 - P1, P3 - P1);
+    if (!Fc.allFinite()) continue;
+    const Eigen::Matrix3d Ri = Fc * Fw.transpose();
+    // Duplicate roots (a double root split by rounding) give the same pose: keep one.
+    bool duplicate = false;
+    for (int j = 0; j < out; ++j)
+      if (((*R)[j] - Ri).cwiseAbs().maxCoeff() < 1e-9) duplicate = true;
+    if (duplicate) continue;
+    (*R)[out] = Ri;
+    (*t)[out] = P1 - Ri * points[0];
+    ++out;
+  }
+  return out;
+}
+
+const char* ToString(AcquisitionMethod m) {
+  return m == AcquisitionMethod::kGuided ? "guided" : "exhaustive";
+}
+
+std::string ParseAcquisitionMethod(const std::string& name, AcquisitionMethod* method) {
+  if (name == "guided") {
+    *method = AcquisitionMethod::kGuided;
+  } else if (name == "exhaustive") {
+    *method = AcquisitionMethod::kExhaustive;
+  } else {
+    return "expected guided or exhaustive, got '" + name + "'";
+  }
+  return "";
+}
+
+std::string AcquisitionOptions::Check() const {
+  std::string e;
+  Visit(*this, FirstOptionError{&e});
+  if (!e.empty()) return e;
+  if (!(range_min_m < range_max_m))
+    return "expected range_min_m < range_max_m, got " + FormatNumber(range_min_m) +
+           " >= " + FormatNumber(range_max_m);
+  if (!(elevation_min_deg < elevation_max_deg))
+    return "expected elevation_min_deg < elevation_max_deg, got " +
+           FormatNumber(elevation_min_deg) + " >= " + FormatNumber(elevation_max_deg);
+  return "";
+}
+
+std::string AcquisitionOptionsMarkdown() {
+  std::vector<OptionDoc> docs;
+  docs.push_back({"acquisition.method", "guided", "guided or exhaustive",
+                  "hypotheses ranked and pruned by the envelope, or every triple (the reference)"});
+  const AcquisitionOptions o;
+  AcquisitionOptions::Visit(o, [&](const char* key, const auto& field, double lo, bool lo_in,
+                                   double hi, const char* meaning) {
+    using T = std::decay_t<decltype(field)>;
+    std::string range;
+    if (std::is_same_v<T, bool>) {
+      range = "0 or 1";
+    } else {
+      range = (lo_in ? ">= " : "> ") + FormatNumber(lo) + " and <= " + FormatNumber(hi);
+      if (!std::is_floating_point_v<T>) range += ", whole";
+    }
+    docs.push_back({std::string("acquisition.") + key, FormatNumber(static_cast<double>(field)),
+                    range, meaning});
+  });
+  return OptionsMarkdownTable(docs);
+}
+
+std::string SetAcquisitionOption(AcquisitionOptions* o, const std::string& key, double value) {
+  bool found = false;
+  std::string e;
+  AcquisitionOptions::Visit(
+      *o, [&](const char* k, auto& field, double lo, bool lo_in, double hi, const char*) {
+        using T = std::decay_t<decltype(field)>;
+        if (found || key != k) return;
+        found = true;
+        e = CheckOptionValue(k, value, lo, lo_in, hi, !std::is_floating_point_v<T>);
+        if (e.empty()) field = static_cast<T>(value);
+      });
+  if (found) return e;
+  std::ostringstream u;
+  u << "expected one of method";
+  AcquisitionOptions::Visit(*o, [&](const char* k, auto&&...) { u << " " << k; });
+  u << ", got '" << key << "'";
+  return u.str();
+}
+
+std::map<std::string, double> AcquisitionOptionValues(const AcquisitionOptions& o) {
+  std::map<std::string, double> values;
+  AcquisitionOptions::Visit(o, [&](const char* k, const auto& field, auto&&...) {
+    values[k] = static_cast<double>(field);
+  });
+  return values;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The acquirer.
+
+namespace {
+
+// The relative attitude box (deg), psi, theta, phi: centre and half width.
+struct AttitudeBox {
+  double centre[3] = {0, 0, 0}, half[3] = {0, 0, 0};
+  bool operator==(const AttitudeBox& o) const {
+    for (int i = 0; i < 3; ++i)
+      if (centre[i] != o.centre[i] || half[i] != o.half[i]) return false;
+    return true;
+  }
+};
+
+// The envelope sampled into per-pair and per-triple tables (see acquisition.h).
+struct EnvelopeTables {
+  AttitudeBox box;
+  int n = 0;
+  std::vector<double> dir_centre, dir_half;  // n * n, radians (half >= pi: any direction)
+  std::vector<double> len_lo, len_hi;        // n * n, px
+  std::vector<float> ratio_lo, ratio_hi;     // n * n * n: log(|b - a| / |c - a|)
+  std::vector<char> seen;                    // n * n: the pair was ever in the image together
+};
+
+struct Hypothesis {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // camera_from_tanker
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  int inliers = 0, predicted = 0;
+  double cost = std::numeric_limits<double>::infinity();
+  double max_residual = 0;
+  bool valid = false;
+  bool Better(const Hypothesis& o) const {
+    return inliers > o.inliers || (inliers == o.inliers && cost < o.cost);
+  }
+};
+
+}  // namespace
+
+struct Acquirer::Impl {
+  Intrinsics K;
+  double pitch_deg = 0;
+  std::vector<Eigen::Vector3d> beacons;
+  AcquisitionOptions o;
+  std::string error;
+  Eigen::Matrix3d camera_from_uav;
+  std::vector<std::pair<int, int>> mirror;  // of the layout
+  std::vector<int> mirror_of;               // beacon -> its mirror, or -1
+  EnvelopeTables tables;
+  bool has_tables = false;
+
+  // Scratch, reused.
+  std::vector<Eigen::Vector3d> bearing;
+  std::vector<char> usable;
+  std::vector<int> order, cand;
+  std::vector<double> pair_len, pair_dir;
+  std::vector<std::uint64_t> succ;  // (p * M + q) * n + a -> the b's
+  std::vector<int> grid_start, grid_items;
+  int grid_w = 0, grid_h = 0;
+  double grid_cell = 8;
+  std::vector<int> match;  // per beacon: the matched point (verification), -1
+  std::vector<int> votes;  // exhaustive: n * N
+
+  const std::vector<Eigen::Vector2d>* pts = nullptr;
+
+  AttitudeBox BoxFor(const AttitudePrior* prior) const;
+  void BuildTables(const AttitudeBox& box);
+  bool InEnvelope(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const AttitudeBox& box) const;
+  void BuildGrid();
+  // Scores a pose; fills `match` with the per-beacon points.
+  void Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Hypothesis* h);
+  // LM on the hypothesis' pairs, re-verified; true when it did not get worse.
+  bool Refine(Hypothesis* h);
+  Pose ToPose(const Hypothesis& h) const {
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.block<3, 3>(0, 0) = h.R;
+    m.block<3, 1>(0, 3) = h.t;
+    return PoseFromCameraFromTanker(m, pitch_deg);
+  }
+  bool Distinct(const Pose& a, const Pose& b) const {
+    const Eigen::Matrix<double, 6, 1> d = PoseDifference(a, b);
+    return d.head<3>().norm() > o.distinct_m || d.tail<3>().cwiseAbs().maxCoeff() > o.distinct_deg;
+  }
+  AcquisitionResult Guided(const std::vector<double>& scores, const AttitudeBox& box);
+  AcquisitionResult Exhaustive();
+  // The mirrored labelling of the best hypothesis' pairs, solved and verified.
+  bool MirrorHypothesis(const Hypothesis& best, Hypothesis* out);
+};
+
+Acquirer::Acquirer(const Intrinsics& K, double pitch_deg,
+                   std::vector<Eigen::Vector3d> beacons_tanker, const AcquisitionOptions& options,
+                   std::string* error)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.K = K;
+  m.pitch_deg = pitch_deg;
+  m.beacons = std::move(beacons_tanker);
+  m.o = options;
+  m.camera_from_uav = CameraFromUav(pitch_deg).block<3, 3>(0, 0);
+  m.error = options.Check();
+  if (m.error.empty() && m.beacons.size() > static_cast<size_t>(kMaxAcquisitionBeacons))
+    m.error = "acquisition: expected at most " + std::to_string(kMaxAcquisitionBeacons) +
+              " beacons, got " + std::to_string(m.beacons.size());
+  if (m.error.empty() && m.beacons.size() < 3)
+    m.error = "acquisition: expected at least 3 beacons";
+  m.mirror = MirrorPairs(m.beacons);
+  m.mirror_of.assign(m.beacons.size(), -1);
+  for (const auto& [i, j] : m.mirror) {
+    m.mirror_of[i] = j;
+    m.mirror_of[j] = i;
+  }
+  // The envelope's tables without an INS attitude, once (about 10 ms for 7 beacons).
+  if (m.error.empty()) m.BuildTables(m.BoxFor(nullptr));
+  if (error) *error = m.error;
+}
+
+Acquirer::~Acquirer() = default;
+
+const AcquisitionOptions& Acquirer::options() const { return impl_->o; }
+
+AttitudeBox Acquirer::Impl::BoxFor(const AttitudePrior* prior) const {
+  AttitudeBox box;
+  for (int i = 0; i < 3; ++i) box.half[i] = o.attitude_max_deg;
+  if (!prior) return box;
+  const double p[3] = {prior->psi, prior->theta, prior->phi};
+  for (int i = 0; i < 3; ++i) {
+    if (!(prior->sigma_deg[i] > 0)) continue;
+    const double lo = std::max(-o.attitude_max_deg, p[i] - o.prior_attitude_sigmas * prior->sigma_deg[i]);
+    const double hi = std::min(o.attitude_max_deg, p[i] + o.prior_attitude_sigmas * prior->sigma_deg[i]);
+    if (!(lo < hi)) continue;  // the INS contradicts the envelope: keep the envelope
+    box.centre[i] = (lo + hi) / 2;
+    box.half[i] = (hi - lo) / 2;
+  }
+  return box;
+}
+
+void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
+  const int n = static_cast<int>(beacons.size());
+  EnvelopeTables& T = tables;
+  T.box = box;
+  T.n = n;
+  // Samples of the envelope: its corners and seeded random poses (deterministic).
+  std::vector<Pose> poses;
+  const double lr0 = std::log(o.range_min_m), lr1 = std::log(o.range_max_m);
+  const double e0 = o.elevation_min_deg, e1 = o.elevation_max_deg, az = o.azimuth_max_deg;
+  const auto make = [&](double r, double el, double a, double psi, double th, double ph) {
+    const double ce = std::cos(DegToRad(el));
+    Pose p;
+    p.x = r * ce * std::sin(DegToRad(a));
+    p.y = r * ce * std::cos(DegToRad(a));
+    p.z = r * std::sin(DegToRad(el));
+    p.psi = psi;
+    p.theta = th;
+    p.phi = ph;
+    poses.push_back(p);
+  };
+  for (int c = 0; c < 64; ++c) {
+    const auto pick = [&](int bit, double lo, double hi) { return (c >> bit) & 1 ? hi : lo; };
+    make(pick(0, o.range_min_m, o.range_max_m), pick(1, e0, e1), pick(2, -az, az),
+         pick(3, box.centre[0] - box.half[0], box.centre[0] + box.half[0]),
+         pick(4, box.centre[1] - box.half[1], box.centre[1] + box.half[1]),
+         pick(5, box.centre[2] - box.half[2], box.centre[2] + box.half[2]));
+  }
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int s = 0; s < 4000; ++s) {
+    const double r = std::exp(lr0 + (lr1 - lr0) * U(rng));
+    const double el = e0 + (e1 - e0) * U(rng), a = -az + 2 * az * U(rng);
+    double att[3];
+    for (int i = 0; i < 3; ++i) att[i] = box.centre[i] + box.half[i] * (2 * U(rng) - 1);
+    make(r, el, a, att[0], att[1], att[2]);
+  }
+  // The image, widened by a quarter each side (a light near the edge is still a light).
+  const double mx = 0.25 * K.width, my = 0.25 * K.height;
+  T.dir_centre.assign(n * n, 0);
+  T.dir_half.assign(n * n, 0);
+  T.len_lo.assign(n * n, std::numeric_limits<double>::infinity());
+  T.len_hi.assign(n * n, 0);
+  T.ratio_lo.assign(n * n * n, std::numeric_limits<float>::infinity());
+  T.ratio_hi.assign(n * n * n, -std::numeric_limits<float>::infinity());
+  T.seen.assign(n * n, 0);
+  std::vector<Eigen::Vector2d> uv(n);
+  std::vector<char> in(n);
+  std::vector<Eigen::Vector2d> dir_sum(n * n, Eigen::Vector2d::Zero());
+  std::vector<std::vector<double>> angles(n * n);
+  for (const Pose& p : poses) {
+    const Eigen::Matrix4d M = CameraFromTanker(p, pitch_deg);
+    for (int b = 0; b < n; ++b) {
+      const Projection pr = Project(K, M, beacons[b]);
+      in[b] = pr.in_front && pr.depth > 0.1 && pr.uv.x() > -mx && pr.uv.x() < K.width + mx &&
+              pr.uv.y() > -my && pr.uv.y() < K.height + my;
+      uv[b] = pr.uv;
+    }
+    for (int a = 0; a < n; ++a) {
+      if (!in[a]) continue;
+      for (int b = 0; b < n; ++b) {
+        if (b == a || !in[b]) continue;
+        const Eigen::Vector2d d = uv[b] - uv[a];
+        const double len = d.norm();
+        const int ab = a * n + b;
+        T.seen[ab] = 1;
+        T.len_lo[ab] = std::min(T.len_lo[ab], len);
+        T.len_hi[ab] = std::max(T.len_hi[ab], len);
+        if (len > 0) {
+          dir_sum[ab] += d / len;
+          angles[ab].push_back(std::atan2(d.y(), d.x()));
+        }
+        for (int c = 0; c < n; ++c) {
+          if (c == a || c == b || !in[c]) continue;
+          const double lc = (uv[c] - uv[a]).norm();
+          if (!(len > 0 && lc > 0)) continue;
+          const float r = static_cast<float>(std::log(len / lc));
+          float& lo = T.ratio_lo[ab * n + c];
+          float& hi = T.ratio_hi[ab * n + c];
+          lo = std::min(lo, r);
+          hi = std::max(hi, r);
+        }
+      }
+    }
+  }
+  for (int ab = 0; ab < n * n; ++ab) {
+    if (!T.seen[ab] || angles[ab].empty()) {
+      T.dir_half[ab] = 2 * kPi;
+      continue;
+    }
+    const double c = std::atan2(dir_sum[ab].y(), dir_sum[ab].x());
+    double h = 0;
+    for (const double a : angles[ab]) h = std::max(h, std::abs(WrapRad(a - c)));
+    T.dir_centre[ab] = c;
+    T.dir_half[ab] = h + DegToRad(o.direction_margin_deg);
+  }
+  has_tables = true;
+}
+
+bool Acquirer::Impl::InEnvelope(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                                const AttitudeBox& box) const {
+  const Eigen::Vector3d p = camera_from_uav.transpose() * t;
+  const double r = p.norm();
+  if (!(r >= o.range_min_m && r <= o.range_max_m)) return false;
+  const double el = RadToDeg(std::atan2(p.z(), std::hypot(p.x(), p.y())));
+  if (el < o.elevation_min_deg || el > o.elevation_max_deg) return false;
+  if (std::abs(RadToDeg(std::atan2(p.x(), p.y()))) > o.azimuth_max_deg) return false;
+  const Eigen::Matrix3d Ru = camera_from_uav.transpose() * R;
+  const double att[3] = {RadToDeg(std::atan2(-Ru(0, 1), Ru(1, 1))),
+                         RadToDeg(std::atan2(Ru(2, 1), std::hypot(Ru(2, 0), Ru(2, 2)))),
+                         RadToDeg(std::atan2(-Ru(2, 0), Ru(2, 2)))};
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(WrapDegrees(att[i] - box.centre[i])) > box.half[i]) return false;
+  return true;
+}
+
+void Acquirer::Impl::BuildGrid() {
+  const std::vector<Eigen::Vector2d>& P = *pts;
+  grid_cell = std::max(4.0, o.gate_px);
+  // Points outside the image (a recorded frame's undistorted points can be) go to the border
+  // cells; the lookup compares the true distances.
+  grid_w = std::max(1, static_cast<int>(std::ceil((K.width + 2.0) / grid_cell)));
+  grid_h = std::max(1, static_cast<int>(std::ceil((K.height + 2.0) / grid_cell)));
+  const auto cell = [&](const Eigen::Vector2d& q) {
+    const int cx = std::clamp(static_cast<int>(std::floor((q.x() + 1.0) / grid_cell)), 0, grid_w - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor((q.y() + 1.0) / grid_cell)), 0, grid_h - 1);
+    return cy * grid_w + cx;
+  };
+  grid_start.assign(grid_w * grid_h + 1, 0);
+  for (const auto& q : P)
+    if (q.allFinite()) ++grid_start[cell(q) + 1];
+  for (int i = 0; i < grid_w * grid_h; ++i) grid_start[i + 1] += grid_start[i];
+  grid_items.assign(grid_start.back(), 0);
+  std::vector<int> fill(grid_start.begin(), grid_start.end() - 1);
+  for (int i = 0; i < static_cast<int>(P.size()); ++i)
+    if (P[i].allFinite()) grid_items[fill[cell(P[i])]++] = i;
+}
+
+void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Hypothesis* h) {
+  const std::vector<Eigen::Vector2d>& P = *pts;
+  const int n = static_cast<int>(beacons.size());
+  const double g2 = o.gate_px * o.gate_px;
+  h->R = R;
+  h->t = t;
+  h->inliers = h->predicted = 0;
+  h->cost = 0;
+  h->max_residual = 0;
+  h->valid = true;
+  match.assign(n, -1);
+  const int reach = static_cast<int>(std::ceil(o.gate_px / grid_cell));
+  for (int b = 0; b < n; ++b) {
+    const Eigen::Vector3d pc = R * beacons[b] + t;
+    if (!(pc.z() > 0)) continue;
+    double uv[2];
+    PixelFromCamera(K, pc.data(), uv);
+    if (!(uv[0] >= -0.5 && uv[0] < K.width - 0.5 && uv[1] >= -0.5 && uv[1] < K.height - 0.5))
+      continue;
+    ++h->predicted;
+    const int cx = static_cast<int>(std::floor((uv[0] + 1.0) / grid_cell));
+    const int cy = static_cast<int>(std::floor((uv[1] + 1.0) / grid_cell));
+    double best = g2;
+    int best_i = -1;
+    for (int y = std::max(0, cy - reach); y <= std::min(grid_h - 1, cy + reach); ++y)
+      for (int x = std::max(0, cx - reach); x <= std::min(grid_w - 1, cx + reach); ++x)
+        for (int k = grid_start[y * grid_w + x]; k < grid_start[y * grid_w + x + 1]; ++k) {
+          const int i = grid_items[k];
+          const double d2 = (P[i].x() - uv[0]) * (P[i].x() - uv[0]) +
+                            (P[i].y() - uv[1]) * (P[i].y() - uv[1]);
+          if (d2 <= best) {
+            best = d2;
+            best_i = i;
+          }
+        }
+    if (best_i >= 0) {
+      ++h->inliers;
+      match[b] = best_i;
+      h->max_residual = std::max(h->max_residual, std::sqrt(best));
+    }
+    h->cost += best;
+  }
+}
+
+bool Acquirer::Impl::Refine(Hypothesis* h) {
+  Verify(h->R, h->t, h);
+  std::vector<Match> pairs;
+  for (int b = 0; b < static_cast<int>(match.size()); ++b) {
+    if (match[b] < 0) continue;
+    bool taken = false;  // one point, one beacon
+    for (const Match& m : pairs)
+      if (m.point == match[b]) taken = true;
+    if (!taken) pairs.push_back({b, match[b], 0.0});
+  }
+  if (pairs.size() < 4) return false;
+  LmPoseOptions lm;
+  lm.max_iterations = 20;
+  Pose refined;
+  if (!SolveLmPose(K, pitch_deg, beacons, *pts, pairs, ToPose(*h), lm, &refined)) return false;
+  const Eigen::Matrix4d M = CameraFromTanker(refined, pitch_deg);
+  Hypothesis r;
+  Verify(M.block<3, 3>(0, 0), M.block<3, 1>(0, 3), &r);
+  if (r.Better(*h) || (r.inliers == h->inliers && r.cost <= h->cost + 1e-9)) {
+    *h = r;
+    return true;
+  }
+  Verify(h->R, h->t, h);  // restore `match`
+  return false;
+}
+
+bool Acquirer::Impl::MirrorHypothesis(const Hypothesis& best, Hypothesis* out) {
+  Verify(best.R, best.t, out);
+  std::vector<Match> pairs;
+  for (int b = 0; b < static_cast<int>(match.size()); ++b)
+    if (match[b] >= 0 && mirror_of[b] >= 0) pairs.push_back({mirror_of[b], match[b], 0.0});
+  if (static_cast<int>(pairs.size()) < std::max(4, o.min_inliers)) return false;
+  // P3P on the widest three of the mirrored pairs, then LM on all of them.
+  std::array<int, 3> pick = {0, 1, 2};
+  double widest = -1;
+  const int np = static_cast<int>(pairs.size());
+  for (int i = 0; i < np; ++i)
+    for (int j = i + 1; j < np; ++j)
+      for (int k = j + 1; k < np; ++k) {
+        const Eigen::Vector2d a = (*pts)[pairs[i].point], b = (*pts)[pairs[j].point],
+                              c = (*pts)[pairs[k].point];
+        const double area = std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+        if (area > widest) {
+          widest = area;
+          pick = {i, j, k};
+        }
+      }
+  std::array<Eigen::Vector3d, 3> f, X;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector2d xy;
+    if (!NormalizedFromPixel(K, (*pts)[pairs[pick[k]].point], &xy)) return false;
+    f[k] = Eigen::Vector3d(xy.x(), xy.y(), 1.0);
+    X[k] = beacons[pairs[pick[k]].beacon];
+  }
+  std::array<Eigen::Matrix3d, 4> Rs;
+  std::array<Eigen::Vector3d, 4> ts;
+  const int ns = SolveP3P(f, X, &Rs, &ts);
+  Hypothesis h;
+  for (int s = 0; s < ns; ++s) {
+    Hypothesis c;
+    Verify(Rs[s], ts[s], &c);
+    if (c.Better(h)) h = c;
+  }
+  if (!h.valid) return false;
+  LmPoseOptions lm;
+  lm.max_iterations = 20;
+  Pose refined;
+  if (!SolveLmPose(K, pitch_deg, beacons, *pts, pairs, ToPose(h), lm, &refined)) return false;
+  const Eigen::Matrix4d M = CameraFromTanker(refined, pitch_deg);
+  Verify(M.block<3, 3>(0, 0), M.block<3, 1>(0, 3), out);
+  return true;
+}
+
+AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
+                                         const AttitudeBox& box) {
+  const std::vector<Eigen::Vector2d>& P = *pts;
+  const int N = static_cast<int>(P.size()), n = static_cast<int>(beacons.size());
+  AcquisitionResult res;
+  if (!has_tables || !(tables.box == box)) BuildTables(box);
+  const EnvelopeTables& T = tables;
+  // Candidates: ranked, de-duplicated, capped.
+  order.resize(N);
+  for (int i = 0; i < N; ++i) order[i] = i;
+  if (scores.size() == P.size())
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return scores[a] > scores[b]; });
+  cand.clear();
+  for (const int i : order) {
+    if (!usable[i]) continue;
+    bool dup = false;
+    for (const int c : cand)
+      if ((P[c] - P[i]).squaredNorm() < kDedupePx * kDedupePx) dup = true;
+    if (dup) continue;
+    cand.push_back(i);
+    if (static_cast<int>(cand.size()) >= o.max_candidates) break;
+  }
+  const int M = static_cast<int>(cand.size());
+  if (M < 3) return res;
+  // Pair tables of the candidates.
+  pair_len.assign(M * M, 0);
+  pair_dir.assign(M * M, 0);
+  succ.assign(static_cast<size_t>(M) * M * n, 0);
+  for (int p = 0; p < M; ++p)
+    for (int q = 0; q < M; ++q) {
+      if (p == q) continue;
+      const Eigen::Vector2d d = P[cand[q]] - P[cand[p]];
+      const double len = d.norm(), dir = std::atan2(d.y(), d.x());
+      pair_len[p * M + q] = len;
+      pair_dir[p * M + q] = dir;
+      const double noise_dir = std::atan2(o.gate_px, std::max(len, 1e-9));
+      std::uint64_t* s = &succ[(static_cast<size_t>(p) * M + q) * n];
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) {
+          const int ab = a * n + b;
+          if (a == b || !T.seen[ab]) continue;
+          if (len < T.len_lo[ab] * 0.95 - o.gate_px || len > T.len_hi[ab] * 1.05 + o.gate_px)
+            continue;
+          if (T.dir_half[ab] < kPi &&
+              std::abs(WrapRad(dir - T.dir_centre[ab])) > T.dir_half[ab] + noise_dir)
+            continue;
+          s[a] |= std::uint64_t{1} << b;
+        }
+    }
+  Hypothesis best, runner;
+  Pose best_pose, runner_pose;
+  std::array<Eigen::Matrix3d, 4> Rs;
+  std::array<Eigen::Vector3d, 4> ts;
+  bool stop = false;
+  const auto consider = [&](const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+    if (!InEnvelope(R, t, box)) return;
+    Hypothesis h;
+    Verify(R, t, &h);
+    if (h.inliers < o.min_inliers) return;
+    if (!best.valid || h.Better(best)) {
+      Refine(&h);
+      if (!InEnvelope(h.R, h.t, box)) return;
+      const Pose hp = ToPose(h);
+      if (best.valid && !h.Better(best)) {  // refinement made it worse than the best: a runner-up?
+        if (Distinct(hp, best_pose) && (!runner.valid || h.Better(runner))) {
+          runner = h;
+          runner_pose = hp;
+        }
+        return;
+      }
+      if (best.valid && Distinct(hp, best_pose)) {
+        runner = best;
+        runner_pose = best_pose;
+      } else if (runner.valid && !Distinct(hp, runner_pose)) {
+        runner = Hypothesis();
+      }
+      best = h;
+      best_pose = hp;
+      if (best.inliers >= std::max(o.min_inliers, best.predicted - 1) &&
+          best.max_residual <= o.early_stop_px) {
+        res.early_stop = true;
+        stop = true;
+      }
+    } else if (!runner.valid || h.Better(runner)) {
+      const Pose hp = ToPose(h);
+      if (Distinct(hp, best_pose)) {
+        runner = h;
+        runner_pose = hp;
+      }
+    }
+  };
+  for (int k = 2; k < M && !stop; ++k)
+    for (int i = 0; i < k - 1 && !stop; ++i)
+      for (int j = i + 1; j < k && !stop; ++j) {
+        const std::uint64_t* sij = &succ[(static_cast<size_t>(i) * M + j) * n];
+        const std::uint64_t* sik = &succ[(static_cast<size_t>(i) * M + k) * n];
+        const std::uint64_t* sjk = &succ[(static_cast<size_t>(j) * M + k) * n];
+        const double lr = std::log(pair_len[i * M + j] / pair_len[i * M + k]);
+        const double lr_noise =
+            o.gate_px / pair_len[i * M + j] + o.gate_px / pair_len[i * M + k] + 0.05;
+        const std::array<Eigen::Vector3d, 3> f = {bearing[cand[i]], bearing[cand[j]],
+                                                  bearing[cand[k]]};
+        for (int a = 0; a < n && !stop; ++a) {
+          std::uint64_t bs = sij[a];
+          if (!bs || !sik[a]) continue;
+          while (bs && !stop) {
+            const int b = __builtin_ctzll(bs);
+            bs &= bs - 1;
+            std::uint64_t cs = sik[a] & sjk[b] & ~(std::uint64_t{1} << a) & ~(std::uint64_t{1} << b);
+            while (cs && !stop) {
+              const int c = __builtin_ctzll(cs);
+              cs &= cs - 1;
+              const int abc = (a * n + b) * n + c;
+              if (lr < T.ratio_lo[abc] - lr_noise || lr > T.ratio_hi[abc] + lr_noise) continue;
+              if (res.hypotheses >= o.max_hypotheses) {
+                res.budget_spent = true;
+                stop = true;
+                break;
+              }
+              ++res.hypotheses;
+              const int ns = SolveP3P(f, {beacons[a], beacons[b], beacons[c]}, &Rs, &ts);
+              for (int s = 0; s < ns && !stop; ++s) consider(Rs[s], ts[s]);
+            }
+          }
+        }
+      }
+  if (best.valid) {
+    // The mirrored labelling, in case the search stopped before it.
+    Hypothesis mh;
+    if (!mirror.empty() && MirrorHypothesis(best, &mh) && mh.inliers >= o.min_inliers &&
+        InEnvelope(mh.R, mh.t, box)) {
+      const Pose mp = ToPose(mh);
+      if (Distinct(mp, best_pose) && (!runner.valid || mh.Better(runner))) {
+        runner = mh;
+        runner_pose = mp;
+      }
+    }
+    res.found = true;
+    res.pose = best_pose;
+    res.inliers = best.inliers;
+    if (runner.valid) {
+      res.has_runner_up = true;
+      res.runner_up = runner_pose;
+      res.runner_up_inliers = runner.inliers;
+    }
+  }
+  return res;
+}
+
+AcquisitionResult Acquirer::Impl::Exhaustive() {
+  const std::vector<Eigen::Vector2d>& P = *pts;
+  const int N = static_cast<int>(P.size()), n = static_cast<int>(beacons.size());
+  AcquisitionResult res;
+  votes.assign(static_cast<size_t>(n) * N, 0);
+  Hypothesis best;
+  std::array<Eigen::Matrix3d, 4> Rs;
+  std::array<Eigen::Vector3d, 4> ts;
+  bool stop = false;
+  for (int i = 0; i < N && !stop; ++i)
+    for (int j = i + 1; j < N && !stop; ++j)
+      for (int k = j + 1; k < N && !stop; ++k) {
+        if (!usable[i] || !usable[j] || !usable[k]) continue;
+        const std::array<Eigen::Vector3d, 3> f = {bearing[i], bearing[j], bearing[k]};
+        for (int a = 0; a < n && !stop; ++a)
+          for (int b = 0; b < n && !stop; ++b)
+            for (int c = 0; c < n && !stop; ++c) {
+              if (a == b || a == c || b == c) continue;
+              if (res.hypotheses >= o.max_hypotheses) {
+                res.budget_spent = true;
+                stop = true;
+                break;
+              }
+              ++res.hypotheses;
+              const int ns = SolveP3P(f, {beacons[a], beacons[b], beacons[c]}, &Rs, &ts);
+              for (int s = 0; s < ns; ++s) {
+                Hypothesis h;
+                Verify(Rs[s], ts[s], &h);
+                if (h.inliers < o.min_inliers) continue;
+                for (int m = 0; m < n; ++m)
+                  if (match[m] >= 0) ++votes[static_cast<size_t>(m) * N + match[m]];
+                if (h.Better(best)) best = h;
+              }
+            }
+      }
+  if (!best.valid) return res;
+  // Each beacon its most voted point (a point to one beacon: the higher vote wins).
+  std::vector<Match> pairs;
+  std::vector<int> owner(N, -1), owner_votes(N, 0);
+  for (int m = 0; m < n; ++m) {
+    int arg = -1, most = 0;
+    for (int p = 0; p < N; ++p)
+      if (votes[static_cast<size_t>(m) * N + p] > most) {
+        most = votes[static_cast<size_t>(m) * N + p];
+        arg = p;
+      }
+    if (arg < 0 || most <= owner_votes[arg]) continue;
+    owner[arg] = m;
+    owner_votes[arg] = most;
+  }
+  for (int p = 0; p < N; ++p)
+    if (owner[p] >= 0) pairs.push_back({owner[p], p, 0.0});
+  Pose pose = ToPose(best);
+  LmPoseOptions lm;
+  lm.max_iterations = 20;
+  Pose refined;
+  if (pairs.size() >= 4 && SolveLmPose(K, pitch_deg, beacons, P, pairs, pose, lm, &refined)) {
+    const Eigen::Matrix4d Mr = CameraFromTanker(refined, pitch_deg);
+    Hypothesis h;
+    Verify(Mr.block<3, 3>(0, 0), Mr.block<3, 1>(0, 3), &h);
+    if (!h.Better(best)) h = best;
+    best = h;
+    pose = ToPose(best);
+  }
+  res.found = true;
+  res.pose = pose;
+  res.inliers = best.inliers;
+  return res;
+}
+
+AcquisitionResult Acquirer::Search(const std::vector<Eigen::Vector2d>& points,
+                                   const std::vector<double>& scores,
+                                   const AttitudePrior* attitude) {
+  const auto t0 = Clock::now();
+  Impl& m = *impl_;
+  AcquisitionResult res;
+  if (!m.error.empty()) return res;
+  m.pts = &points;
+  const int N = static_cast<int>(points.size());
+  m.bearing.resize(N);
+  m.usable.assign(N, 0);
+  for (int i = 0; i < N; ++i) {
+    Eigen::Vector2d xy;
+    if (points[i].allFinite() && NormalizedFromPixel(m.K, points[i], &xy)) {
+      m.bearing[i] = Eigen::Vector3d(xy.x(), xy.y(), 1.0).normalized();
+      m.usable[i] = 1;
+    }
+  }
+  m.BuildGrid();
+  res = m.o.method == AcquisitionMethod::kGuided ? m.Guided(scores, m.BoxFor(attitude))
+                                                  : m.Exhaustive();
+  res.t_ms = MsSince(t0);
+  m.pts = nullptr;
+  return res;
+}
+
+AcquiredEstimate Acquirer::Acquire(const MvrpEstimator& estimator,
+                                   const std::vector<Eigen::Vector2d>& points,
+                                   const std::vector<double>& scores,
+                                   const AttitudePrior* attitude) {
+  const auto t0 = Clock::now();
+  AcquiredEstimate out;
+  out.search = Search(points, scores, attitude);
+  out.estimate.status = FrameStatus::kLost;
+  if (out.search.found) {
+    out.estimate = estimator.Estimate(points, out.search.pose, 1);
+    const AcquisitionOptions& o = impl_->o;
+    if (UsableAsInitialValue(out.estimate.status) && out.search.has_runner_up &&
+        out.search.runner_up_inliers >= std::max(o.min_inliers, out.search.inliers - 1)) {
+      const FrameEstimate other = estimator.Estimate(points, out.search.runner_up, 1);
+      if ((other.status == FrameStatus::kOk || other.status == FrameStatus::kUnavailable) &&
+          impl_->Distinct(other.pose, out.estimate.pose)) {
+        out.ambiguous = true;
+        out.estimate.status = FrameStatus::kAmbiguous;
+      }
+    }
+  }
+  out.t_ms = MsSince(t0);
+  return out;
+}
+
+}  // namespace mvrp
