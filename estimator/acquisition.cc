@@ -25,6 +25,7 @@ double MsSince(Clock::time_point t0) {
 
 constexpr int kMaxAcquisitionBeacons = 64;
 constexpr double kDedupePx = 1.5;  // a point this close to a better one is the same light
+constexpr double kTau2 = 13.815510557964274;  // chi2inv_2(0.999)
 
 // ---------------------------------------------------------------------------------------------
 // Polynomials.
@@ -284,9 +285,18 @@ struct Hypothesis {
   int inliers = 0, predicted = 0;
   double cost = std::numeric_limits<double>::infinity();
   double max_residual = 0;
+  int tight = 0;  // beacons within early_stop_px
+  // At the detector's sigma: sum over the beacons in the image of min(d^2 / sigma^2, tau^2)
+  // (MSAC), and how many are within tau sigma (tau^2 = chi2inv_2(0.999)).
+  double fine = std::numeric_limits<double>::infinity();
+  int explained = 0;
   bool valid = false;
   bool Better(const Hypothesis& o) const {
     return inliers > o.inliers || (inliers == o.inliers && cost < o.cost);
+  }
+  // More beacons explained to the noise, then the lower MSAC cost.
+  bool FineBetter(const Hypothesis& o) const {
+    return explained > o.explained || (explained == o.explained && fine < o.fine);
   }
 };
 
@@ -317,6 +327,7 @@ struct Acquirer::Impl {
   std::vector<int> votes;  // exhaustive: n * N
 
   const std::vector<Eigen::Vector2d>* pts = nullptr;
+  double sigma_px = 1.0;  // the detector's, for the fine score
 
   AttitudeBox BoxFor(const AttitudePrior* prior) const;
   void BuildTables(const AttitudeBox& box);
@@ -337,6 +348,11 @@ struct Acquirer::Impl {
     return d.head<3>().norm() > o.distinct_m || d.tail<3>().cwiseAbs().maxCoeff() > o.distinct_deg;
   }
   AcquisitionResult Guided(const std::vector<double>& scores, const AttitudeBox& box);
+  AttitudeBox last_box;  // of the last search
+  bool PoseInEnvelope(const Pose& p) const {
+    const Eigen::Matrix4d M = CameraFromTanker(p, pitch_deg);
+    return InEnvelope(M.block<3, 3>(0, 0), M.block<3, 1>(0, 3), last_box);
+  }
   AcquisitionResult Exhaustive();
   // The mirrored labelling of the best hypothesis' pairs, solved and verified.
   bool MirrorHypothesis(const Hypothesis& best, Hypothesis* out);
@@ -535,7 +551,11 @@ void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, 
   h->inliers = h->predicted = 0;
   h->cost = 0;
   h->max_residual = 0;
+  h->tight = 0;
+  h->fine = 0;
+  h->explained = 0;
   h->valid = true;
+  const double s2 = sigma_px * sigma_px;
   match.assign(n, -1);
   const int reach = static_cast<int>(std::ceil(o.gate_px / grid_cell));
   for (int b = 0; b < n; ++b) {
@@ -548,7 +568,7 @@ void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, 
     ++h->predicted;
     const int cx = static_cast<int>(std::floor((uv[0] + 1.0) / grid_cell));
     const int cy = static_cast<int>(std::floor((uv[1] + 1.0) / grid_cell));
-    double best = g2;
+    double best = g2, nearest = std::numeric_limits<double>::infinity();
     int best_i = -1;
     for (int y = std::max(0, cy - reach); y <= std::min(grid_h - 1, cy + reach); ++y)
       for (int x = std::max(0, cx - reach); x <= std::min(grid_w - 1, cx + reach); ++x)
@@ -556,15 +576,19 @@ void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, 
           const int i = grid_items[k];
           const double d2 = (P[i].x() - uv[0]) * (P[i].x() - uv[0]) +
                             (P[i].y() - uv[1]) * (P[i].y() - uv[1]);
+          nearest = std::min(nearest, d2);
           if (d2 <= best) {
             best = d2;
             best_i = i;
           }
         }
+    h->fine += std::min(nearest / s2, kTau2);
+    h->explained += nearest <= kTau2 * s2;
     if (best_i >= 0) {
       ++h->inliers;
       match[b] = best_i;
       h->max_residual = std::max(h->max_residual, std::sqrt(best));
+      h->tight += best <= o.early_stop_px * o.early_stop_px;
     }
     h->cost += best;
   }
@@ -580,15 +604,36 @@ bool Acquirer::Impl::Refine(Hypothesis* h) {
       if (m.point == match[b]) taken = true;
     if (!taken) pairs.push_back({b, match[b], 0.0});
   }
-  if (pairs.size() < 4) return false;
+  if (static_cast<int>(pairs.size()) < std::max(4, o.min_inliers)) return false;
   LmPoseOptions lm;
   lm.max_iterations = 20;
-  Pose refined;
-  if (!SolveLmPose(K, pitch_deg, beacons, *pts, pairs, ToPose(*h), lm, &refined)) return false;
+  Pose start = ToPose(*h), refined;
+  // LM on the gated pairs; while the worst residual is beyond tau sigma and pairs remain, drop it
+  // and solve again (a biased point must not bend the pose: gross-error elimination in small).
+  const double limit2 = kTau2 * sigma_px * sigma_px;
+  for (int drop = 0;; ++drop) {
+    if (!SolveLmPose(K, pitch_deg, beacons, *pts, pairs, start, lm, &refined)) return false;
+    if (drop == 2 || static_cast<int>(pairs.size()) <= std::max(4, o.min_inliers)) break;
+    const Eigen::Matrix4d M = CameraFromTanker(refined, pitch_deg);
+    size_t worst = 0;
+    double worst2 = -1;
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const Projection p = Project(K, M, beacons[pairs[k].beacon]);
+      const double d2 = p.in_front ? (p.uv - (*pts)[pairs[k].point]).squaredNorm()
+                                   : std::numeric_limits<double>::infinity();
+      if (d2 > worst2) {
+        worst2 = d2;
+        worst = k;
+      }
+    }
+    if (worst2 <= limit2) break;
+    pairs.erase(pairs.begin() + static_cast<long>(worst));
+    start = refined;
+  }
   const Eigen::Matrix4d M = CameraFromTanker(refined, pitch_deg);
   Hypothesis r;
   Verify(M.block<3, 3>(0, 0), M.block<3, 1>(0, 3), &r);
-  if (r.Better(*h) || (r.inliers == h->inliers && r.cost <= h->cost + 1e-9)) {
+  if (r.FineBetter(*h) || (r.explained == h->explained && r.fine <= h->fine)) {
     *h = r;
     return true;
   }
@@ -698,22 +743,21 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
   std::array<Eigen::Matrix3d, 4> Rs;
   std::array<Eigen::Vector3d, 4> ts;
   bool stop = false;
+  int best_coarse = 0;  // the most beacons any refined hypothesis explained within gate_px
   const auto consider = [&](const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
     if (!InEnvelope(R, t, box)) return;
     Hypothesis h;
     Verify(R, t, &h);
-    if (h.inliers < o.min_inliers) return;
-    if (!best.valid || h.Better(best)) {
-      Refine(&h);
-      if (!InEnvelope(h.R, h.t, box)) return;
-      const Pose hp = ToPose(h);
-      if (best.valid && !h.Better(best)) {  // refinement made it worse than the best: a runner-up?
-        if (Distinct(hp, best_pose) && (!runner.valid || h.Better(runner))) {
-          runner = h;
-          runner_pose = hp;
-        }
-        return;
-      }
+    if (h.inliers < o.min_inliers || h.inliers < best_coarse - 1) return;
+    // A pose already refined (the same lights from another triple) is not refined again.
+    const Pose raw = ToPose(h);
+    if ((best.valid && !Distinct(raw, best_pose)) || (runner.valid && !Distinct(raw, runner_pose)))
+      return;
+    Refine(&h);
+    if (!InEnvelope(h.R, h.t, box)) return;
+    best_coarse = std::max(best_coarse, h.inliers);
+    const Pose hp = ToPose(h);
+    if (!best.valid || h.FineBetter(best)) {
       if (best.valid && Distinct(hp, best_pose)) {
         runner = best;
         runner_pose = best_pose;
@@ -722,17 +766,13 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
       }
       best = h;
       best_pose = hp;
-      if (best.inliers >= std::max(o.min_inliers, best.predicted - 1) &&
-          best.max_residual <= o.early_stop_px) {
+      if (best.tight >= std::max(o.min_inliers, best.predicted - 1)) {
         res.early_stop = true;
         stop = true;
       }
-    } else if (!runner.valid || h.Better(runner)) {
-      const Pose hp = ToPose(h);
-      if (Distinct(hp, best_pose)) {
-        runner = h;
-        runner_pose = hp;
-      }
+    } else if (Distinct(hp, best_pose) && (!runner.valid || h.FineBetter(runner))) {
+      runner = h;
+      runner_pose = hp;
     }
   };
   for (int k = 2; k < M && !stop; ++k)
@@ -776,7 +816,7 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
     if (!mirror.empty() && MirrorHypothesis(best, &mh) && mh.inliers >= o.min_inliers &&
         InEnvelope(mh.R, mh.t, box)) {
       const Pose mp = ToPose(mh);
-      if (Distinct(mp, best_pose) && (!runner.valid || mh.Better(runner))) {
+      if (Distinct(mp, best_pose) && (!runner.valid || mh.FineBetter(runner))) {
         runner = mh;
         runner_pose = mp;
       }
@@ -784,10 +824,14 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
     res.found = true;
     res.pose = best_pose;
     res.inliers = best.inliers;
+    res.predicted = best.predicted;
+    res.explained = best.explained;
     if (runner.valid) {
       res.has_runner_up = true;
       res.runner_up = runner_pose;
       res.runner_up_inliers = runner.inliers;
+      res.runner_up_predicted = runner.predicted;
+      res.runner_up_explained = runner.explained;
     }
   }
   return res;
@@ -860,14 +904,19 @@ AcquisitionResult Acquirer::Impl::Exhaustive() {
   res.found = true;
   res.pose = pose;
   res.inliers = best.inliers;
+  res.predicted = best.predicted;
+  res.explained = best.explained;
   return res;
 }
 
 AcquisitionResult Acquirer::Search(const std::vector<Eigen::Vector2d>& points,
                                    const std::vector<double>& scores,
-                                   const AttitudePrior* attitude) {
+                                   const AttitudePrior* attitude, double sigma_px) {
   const auto t0 = Clock::now();
   Impl& m = *impl_;
+  // The ranking's noise, floored at 0.1 px: a detector's nominal sigma is measured on clean
+  // frames, and a light's centre on a textured hull is rarely better than that.
+  m.sigma_px = std::max(0.1, sigma_px);
   AcquisitionResult res;
   if (!m.error.empty()) return res;
   m.pts = &points;
@@ -882,6 +931,7 @@ AcquisitionResult Acquirer::Search(const std::vector<Eigen::Vector2d>& points,
     }
   }
   m.BuildGrid();
+  m.last_box = m.BoxFor(attitude);
   res = m.o.method == AcquisitionMethod::kGuided ? m.Guided(scores, m.BoxFor(attitude))
                                                   : m.Exhaustive();
   res.t_ms = MsSince(t0);
@@ -895,16 +945,16 @@ AcquiredEstimate Acquirer::Acquire(const MvrpEstimator& estimator,
                                    const AttitudePrior* attitude) {
   const auto t0 = Clock::now();
   AcquiredEstimate out;
-  out.search = Search(points, scores, attitude);
+  out.search = Search(points, scores, attitude, estimator.options().sigma_px);
   out.estimate.status = FrameStatus::kLost;
   if (out.search.found) {
     out.estimate = estimator.Estimate(points, out.search.pose, 1);
-    const AcquisitionOptions& o = impl_->o;
-    if (UsableAsInitialValue(out.estimate.status) && out.search.has_runner_up &&
-        out.search.runner_up_inliers >= std::max(o.min_inliers, out.search.inliers - 1)) {
-      const FrameEstimate other = estimator.Estimate(points, out.search.runner_up, 1);
+    const AcquisitionResult& r = out.search;
+    if (UsableAsInitialValue(out.estimate.status) && r.has_runner_up) {
+      const FrameEstimate other = estimator.Estimate(points, r.runner_up, 1);
       if ((other.status == FrameStatus::kOk || other.status == FrameStatus::kUnavailable) &&
-          impl_->Distinct(other.pose, out.estimate.pose)) {
+          other.pairs.size() >= out.estimate.pairs.size() &&
+          impl_->Distinct(other.pose, out.estimate.pose) && impl_->PoseInEnvelope(other.pose)) {
         out.ambiguous = true;
         out.estimate.status = FrameStatus::kAmbiguous;
       }

@@ -17,17 +17,24 @@
 //                tables allow: P3P (Grunert's quartic, solved in closed form and polished) gives up
 //                to four poses; a pose outside the envelope is dropped;
 //   verification every beacon projected; a beacon whose nearest point (of all the points) is within
-//                gate_px counts. The most beacons wins (ties: the smaller truncated squared
-//                residual). A new best is refined by Levenberg–Marquardt on its pairs
-//                (estimator/lm_pose.h) and re-verified. Early stop: a refined hypothesis that
-//                explains all visible beacons but one (at least min_inliers) within early_stop_px;
-//                budget: max_hypotheses P3P calls (reported when spent).
+//                gate_px counts. A pose with at least min_inliers such beacons (and no fewer than
+//                one less than the best refined so far), not already refined, is refined by
+//                Levenberg–Marquardt on its pairs (estimator/lm_pose.h) and scored at the
+//                detector's sigma_px: the beacons it explains within tau sigma, tau^2 =
+//                chi2inv_2(0.999), then the MSAC cost, the sum over the beacons it puts in the
+//                image of min(d^2 / sigma^2, tau^2). The most explained, then the lowest, wins: a
+//                pose bent to take in one biased point (all beacons within the gate, none within
+//                the noise) loses to the one that explains the rest to the noise. Early stop: a
+//                refined hypothesis that explains all the beacons it puts in the image but one
+//                (at least min_inliers) within early_stop_px; budget: max_hypotheses P3P calls
+//                (reported when spent).
 //   acceptance   the best hypothesis starts the MVRP estimator (matching, gross errors, LM, the
 //                integrity test and statuses of estimator/mvrp.h), so a wrong lock is held to the
 //                same test as a tracked frame. The symmetric layout's mirror: the runner-up
 //                hypothesis with a different pose (beyond distinct_m or distinct_deg) is refined the
-//                same way; when it also passes the residual test the frame is `ambiguous`
-//                (never ok, never chained). A mirror outside the envelope (a roll of about 180 deg
+//                same way; when it also passes the residual test, stays in the envelope and
+//                pairs as many beacons as the best does,
+//                the frame is `ambiguous` (never ok, never chained). A mirror outside the envelope (a roll of about 180 deg
 //                for this layout seen from below) is resolved by the envelope itself.
 //
 // The reference method (`exhaustive`, rpg_monocular_pose_estimator's): every triple of points
@@ -145,12 +152,14 @@ struct AcquisitionResult {
   bool found = false;    // a hypothesis with at least min_inliers beacons
   Pose pose;             // its pose (refined), when found
   int inliers = 0;       // beacons it explains within gate_px
+  int predicted = 0;     // beacons it puts in the image
+  int explained = 0;     // of those, within 3.7 sigma_px of a point (chi2inv_2(0.999))
   int hypotheses = 0;    // P3P calls
   bool budget_spent = false;
   bool early_stop = false;
   bool has_runner_up = false;  // a different pose with at least min_inliers (mirror check)
   Pose runner_up;
-  int runner_up_inliers = 0;
+  int runner_up_inliers = 0, runner_up_predicted = 0, runner_up_explained = 0;
   double t_ms = 0;
 };
 
@@ -175,8 +184,10 @@ class Acquirer {
 
   // The search alone. points: pixels; scores: one per point, larger first (empty: given order);
   // attitude: an INS attitude or null.
+  // sigma_px: the detector's nominal pixel noise (the refined hypotheses are ranked at it).
   AcquisitionResult Search(const std::vector<Eigen::Vector2d>& points,
-                           const std::vector<double>& scores, const AttitudePrior* attitude);
+                           const std::vector<double>& scores, const AttitudePrior* attitude,
+                           double sigma_px = 1.0);
   // The search, then the estimator from its best hypothesis (and the mirror check).
   AcquiredEstimate Acquire(const MvrpEstimator& estimator,
                            const std::vector<Eigen::Vector2d>& points,

@@ -143,6 +143,7 @@ class MvrpEstimator {
   // (--frames 0:70:5) it spans several trajectory frames. Thread-safe.
   FrameEstimate Estimate(const std::vector<Eigen::Vector2d>& extracted, const Pose& initial,
                          int frames_since_trusted = 1) const;
+  const MvrpOptions& options() const { return options_; }
 
  private:
   Intrinsics K_;
