@@ -766,7 +766,7 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
       }
       best = h;
       best_pose = hp;
-      if (best.tight >= std::max(o.min_inliers, best.predicted - 1)) {
+      if (best.tight >= std::max(o.min_inliers + 1, best.predicted - 1)) {
         res.early_stop = true;
         stop = true;
       }
@@ -949,6 +949,18 @@ AcquiredEstimate Acquirer::Acquire(const MvrpEstimator& estimator,
   out.estimate.status = FrameStatus::kLost;
   if (out.search.found) {
     out.estimate = estimator.Estimate(points, out.search.pose, 1);
+    if (UsableAsInitialValue(out.estimate.status)) {
+      // The evidence rule (acquisition.h): enough beacons paired, few in the image unpaired.
+      const Eigen::Matrix4d M = CameraFromTanker(out.estimate.pose, impl_->pitch_deg);
+      int predicted = 0;
+      for (const auto& b : impl_->beacons) predicted += Project(impl_->K, M, b).in_image;
+      const int paired = static_cast<int>(out.estimate.pairs.size());
+      if (paired < impl_->o.min_inliers + 1 || paired < predicted - impl_->o.max_unexplained) {
+        out.estimate.status = FrameStatus::kLost;
+        out.t_ms = MsSince(t0);
+        return out;
+      }
+    }
     const AcquisitionResult& r = out.search;
     if (UsableAsInitialValue(out.estimate.status) && r.has_runner_up) {
       const FrameEstimate other = estimator.Estimate(points, r.runner_up, 1);

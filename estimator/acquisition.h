@@ -26,7 +26,7 @@
 //                pose bent to take in one biased point (all beacons within the gate, none within
 //                the noise) loses to the one that explains the rest to the noise. Early stop: a
 //                refined hypothesis that explains all the beacons it puts in the image but one
-//                (at least min_inliers) within early_stop_px; budget: max_hypotheses P3P calls
+//                (at least min_inliers + 1) within early_stop_px; budget: max_hypotheses P3P calls
 //                (reported when spent).
 //   acceptance   the best hypothesis starts the MVRP estimator (matching, gross errors, LM, the
 //                integrity test and statuses of estimator/mvrp.h), so a wrong lock is held to the
@@ -36,6 +36,12 @@
 //                pairs as many beacons as the best does,
 //                the frame is `ambiguous` (never ok, never chained). A mirror outside the envelope (a roll of about 180 deg
 //                for this layout seen from below) is resolved by the envelope itself.
+//
+// Evidence: a search over many hypotheses finds chance fits that one integrity test at its false-
+// alarm rate does not expect (with every beacon dark, four hull corners can fit a wrong pose to
+// the noise). So an acquired estimate is accepted only when it pairs at least min_inliers + 1
+// beacons and leaves at most max_unexplained of the beacons it puts in the image unpaired; else
+// the frame is `lost`.
 //
 // The reference method (`exhaustive`, rpg_monocular_pose_estimator's): every triple of points
 // against every ordered beacon triple, every P3P solution in front of the camera verified, and a
@@ -83,6 +89,7 @@ struct AcquisitionOptions {
   double gate_px = 4;               // verification gate and the tables' noise margin
   double early_stop_px = 1;
   int min_inliers = 4;
+  int max_unexplained = 1;  // an acquired pose may leave this many beacons in its image unpaired
   int max_candidates = 40;
   int max_hypotheses = 100000;  // P3P calls
   double distinct_m = 2;        // two hypotheses are different poses beyond these
@@ -113,6 +120,8 @@ struct AcquisitionOptions {
       "stop at a hypothesis explaining all visible beacons but one within this, px");
     v("min_inliers", o.min_inliers, 4.0, true, 1000.0,
       "fewest beacons a hypothesis must explain");
+    v("max_unexplained", o.max_unexplained, 0.0, true, 1000.0,
+      "an acquired pose leaving more of the beacons it puts in the image unpaired: lost");
     v("max_candidates", o.max_candidates, 3.0, true, 1000.0,
       "points ranked as lights that form hypotheses (guided)");
     v("max_hypotheses", o.max_hypotheses, 1.0, true, 1e9, "budget of P3P calls per frame");
