@@ -955,7 +955,9 @@ AcquiredEstimate Acquirer::Acquire(const MvrpEstimator& estimator,
       int predicted = 0;
       for (const auto& b : impl_->beacons) predicted += Project(impl_->K, M, b).in_image;
       const int paired = static_cast<int>(out.estimate.pairs.size());
-      if (paired < impl_->o.min_inliers + 1 || paired < predicted - impl_->o.max_unexplained) {
+      const int unpaired_points = static_cast<int>(points.size()) - paired;
+      if (paired < impl_->o.min_inliers + 1 ||
+          std::min(predicted - paired, unpaired_points) > impl_->o.max_unexplained) {
         out.estimate.status = FrameStatus::kLost;
         out.t_ms = MsSince(t0);
         return out;

@@ -40,8 +40,9 @@
 // Evidence: a search over many hypotheses finds chance fits that one integrity test at its false-
 // alarm rate does not expect (with every beacon dark, four hull corners can fit a wrong pose to
 // the noise). So an acquired estimate is accepted only when it pairs at least min_inliers + 1
-// beacons and leaves at most max_unexplained of the beacons it puts in the image unpaired; else
-// the frame is `lost`.
+// beacons and leaves at most max_unexplained of the beacons it puts in the image unpaired, or at
+// most max_unexplained of the points (a chance fit needs clutter to choose from: when nearly
+// every point is paired, the pose is what the points say); else the frame is `lost`.
 //
 // The reference method (`exhaustive`, rpg_monocular_pose_estimator's): every triple of points
 // against every ordered beacon triple, every P3P solution in front of the camera verified, and a
@@ -121,7 +122,7 @@ struct AcquisitionOptions {
     v("min_inliers", o.min_inliers, 4.0, true, 1000.0,
       "fewest beacons a hypothesis must explain");
     v("max_unexplained", o.max_unexplained, 0.0, true, 1000.0,
-      "an acquired pose leaving more of the beacons it puts in the image unpaired: lost");
+      "an acquired pose leaving more beacons in its image and more points unpaired: lost");
     v("max_candidates", o.max_candidates, 3.0, true, 1000.0,
       "points ranked as lights that form hypotheses (guided)");
     v("max_hypotheses", o.max_hypotheses, 1.0, true, 1e9, "budget of P3P calls per frame");
