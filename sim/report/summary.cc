@@ -35,7 +35,39 @@ void SummaryAccumulator::Add(const FrameRow& r) {
   s.t_match_ms += r.t_match_ms;
   s.t_lm_ms += r.t_lm_ms;
   s.n_miss += r.n_miss;
-  s.mean_abs_error += AbsError(r);
+  if (r.has_estimate) {
+    s.mean_abs_error += AbsError(r);
+    ++g.estimated;
+  }
+  // Acquisition.
+  if (s.first_ok_frame < 0) {
+    if (ok) {
+      s.first_ok_frame = r.frame;
+      s.frames_to_first_ok = s.frames - 1;
+    }
+  }
+  if (s.first_ok_frame >= 0) {
+    ++g.after_first_ok;
+    g.ok_after += ok;
+    if (r.n_visible < 4) {
+      if (!g.in_outage) ++s.outages;
+      g.in_outage = true;
+      g.waiting = false;
+    } else if (g.in_outage || g.waiting) {
+      if (g.in_outage) g.latency = 0;
+      g.in_outage = false;
+      g.waiting = !ok;
+      if (ok) {
+        g.latency_sum += g.latency;
+        s.reacq_latency_max = std::max(s.reacq_latency_max, g.latency);
+        ++g.recovered;
+      }
+      ++g.latency;
+    }
+  }
+  s.acquired += r.acquired;
+  s.wrong_locks += r.acquired && r.hmi;
+  if (r.acquisition_ran) g.t_acq.push_back(r.t_acq_ms);
   s.share_ok += ok;
   s.share_lost += r.status == FrameStatus::kLost;
   s.share_diverged += r.status == FrameStatus::kDiverged;
@@ -68,7 +100,22 @@ std::vector<SummaryRow> SummaryAccumulator::Rows() const {
     s.t_match_ms /= n;
     s.t_lm_ms /= n;
     s.n_miss /= n;
-    s.mean_abs_error /= n;
+    s.mean_abs_error /= std::max(1, g.estimated);
+    s.availability_after_first_ok =
+        g.after_first_ok > 0 ? static_cast<double>(g.ok_after) / g.after_first_ok : 0.0;
+    s.outages_unrecovered = s.outages - g.recovered;
+    s.reacq_latency_mean = g.recovered > 0 ? static_cast<double>(g.latency_sum) / g.recovered : 0;
+    s.acquisition_runs = static_cast<int>(g.t_acq.size());
+    if (!g.t_acq.empty()) {
+      std::vector<double> t = g.t_acq;
+      std::sort(t.begin(), t.end());
+      const auto at = [&](double q) {  // nearest rank
+        const size_t k = static_cast<size_t>(std::ceil(q * t.size()));
+        return t[std::min(t.size() - 1, k > 0 ? k - 1 : 0)];
+      };
+      s.t_acq_median_ms = at(0.5);
+      s.t_acq_p99_ms = at(0.99);
+    }
     s.share_ok /= n;
     s.share_lost /= n;
     s.share_diverged /= n;
@@ -114,7 +161,10 @@ std::string SummaryCsv(const Scene& scene, const std::vector<SummaryRow>& summar
       "detector,estimator,frames,t_fe_ms,t_match_ms,t_lm_ms,n_miss,e_x,e_y,e_z,e_psi,e_theta,e_phi,"
       "share_ok,share_lost,share_diverged,pixel_sigma,crb_x,crb_y,crb_z,crb_psi,crb_theta,crb_"
       "phi,share_unchecked,share_inconsistent,share_unavailable,sigma_px,ok,hmi,hmi_share,"
-      "misleading,misleading_share,mean_pl_pos_m,mean_pl_att_deg,mean_nees_ok,excluded_frames\n";
+      "misleading,misleading_share,mean_pl_pos_m,mean_pl_att_deg,mean_nees_ok,excluded_frames,"
+      "first_ok_frame,frames_to_first_ok,availability_after_first_ok,outages,outages_"
+      "unrecovered,reacq_latency_mean,reacq_latency_max,acquired,wrong_locks,acquisition_runs,"
+      "t_acq_median_ms,t_acq_p99_ms\n";
   for (const auto& s : summary) {
     const auto& e = s.mean_abs_error;
     const auto& c = s.crb_mean_abs;
@@ -130,11 +180,17 @@ std::string SummaryCsv(const Scene& scene, const std::vector<SummaryRow>& summar
                  s.share_unchecked, s.share_inconsistent, s.share_unavailable, s.sigma_px, s.ok,
                  s.hmi, s.hmi_share, s.misleading, s.misleading_share, s.mean_pl_pos_m,
                  s.mean_pl_att_deg, s.mean_nees_ok, s.excluded);
+    out.back() = ',';
+    AppendFormat(&out, "%d,%d,%.4f,%d,%d,%.3f,%d,%d,%d,%d,%.4f,%.4f\n", s.first_ok_frame,
+                 s.frames_to_first_ok, s.availability_after_first_ok, s.outages,
+                 s.outages_unrecovered, s.reacq_latency_mean, s.reacq_latency_max, s.acquired,
+                 s.wrong_locks, s.acquisition_runs, s.t_acq_median_ms, s.t_acq_p99_ms);
   }
   if (IsPaperScene(scene))
     for (const auto& p : kPaperRows) {
       AppendFormat(&out,
-                   "%s,paper,71,%.4f,,,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,,,,,,,,,,,,,,,,,,,,,,,\n",
+                   "%s,paper,71,%.4f,,,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,,,,,,,,,,,,,,,,,,,,,,,"
+                   ",,,,,,,,,,,,\n",
                    p.detector, p.t_fe_ms, p.n_miss, p.e[0], p.e[1], p.e[2], p.e[3], p.e[4], p.e[5]);
     }
   return out;
@@ -188,6 +244,27 @@ std::string SummaryMarkdown(const Scene& scene, const std::vector<SummaryRow>& s
        << " (" << Fmt("%.1f%%", 100 * s.misleading_share) << ") | " << Fmt("%.3f", s.mean_pl_pos_m)
        << " | " << Fmt("%.3f", s.mean_pl_att_deg) << " | " << Fmt("%.1f", s.mean_nees_ok) << " | "
        << s.excluded << " |\n";
+  }
+  md << "\n## Acquisition (estimator/acquisition.h)\n\n"
+        "First ok: the frame of the first `ok` fix (frames before it). Availability after it: the "
+        "`ok` share from that frame on. Outages: stretches of frames with fewer than four visible "
+        "beacons after the first fix; re-acquisition latency: frames from the first frame with "
+        "four again to the next `ok` (mean, max; never: outages not recovered). Wrong locks: HMI "
+        "among the acquired frames. Acquisition time over the frames it ran on.\n\n"
+        "| detector | estimator | first ok | avail. after | outages | latency mean | latency max "
+        "| never | acquired | wrong locks | runs | t_acq median (ms) | t_acq p99 (ms) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : summary) {
+    md << "| " << s.detector << " | " << ToString(s.estimator) << " | ";
+    if (s.first_ok_frame >= 0)
+      md << s.first_ok_frame << " (" << s.frames_to_first_ok << ")";
+    else
+      md << "none";
+    md << " | " << Fmt("%.1f%%", 100 * s.availability_after_first_ok) << " | " << s.outages
+       << " | " << Fmt("%.1f", s.reacq_latency_mean) << " | " << s.reacq_latency_max << " | "
+       << s.outages_unrecovered << " | " << s.acquired << " | " << s.wrong_locks << " | "
+       << s.acquisition_runs << " | " << Fmt("%.2f", s.t_acq_median_ms) << " | "
+       << Fmt("%.2f", s.t_acq_p99_ms) << " |\n";
   }
   md << "\n## Cramér–Rao bound at each detector's measured pixel error\n\n"
         "Mean over frames of sqrt(2/pi)·sigma_i, the expected |e| of an efficient estimator, where "

@@ -31,6 +31,20 @@ struct SummaryRow {
   double hmi_share = 0, misleading_share = 0;
   double mean_pl_pos_m = 0, mean_pl_att_deg = 0, mean_nees_ok = 0;
   double sigma_px = 0;
+  // Acquisition (sim/pipeline/detector_chain.h), in frames of the sweep (rows, in order):
+  // first_ok_frame: the frame number of the first `ok` (-1: none) and frames_to_first_ok the
+  // frames before it; availability_after_first_ok: the ok share from it on; an outage is a stretch
+  // of frames with fewer than four visible beacons after a first `ok`: the re-acquisition latency
+  // is the frames from the first frame with four again to the next `ok` (mean, max; outages never
+  // recovered counted apart); acquired frames and the wrong locks among them (HMI), the median
+  // and 99th percentile of the acquisition time over the frames it ran on.
+  int first_ok_frame = -1, frames_to_first_ok = -1;
+  double availability_after_first_ok = 0;
+  int outages = 0, outages_unrecovered = 0;
+  double reacq_latency_mean = 0;
+  int reacq_latency_max = 0;
+  int acquired = 0, wrong_locks = 0, acquisition_runs = 0;
+  double t_acq_median_ms = 0, t_acq_p99_ms = 0;
 };
 // Rows added one at a time (a streamed run keeps only this); Rows() gives the means so far, in the
 // order the (detector, estimator) pairs first came.
@@ -44,6 +58,11 @@ class SummaryAccumulator {
     double err_sq = 0, err_n = 0;
     int pl_n = 0;  // rows with a covariance
     Eigen::Matrix<double, 6, 1> crb_sum = Eigen::Matrix<double, 6, 1>::Zero();
+    int estimated = 0;                 // rows with an estimate (the error means' count)
+    int after_first_ok = 0, ok_after = 0;
+    bool in_outage = false, waiting = false;  // an outage; its end seen, no ok yet
+    int latency = 0, latency_sum = 0, recovered = 0;
+    std::vector<double> t_acq;
   };
   std::vector<SummaryRow> rows_;
   std::vector<Group> groups_;
