@@ -713,7 +713,9 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
   }
   const int M = static_cast<int>(cand.size());
   if (M < 3) return res;
-  // Pair tables of the candidates.
+  // Pair tables of the candidates; the noise margin of a point is half the gate (two points'
+  // errors add to at most a gate along a pair).
+  const double table_noise = o.gate_px / 2;
   pair_len.assign(M * M, 0);
   pair_dir.assign(M * M, 0);
   succ.assign(static_cast<size_t>(M) * M * n, 0);
@@ -724,13 +726,13 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
       const double len = d.norm(), dir = std::atan2(d.y(), d.x());
       pair_len[p * M + q] = len;
       pair_dir[p * M + q] = dir;
-      const double noise_dir = std::atan2(o.gate_px, std::max(len, 1e-9));
+      const double noise_dir = std::atan2(table_noise, std::max(len, 1e-9));
       std::uint64_t* s = &succ[(static_cast<size_t>(p) * M + q) * n];
       for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b) {
           const int ab = a * n + b;
           if (a == b || !T.seen[ab]) continue;
-          if (len < T.len_lo[ab] * 0.95 - o.gate_px || len > T.len_hi[ab] * 1.05 + o.gate_px)
+          if (len < T.len_lo[ab] * 0.95 - table_noise || len > T.len_hi[ab] * 1.05 + table_noise)
             continue;
           if (T.dir_half[ab] < kPi &&
               std::abs(WrapRad(dir - T.dir_centre[ab])) > T.dir_half[ab] + noise_dir)
@@ -783,7 +785,7 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
         const std::uint64_t* sjk = &succ[(static_cast<size_t>(j) * M + k) * n];
         const double lr = std::log(pair_len[i * M + j] / pair_len[i * M + k]);
         const double lr_noise =
-            o.gate_px / pair_len[i * M + j] + o.gate_px / pair_len[i * M + k] + 0.05;
+            table_noise / pair_len[i * M + j] + table_noise / pair_len[i * M + k] + 0.02;
         const std::array<Eigen::Vector3d, 3> f = {bearing[cand[i]], bearing[cand[j]],
                                                   bearing[cand[k]]};
         for (int a = 0; a < n && !stop; ++a) {

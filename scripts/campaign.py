@@ -442,7 +442,8 @@ def merge(d):
         header += [f"{m}_mean", f"{m}_sd", f"{m}_ci_lo", f"{m}_ci_hi"]
     for a in AXES + ["pos"]:
         header += [f"{a}_p50", f"{a}_p95", f"{a}_p99", f"{a}_max"]
-    header += ["ok", "hmi", "hmi_ub95", "misleading", "misleading_ub95"]
+    header += ["ok", "hmi", "hmi_ub95", "misleading", "misleading_ub95", "first_fix_prompt",
+               "sweeps_wrong_ok"]
     lines = [header]
     timing_lines = [["condition", "detector", "estimator", "frames", "t_fe_ms_mean",
                      "t_match_ms_mean", "t_lm_ms_mean"]]
@@ -456,8 +457,9 @@ def merge(d):
     envelopes = {}
     for cond in order:
         md += [f"\n## {cond}\n", "| detector | estimator | sweeps | e_y (m) | e_z (m) | e_θ (°) | "
-               "pos p95 | pos p99 | availability | HMI (ub95) | misleading (ub95) |",
-               "|---|---|---|---|---|---|---|---|---|---|---|"]
+               "pos p95 | pos p99 | availability | HMI (ub95) | misleading (ub95) | first fix ≤ 1 frame "
+               "late | sweeps with a wrong ok |",
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for (det, est), sweeps in sorted(groups[cond].items()):
             per_sweep = {m: [] for m in metrics}
             pooled = [[] for _ in range(7)]
@@ -465,7 +467,17 @@ def merge(d):
             frames = 0
             t_sum = [0.0, 0.0, 0.0]
             has_integrity = "hmi" in sweeps[0][0]
+            prompt = wrong_sweeps = 0
             for rows in sweeps:
+                # Acquisition: the first ok within one frame of the first frame with four visible
+                # beacons (frames counted as rows); a sweep with any misleading ok is a wrong lock.
+                four = next((i for i, r in enumerate(rows) if int(r["n_visible"]) >= 4), None)
+                first = next((i for i, r in enumerate(rows) if r["status"] == "ok"), None)
+                prompt += four is not None and first is not None and first <= four + 1
+                wrong_sweeps += any(r.get("misleading") == "1" for r in rows)
+                rows = [r for r in rows if r["x_est"]]  # rows without any estimate have no error
+                if not rows:
+                    continue
                 errs = np.array([abs_errors(r) for r in rows])
                 pos = np.sqrt((errs[:, :3] ** 2).sum(axis=1))
                 for i, a in enumerate(AXES):
@@ -508,6 +520,7 @@ def merge(d):
             else:
                 cells += [str(ok), "", "", "", ""]
                 integ = "– | –"
+            cells += [str(prompt), str(wrong_sweeps)]
             lines.append(cells)
             timing_lines.append([cond, det, est, str(frames)] +
                                 [g(s / max(frames, 1)) for s in t_sum])
@@ -517,7 +530,8 @@ def merge(d):
                 return f"{mean:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
             md.append(f"| {det} | {est} | {len(sweeps)} | {ci('e_y')} | {ci('e_z')} | "
                       f"{ci('e_theta')} | {pct['pos'][1]:.3f} | {pct['pos'][2]:.3f} | "
-                      f"{stats['availability'][0]:.3f} | {integ} |")
+                      f"{stats['availability'][0]:.3f} | {integ} | {prompt}/{len(sweeps)} | "
+                      f"{wrong_sweeps} |")
     with sweeplib.staged(TOOL, os.path.join(d, "merged"), True) as staging:
         write_atomic(os.path.join(staging, "merged.csv"), csv_text(lines))
         write_atomic(os.path.join(staging, "merged.md"), "\n".join(md) + "\n")

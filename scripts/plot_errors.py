@@ -12,6 +12,9 @@ Also the Stanford diagrams of the integrity check (estimator/integrity.h): true 
 against the position protection level, log-log, one point per frame with a covariance, coloured by
 status, with the alert limit (DIR/scene.json's estimator.alert_limit_m, else 2 m) as lines and the
 count in each region: DIR/stanford_<detector>.png and DIR/stanford.png (every detector).
+
+And the status timeline DIR/timeline.png: one strip per detector, each frame coloured by its
+status, the frames whose estimate came from acquisition (estimator/acquisition.h) ticked.
 """
 import argparse
 import contextlib
@@ -43,9 +46,61 @@ def read(path, estimator):
             s = series.setdefault(row["detector"], {"frame": [], **{c: [] for c, _, _ in COMPONENTS}})
             s["frame"].append(int(row["frame"]))
             for c, _, _ in COMPONENTS:
+                if not row[c + "_est"]:  # no estimate at all (no prior, nothing acquired yet)
+                    s[c].append(float("nan"))
+                    continue
                 e = float(row[c + "_est"]) - float(row[c])
                 s[c].append(wrap(e) if c in ("psi", "theta", "phi") else e)
     return series
+
+
+def read_timeline(path, estimator):
+    """Per detector: (frame, status, acquired) of every row."""
+    rows = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            if row["estimator"] == estimator:
+                rows.setdefault(row["detector"], []).append(
+                    (int(row["frame"]), row["status"], row.get("acquisition") == "acquired"))
+    return rows
+
+
+TIMELINE_COLORS = {"ok": "tab:green", "unavailable": "tab:blue", "unchecked": "tab:orange",
+                   "inconsistent": "tab:red", "diverged": "tab:purple", "lost": "0.75",
+                   "ambiguous": "tab:brown"}
+
+
+def draw_timeline(directory, path, estimator):
+    """DIR/timeline.png: one strip per detector, each frame coloured by its status; the frames
+    whose estimate came from acquisition marked with a black tick."""
+    rows = read_timeline(path, estimator)
+    if not rows:
+        return
+    f, ax = plt.subplots(figsize=(9, 0.5 + 0.45 * len(rows)))
+    names = list(rows)
+    for y, name in enumerate(names):
+        frames = [r[0] for r in rows[name]]
+        steps = sorted({b - a for a, b in zip(frames, frames[1:]) if b > a}) or [1]
+        w = steps[0]
+        for frame, status, acquired in rows[name]:
+            ax.add_patch(plt.Rectangle((frame - w / 2, y - 0.4), w, 0.8,
+                                       color=TIMELINE_COLORS.get(status, "black"), linewidth=0))
+            if acquired:
+                ax.plot([frame, frame], [y - 0.45, y + 0.45], color="black", linewidth=0.8)
+    lo = min(r[0] for v in rows.values() for r in v)
+    hi = max(r[0] for v in rows.values() for r in v)
+    ax.set_xlim(lo - 1, hi + 1)
+    ax.set_ylim(-0.6, len(names) - 0.4)
+    ax.set_yticks(range(len(names)))
+    ax.set_yticklabels(names, fontsize=7)
+    ax.set_xlabel("frame")
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in TIMELINE_COLORS.values()]
+    handles.append(plt.Line2D([0], [0], color="black", linewidth=0.8))
+    ax.legend(handles, list(TIMELINE_COLORS) + ["acquired"], fontsize=6, ncol=8,
+              loc="upper center", bbox_to_anchor=(0.5, -0.35 if len(names) < 4 else -0.15))
+    ax.set_title(f"Status per frame ({estimator}); ticks: estimate from acquisition", fontsize=9)
+    f.tight_layout()
+    save(f, os.path.join(directory, "timeline.png"), 110)
 
 
 STATUS_COLORS = {"ok": "tab:green", "unavailable": "tab:blue", "unchecked": "tab:orange",
@@ -195,6 +250,7 @@ def main():
     f.tight_layout()
     save(f, os.path.join(args.dir, "errors.png"), 100)
     draw_stanford(args.dir, path, args.estimator)
+    draw_timeline(args.dir, path, args.estimator)
 
 
 if __name__ == "__main__":

@@ -32,6 +32,22 @@ Pose PriorPose(const Scene& scene, const Pose& truth) {
   return Pose::FromVector(v);
 }
 
+void LightScores(const cv::Mat& v, const std::vector<FeaturePoint>& points,
+                 std::vector<double>* scores) {
+  scores->clear();
+  if (v.type() != CV_8UC1) return;
+  const int n = static_cast<int>(points.size());
+  for (int i = 0; i < n; ++i) {
+    const int x = static_cast<int>(std::lround(points[i].pt.x));
+    const int y = static_cast<int>(std::lround(points[i].pt.y));
+    int peak = 0;
+    for (int yy = std::max(0, y - 1); yy <= std::min(v.rows - 1, y + 1); ++yy)
+      for (int xx = std::max(0, x - 1); xx <= std::min(v.cols - 1, x + 1); ++xx)
+        peak = std::max(peak, static_cast<int>(v.at<unsigned char>(yy, xx)));
+    scores->push_back(peak + 1.0 - static_cast<double>(i) / n);  // brightness, then the order
+  }
+}
+
 std::optional<Pose> StartPose(const Scene& scene, const Pose& truth) {
   if (scene.prior.source == PriorSource::kNone) return std::nullopt;
   return PriorPose(scene, truth);
@@ -173,19 +189,7 @@ void DetectorChain::Extract(const cv::Mat& v, const std::vector<BeaconTruth>& tr
     for (const auto& p : m.points) f.extracted.emplace_back(p.pt.x, p.pt.y);
     if (m.undistort) UndistortToPinhole(*m.undistort, &f.extracted);
     f.t_fe_ms = Ms(Clock::now() - t0);
-    if (m.acquirer && v.type() == CV_8UC1) {
-      // Brightness first (the V channel's peak around the point), then the detector's order.
-      const int n = static_cast<int>(m.points.size());
-      for (int i = 0; i < n; ++i) {
-        const int x = static_cast<int>(std::lround(m.points[i].pt.x));
-        const int y = static_cast<int>(std::lround(m.points[i].pt.y));
-        int peak = 0;
-        for (int yy = std::max(0, y - 1); yy <= std::min(v.rows - 1, y + 1); ++yy)
-          for (int xx = std::max(0, x - 1); xx <= std::min(v.cols - 1, x + 1); ++xx)
-            peak = std::max(peak, static_cast<int>(v.at<unsigned char>(yy, xx)));
-        m.scores.push_back(peak + 1.0 - static_cast<double>(i) / n);
-      }
-    }
+    if (m.acquirer) LightScores(v, m.points, &m.scores);
   } else if (!m.external) {
     for (const auto& t : truth)
       if (t.visible)

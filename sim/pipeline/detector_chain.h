@@ -44,6 +44,11 @@ struct SourceFrame;
 
 // The §4.3 prior for the first frame: truth plus the scene's seeded GPS/INS noise.
 Pose PriorPose(const Scene& scene, const Pose& truth);
+struct FeaturePoint;
+// The acquisition's ranking of a detector's points (strongest first) on the V channel: the peak
+// of the 3x3 pixels around each (0..255) plus a fraction for the detector's order.
+void LightScores(const cv::Mat& v, const std::vector<FeaturePoint>& points,
+                 std::vector<double>* scores);
 // The start of a chain: PriorPose under prior.source truth_noise, nothing under none.
 std::optional<Pose> StartPose(const Scene& scene, const Pose& truth);
 
