@@ -126,13 +126,16 @@ double WrapRad(double a) {
 
 }  // namespace
 
-int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings,
-             const std::array<Eigen::Vector3d, 3>& points, std::array<Eigen::Matrix3d, 4>* R,
-             std::array<Eigen::Vector3d, 4>* t) {
-  const Eigen::Vector3d f1 = bearings[0].normalized(), f2 = bearings[1].normalized(),
-                        f3 = bearings[2].normalized();
+namespace {
+
+// SolveP3P with unit bearings and the world triangle's frame (TriangleFrame of X2 - X1, X3 - X1)
+// given (the acquirer computes it once per ordered beacon triple).
+int SolveP3PWithFrame(const std::array<Eigen::Vector3d, 3>& unit_bearings,
+                      const std::array<Eigen::Vector3d, 3>& points, const Eigen::Matrix3d& Fw,
+                      std::array<Eigen::Matrix3d, 4>* R, std::array<Eigen::Vector3d, 4>* t) {
+  const Eigen::Vector3d &f1 = unit_bearings[0], &f2 = unit_bearings[1], &f3 = unit_bearings[2];
   const double b = (points[0] - points[2]).norm();
-  if (!(b > 0)) return 0;
+  if (!(b > 0) || !Fw.allFinite()) return 0;
   // Scaled so that b = 1 (the distances are scaled back below).
   const double a2 = (points[1] - points[2]).squaredNorm() / (b * b);
   const double c2 = (points[0] - points[1]).squaredNorm() / (b * b);
@@ -151,8 +154,6 @@ int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings,
     q[i] = NN[i] - 2 * cg * (i < 4 ? ND[i] : 0) + (i < 3 ? DD[i] : 0) - c2 * KDD[i];
   double v[4];
   const int nv = QuarticRoots(q, v);
-  const Eigen::Matrix3d Fw = TriangleFrame(points[1] - points[0], points[2] - points[0]);
-  if (!Fw.allFinite()) return 0;
   int out = 0;
   for (int i = 0; i < nv; ++i) {
     if (!(v[i] > 0)) continue;
@@ -176,6 +177,17 @@ int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings,
     ++out;
   }
   return out;
+}
+
+}  // namespace
+
+int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings,
+             const std::array<Eigen::Vector3d, 3>& points, std::array<Eigen::Matrix3d, 4>* R,
+             std::array<Eigen::Vector3d, 4>* t) {
+  const std::array<Eigen::Vector3d, 3> f = {bearings[0].normalized(), bearings[1].normalized(),
+                                            bearings[2].normalized()};
+  return SolveP3PWithFrame(f, points, TriangleFrame(points[1] - points[0], points[2] - points[0]),
+                           R, t);
 }
 
 const char* ToString(AcquisitionMethod m) {
@@ -259,9 +271,29 @@ std::map<std::string, double> AcquisitionOptionValues(const AcquisitionOptions& 
 
 namespace {
 
+// Whether the angle atan2(a, b) is within `half` of `centre` (degrees), without the atan2:
+// cos(angle - centre) >= cos(half), i.e. b cos(centre) + a sin(centre) >= cos(half) |(a, b)|.
+struct AngleTest {
+  double c = 1, s = 0, cos_half = -2;  // cos_half <= -1: any angle
+  static AngleTest Of(double centre_deg, double half_deg) {
+    AngleTest t;
+    t.c = std::cos(DegToRad(centre_deg));
+    t.s = std::sin(DegToRad(centre_deg));
+    t.cos_half = half_deg >= 180 ? -2.0 : std::cos(DegToRad(half_deg));
+    return t;
+  }
+  bool Holds(double a, double b) const {
+    return cos_half <= -1 || b * c + a * s >= cos_half * std::hypot(a, b);
+  }
+};
+
 // The relative attitude box (deg), psi, theta, phi: centre and half width.
 struct AttitudeBox {
   double centre[3] = {0, 0, 0}, half[3] = {0, 0, 0};
+  AngleTest test[3];
+  void Prepare() {
+    for (int i = 0; i < 3; ++i) test[i] = AngleTest::Of(centre[i], half[i]);
+  }
   bool operator==(const AttitudeBox& o) const {
     for (int i = 0; i < 3; ++i)
       if (centre[i] != o.centre[i] || half[i] != o.half[i]) return false;
@@ -309,10 +341,12 @@ struct Acquirer::Impl {
   AcquisitionOptions o;
   std::string error;
   Eigen::Matrix3d camera_from_uav;
+  AngleTest elevation_test, azimuth_test;  // of the options' envelope
   std::vector<std::pair<int, int>> mirror;  // of the layout
   std::vector<int> mirror_of;               // beacon -> its mirror, or -1
   EnvelopeTables tables;
   bool has_tables = false;
+  std::vector<Eigen::Matrix3d> world_frame;  // per ordered beacon triple (a, b, c)
 
   // Scratch, reused.
   std::vector<Eigen::Vector3d> bearing;
@@ -332,9 +366,13 @@ struct Acquirer::Impl {
   AttitudeBox BoxFor(const AttitudePrior* prior) const;
   void BuildTables(const AttitudeBox& box);
   bool InEnvelope(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const AttitudeBox& box) const;
+  // The tanker's origin (camera frame) in front and within the image widened by a tenth of its
+  // size each side (pinhole): the tanker whose beacons are seen is in view.
+  bool OriginNearImage(const Eigen::Vector3d& origin_camera) const;
   void BuildGrid();
   // Scores a pose; fills `match` with the per-beacon points.
-  void Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Hypothesis* h);
+  // need > 0: stop as soon as fewer than `need` beacons can still be paired (h->valid false).
+  void Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Hypothesis* h, int need = 0);
   // LM on the hypothesis' pairs, re-verified; true when it did not get worse.
   bool Refine(Hypothesis* h);
   Pose ToPose(const Hypothesis& h) const {
@@ -368,6 +406,9 @@ Acquirer::Acquirer(const Intrinsics& K, double pitch_deg,
   m.beacons = std::move(beacons_tanker);
   m.o = options;
   m.camera_from_uav = CameraFromUav(pitch_deg).block<3, 3>(0, 0);
+  m.elevation_test = AngleTest::Of((options.elevation_min_deg + options.elevation_max_deg) / 2,
+                                   (options.elevation_max_deg - options.elevation_min_deg) / 2);
+  m.azimuth_test = AngleTest::Of(0, options.azimuth_max_deg);
   m.error = options.Check();
   if (m.error.empty() && m.beacons.size() > static_cast<size_t>(kMaxAcquisitionBeacons))
     m.error = "acquisition: expected at most " + std::to_string(kMaxAcquisitionBeacons) +
@@ -379,6 +420,15 @@ Acquirer::Acquirer(const Intrinsics& K, double pitch_deg,
   for (const auto& [i, j] : m.mirror) {
     m.mirror_of[i] = j;
     m.mirror_of[j] = i;
+  }
+  if (m.error.empty()) {
+    const int n = static_cast<int>(m.beacons.size());
+    m.world_frame.resize(static_cast<size_t>(n) * n * n);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        for (int c = 0; c < n; ++c)
+          m.world_frame[(a * n + b) * n + c] =
+              TriangleFrame(m.beacons[b] - m.beacons[a], m.beacons[c] - m.beacons[a]);
   }
   // The envelope's tables without an INS attitude, once (about 10 ms for 7 beacons).
   if (m.error.empty()) m.BuildTables(m.BoxFor(nullptr));
@@ -392,6 +442,7 @@ const AcquisitionOptions& Acquirer::options() const { return impl_->o; }
 AttitudeBox Acquirer::Impl::BoxFor(const AttitudePrior* prior) const {
   AttitudeBox box;
   for (int i = 0; i < 3; ++i) box.half[i] = o.attitude_max_deg;
+  box.Prepare();
   if (!prior) return box;
   const double p[3] = {prior->psi, prior->theta, prior->phi};
   for (int i = 0; i < 3; ++i) {
@@ -402,6 +453,7 @@ AttitudeBox Acquirer::Impl::BoxFor(const AttitudePrior* prior) const {
     box.centre[i] = (lo + hi) / 2;
     box.half[i] = (hi - lo) / 2;
   }
+  box.Prepare();
   return box;
 }
 
@@ -432,14 +484,25 @@ void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
          pick(4, box.centre[1] - box.half[1], box.centre[1] + box.half[1]),
          pick(5, box.centre[2] - box.half[2], box.centre[2] + box.half[2]));
   }
+  // Only poses with the tanker's origin near the image (OriginNearImage) are the envelope's.
+  poses.erase(std::remove_if(poses.begin(), poses.end(),
+                             [&](const Pose& p) {
+                               return !OriginNearImage(CameraFromTanker(p, pitch_deg)
+                                                           .block<3, 1>(0, 3));
+                             }),
+              poses.end());
   std::mt19937_64 rng(20261217);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  for (int s = 0; s < 4000; ++s) {
+  for (int tries = 0, kept = 0; kept < 4000 && tries < 200000; ++tries) {
     const double r = std::exp(lr0 + (lr1 - lr0) * U(rng));
     const double el = e0 + (e1 - e0) * U(rng), a = -az + 2 * az * U(rng);
     double att[3];
     for (int i = 0; i < 3; ++i) att[i] = box.centre[i] + box.half[i] * (2 * U(rng) - 1);
     make(r, el, a, att[0], att[1], att[2]);
+    if (OriginNearImage(CameraFromTanker(poses.back(), pitch_deg).block<3, 1>(0, 3)))
+      ++kept;
+    else
+      poses.pop_back();
   }
   // The image, widened by a quarter each side (a light near the edge is still a light).
   const double mx = 0.25 * K.width, my = 0.25 * K.height;
@@ -501,23 +564,29 @@ void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
     T.dir_half[ab] = h + DegToRad(o.direction_margin_deg);
   }
   has_tables = true;
+
+}
+
+bool Acquirer::Impl::OriginNearImage(const Eigen::Vector3d& origin_camera) const {
+  if (!(origin_camera.z() > 0)) return false;
+  const double u = K.fx * origin_camera.x() / origin_camera.z() + K.cx;
+  const double v = K.fy * origin_camera.y() / origin_camera.z() + K.cy;
+  return u > -0.1 * K.width && u < 1.1 * K.width && v > -0.1 * K.height && v < 1.1 * K.height;
 }
 
 bool Acquirer::Impl::InEnvelope(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
                                 const AttitudeBox& box) const {
+  if (!OriginNearImage(t)) return false;
   const Eigen::Vector3d p = camera_from_uav.transpose() * t;
   const double r = p.norm();
   if (!(r >= o.range_min_m && r <= o.range_max_m)) return false;
-  const double el = RadToDeg(std::atan2(p.z(), std::hypot(p.x(), p.y())));
-  if (el < o.elevation_min_deg || el > o.elevation_max_deg) return false;
-  if (std::abs(RadToDeg(std::atan2(p.x(), p.y()))) > o.azimuth_max_deg) return false;
+  const double horizontal = std::hypot(p.x(), p.y());
+  if (!elevation_test.Holds(p.z(), horizontal) || !azimuth_test.Holds(p.x(), p.y())) return false;
   const Eigen::Matrix3d Ru = camera_from_uav.transpose() * R;
-  const double att[3] = {RadToDeg(std::atan2(-Ru(0, 1), Ru(1, 1))),
-                         RadToDeg(std::atan2(Ru(2, 1), std::hypot(Ru(2, 0), Ru(2, 2)))),
-                         RadToDeg(std::atan2(-Ru(2, 0), Ru(2, 2)))};
-  for (int i = 0; i < 3; ++i)
-    if (std::abs(WrapDegrees(att[i] - box.centre[i])) > box.half[i]) return false;
-  return true;
+  // psi = atan2(-R01, R11), theta = atan2(R21, hypot(R20, R22)), phi = atan2(-R20, R22).
+  return box.test[0].Holds(-Ru(0, 1), Ru(1, 1)) &&
+         box.test[1].Holds(Ru(2, 1), std::hypot(Ru(2, 0), Ru(2, 2))) &&
+         box.test[2].Holds(-Ru(2, 0), Ru(2, 2));
 }
 
 void Acquirer::Impl::BuildGrid() {
@@ -542,7 +611,8 @@ void Acquirer::Impl::BuildGrid() {
     if (P[i].allFinite()) grid_items[fill[cell(P[i])]++] = i;
 }
 
-void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Hypothesis* h) {
+void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Hypothesis* h,
+                            int need) {
   const std::vector<Eigen::Vector2d>& P = *pts;
   const int n = static_cast<int>(beacons.size());
   const double g2 = o.gate_px * o.gate_px;
@@ -558,7 +628,13 @@ void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, 
   const double s2 = sigma_px * sigma_px;
   match.assign(n, -1);
   const int reach = static_cast<int>(std::ceil(o.gate_px / grid_cell));
+  int misses = 0;
   for (int b = 0; b < n; ++b) {
+    if (need > 0 && n - misses < need) {
+      h->valid = false;
+      return;
+    }
+    ++misses;  // until paired below
     const Eigen::Vector3d pc = R * beacons[b] + t;
     if (!(pc.z() > 0)) continue;
     double uv[2];
@@ -585,6 +661,7 @@ void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, 
     h->fine += std::min(nearest / s2, kTau2);
     h->explained += nearest <= kTau2 * s2;
     if (best_i >= 0) {
+      --misses;
       ++h->inliers;
       match[b] = best_i;
       h->max_residual = std::max(h->max_residual, std::sqrt(best));
@@ -596,49 +673,61 @@ void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, 
 
 bool Acquirer::Impl::Refine(Hypothesis* h) {
   Verify(h->R, h->t, h);
-  std::vector<Match> pairs;
-  for (int b = 0; b < static_cast<int>(match.size()); ++b) {
-    if (match[b] < 0) continue;
-    bool taken = false;  // one point, one beacon
-    for (const Match& m : pairs)
-      if (m.point == match[b]) taken = true;
-    if (!taken) pairs.push_back({b, match[b], 0.0});
-  }
-  if (static_cast<int>(pairs.size()) < std::max(4, o.min_inliers)) return false;
+  const Hypothesis original = *h;
   LmPoseOptions lm;
   lm.max_iterations = 20;
-  Pose start = ToPose(*h), refined;
-  // LM on the gated pairs; while the worst residual is beyond tau sigma and pairs remain, drop it
-  // and solve again (a biased point must not bend the pose: gross-error elimination in small).
   const double limit2 = kTau2 * sigma_px * sigma_px;
-  for (int drop = 0;; ++drop) {
-    if (!SolveLmPose(K, pitch_deg, beacons, *pts, pairs, start, lm, &refined)) return false;
-    if (drop == 2 || static_cast<int>(pairs.size()) <= std::max(4, o.min_inliers)) break;
-    const Eigen::Matrix4d M = CameraFromTanker(refined, pitch_deg);
-    size_t worst = 0;
-    double worst2 = -1;
-    for (size_t k = 0; k < pairs.size(); ++k) {
-      const Projection p = Project(K, M, beacons[pairs[k].beacon]);
-      const double d2 = p.in_front ? (p.uv - (*pts)[pairs[k].point]).squaredNorm()
-                                   : std::numeric_limits<double>::infinity();
-      if (d2 > worst2) {
-        worst2 = d2;
-        worst = k;
-      }
+  bool improved = false;
+  // Up to three rounds: LM on the gated pairs (dropping the worst while it is beyond tau sigma: a
+  // biased point must not bend the pose), then the gate again at the refined pose; another round
+  // when that pairs more beacons (a P3P pose from a narrow triangle gates few of them at first).
+  for (int round = 0; round < 3; ++round) {
+    std::vector<Match> pairs;
+    for (int b = 0; b < static_cast<int>(match.size()); ++b) {
+      if (match[b] < 0) continue;
+      bool taken = false;  // one point, one beacon
+      for (const Match& m : pairs)
+        if (m.point == match[b]) taken = true;
+      if (!taken) pairs.push_back({b, match[b], 0.0});
     }
-    if (worst2 <= limit2) break;
-    pairs.erase(pairs.begin() + static_cast<long>(worst));
-    start = refined;
-  }
-  const Eigen::Matrix4d M = CameraFromTanker(refined, pitch_deg);
-  Hypothesis r;
-  Verify(M.block<3, 3>(0, 0), M.block<3, 1>(0, 3), &r);
-  if (r.FineBetter(*h) || (r.explained == h->explained && r.fine <= h->fine)) {
+    if (static_cast<int>(pairs.size()) < std::max(4, o.min_inliers)) break;
+    Pose start = ToPose(*h), refined;
+    bool solved = true;
+    for (int drop = 0;; ++drop) {
+      if (!SolveLmPose(K, pitch_deg, beacons, *pts, pairs, start, lm, &refined)) {
+        solved = false;
+        break;
+      }
+      if (drop == 2 || static_cast<int>(pairs.size()) <= std::max(4, o.min_inliers)) break;
+      const Eigen::Matrix4d M = CameraFromTanker(refined, pitch_deg);
+      size_t worst = 0;
+      double worst2 = -1;
+      for (size_t k = 0; k < pairs.size(); ++k) {
+        const Projection p = Project(K, M, beacons[pairs[k].beacon]);
+        const double d2 = p.in_front ? (p.uv - (*pts)[pairs[k].point]).squaredNorm()
+                                     : std::numeric_limits<double>::infinity();
+        if (d2 > worst2) {
+          worst2 = d2;
+          worst = k;
+        }
+      }
+      if (worst2 <= limit2) break;
+      pairs.erase(pairs.begin() + static_cast<long>(worst));
+      start = refined;
+    }
+    if (!solved) break;
+    const Eigen::Matrix4d M = CameraFromTanker(refined, pitch_deg);
+    Hypothesis r;
+    Verify(M.block<3, 3>(0, 0), M.block<3, 1>(0, 3), &r);  // `match` is r's now
+    if (!(r.FineBetter(*h) || (r.explained == h->explained && r.fine <= h->fine))) break;
+    const bool more = r.inliers > h->inliers;
     *h = r;
-    return true;
+    improved = true;
+    if (!more) break;
   }
-  Verify(h->R, h->t, h);  // restore `match`
-  return false;
+  if (!improved) *h = original;
+  Verify(h->R, h->t, h);  // `match` of the result
+  return improved;
 }
 
 bool Acquirer::Impl::MirrorHypothesis(const Hypothesis& best, Hypothesis* out) {
@@ -716,30 +805,49 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
   // Pair tables of the candidates; the noise margin of a point is half the gate (two points'
   // errors add to at most a gate along a pair).
   const double table_noise = o.gate_px / 2;
-  pair_len.assign(M * M, 0);
-  pair_dir.assign(M * M, 0);
-  succ.assign(static_cast<size_t>(M) * M * n, 0);
-  for (int p = 0; p < M; ++p)
-    for (int q = 0; q < M; ++q) {
-      if (p == q) continue;
-      const Eigen::Vector2d d = P[cand[q]] - P[cand[p]];
-      const double len = d.norm(), dir = std::atan2(d.y(), d.x());
-      pair_len[p * M + q] = len;
-      pair_dir[p * M + q] = dir;
-      const double noise_dir = std::atan2(table_noise, std::max(len, 1e-9));
-      std::uint64_t* s = &succ[(static_cast<size_t>(p) * M + q) * n];
-      for (int a = 0; a < n; ++a)
-        for (int b = 0; b < n; ++b) {
-          const int ab = a * n + b;
-          if (a == b || !T.seen[ab]) continue;
-          if (len < T.len_lo[ab] * 0.95 - table_noise || len > T.len_hi[ab] * 1.05 + table_noise)
-            continue;
-          if (T.dir_half[ab] < kPi &&
-              std::abs(WrapRad(dir - T.dir_centre[ab])) > T.dir_half[ab] + noise_dir)
-            continue;
-          s[a] |= std::uint64_t{1} << b;
-        }
-    }
+  const auto build_pairs = [&]() {
+    pair_len.assign(M * M, 0);
+    pair_dir.assign(M * M, 0);
+    succ.assign(static_cast<size_t>(M) * M * n, 0);
+    for (int p = 0; p < M; ++p)
+      for (int q = 0; q < M; ++q) {
+        if (p == q) continue;
+        const Eigen::Vector2d d = P[cand[q]] - P[cand[p]];
+        const double len = d.norm(), dir = std::atan2(d.y(), d.x());
+        pair_len[p * M + q] = len;
+        pair_dir[p * M + q] = dir;
+        const double noise_dir = std::atan2(table_noise, std::max(len, 1e-9));
+        std::uint64_t* s = &succ[(static_cast<size_t>(p) * M + q) * n];
+        for (int a = 0; a < n; ++a)
+          for (int b = 0; b < n; ++b) {
+            const int ab = a * n + b;
+            if (a == b || !T.seen[ab]) continue;
+            if (len < T.len_lo[ab] * 0.95 - table_noise || len > T.len_hi[ab] * 1.05 + table_noise)
+              continue;
+            if (T.dir_half[ab] < kPi &&
+                std::abs(WrapRad(dir - T.dir_centre[ab])) > T.dir_half[ab] + noise_dir)
+              continue;
+            s[a] |= std::uint64_t{1} << b;
+          }
+      }
+  };
+  build_pairs();
+  if (scores.size() != P.size()) {
+    // No ranking given: the candidates that pair with the most others as some beacon pair come
+    // first (the beacons all pair with one another; a stray point pairs by chance).
+    std::vector<int> degree(M, 0);
+    for (int p = 0; p < M; ++p)
+      for (int q = 0; q < M; ++q)
+        for (int a2 = 0; a2 < n && p != q; ++a2)
+          degree[p] += __builtin_popcountll(succ[(static_cast<size_t>(p) * M + q) * n + a2]);
+    std::vector<int> idx(M);
+    for (int p = 0; p < M; ++p) idx[p] = p;
+    std::stable_sort(idx.begin(), idx.end(), [&](int x, int y) { return degree[x] > degree[y]; });
+    std::vector<int> reordered(M);
+    for (int p = 0; p < M; ++p) reordered[p] = cand[idx[p]];
+    cand = reordered;
+    build_pairs();
+  }
   Hypothesis best, runner;
   Pose best_pose, runner_pose;
   std::array<Eigen::Matrix3d, 4> Rs;
@@ -749,12 +857,14 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
   const auto consider = [&](const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
     if (!InEnvelope(R, t, box)) return;
     Hypothesis h;
-    Verify(R, t, &h);
-    if (h.inliers < o.min_inliers || h.inliers < best_coarse - 1) return;
+    const int need = std::max(o.min_inliers, best_coarse - 1);
+    Verify(R, t, &h, need);
+    if (!h.valid || h.inliers < need) return;
     // A pose already refined (the same lights from another triple) is not refined again.
     const Pose raw = ToPose(h);
     if ((best.valid && !Distinct(raw, best_pose)) || (runner.valid && !Distinct(raw, runner_pose)))
       return;
+    ++res.refined;
     Refine(&h);
     if (!InEnvelope(h.R, h.t, box)) return;
     best_coarse = std::max(best_coarse, h.inliers);
@@ -780,12 +890,18 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
   for (int k = 2; k < M && !stop; ++k)
     for (int i = 0; i < k - 1 && !stop; ++i)
       for (int j = i + 1; j < k && !stop; ++j) {
+        ++res.triples;
         const std::uint64_t* sij = &succ[(static_cast<size_t>(i) * M + j) * n];
         const std::uint64_t* sik = &succ[(static_cast<size_t>(i) * M + k) * n];
         const std::uint64_t* sjk = &succ[(static_cast<size_t>(j) * M + k) * n];
-        const double lr = std::log(pair_len[i * M + j] / pair_len[i * M + k]);
-        const double lr_noise =
-            table_noise / pair_len[i * M + j] + table_noise / pair_len[i * M + k] + 0.02;
+        // The triangle's shape at each vertex: log(|ij| / |ik|), log(|jk| / |ji|), log(|ki| / |kj|).
+        const double lij = pair_len[i * M + j], lik = pair_len[i * M + k],
+                     ljk = pair_len[j * M + k];
+        const double lr = std::log(lij / lik), lr_j = std::log(ljk / lij),
+                     lr_k = std::log(lik / ljk);
+        const double lr_noise = table_noise / lij + table_noise / lik + 0.02;
+        const double lr_noise_j = table_noise / ljk + table_noise / lij + 0.02;
+        const double lr_noise_k = table_noise / lik + table_noise / ljk + 0.02;
         const std::array<Eigen::Vector3d, 3> f = {bearing[cand[i]], bearing[cand[j]],
                                                   bearing[cand[k]]};
         for (int a = 0; a < n && !stop; ++a) {
@@ -800,13 +916,18 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
               cs &= cs - 1;
               const int abc = (a * n + b) * n + c;
               if (lr < T.ratio_lo[abc] - lr_noise || lr > T.ratio_hi[abc] + lr_noise) continue;
+              const int bca = (b * n + c) * n + a, cab = (c * n + a) * n + b;
+              if (lr_j < T.ratio_lo[bca] - lr_noise_j || lr_j > T.ratio_hi[bca] + lr_noise_j ||
+                  lr_k < T.ratio_lo[cab] - lr_noise_k || lr_k > T.ratio_hi[cab] + lr_noise_k)
+                continue;
               if (res.hypotheses >= o.max_hypotheses) {
                 res.budget_spent = true;
                 stop = true;
                 break;
               }
               ++res.hypotheses;
-              const int ns = SolveP3P(f, {beacons[a], beacons[b], beacons[c]}, &Rs, &ts);
+              const int ns = SolveP3PWithFrame(f, {beacons[a], beacons[b], beacons[c]},
+                                               world_frame[abc], &Rs, &ts);
               for (int s = 0; s < ns && !stop; ++s) consider(Rs[s], ts[s]);
             }
           }

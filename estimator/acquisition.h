@@ -6,7 +6,8 @@
 //                of the V channel, then the detector's response; given order without scores),
 //                points within 1.5 px of a better one dropped, the best max_candidates kept;
 //   pruning      the receiver's envelope (the tanker ahead of and above the camera within a range
-//                gate, its relative attitude within bounds, tighter with an INS attitude) is
+//                gate, its origin in view: within the image widened by a tenth each side,
+//                its relative attitude within bounds, tighter with an INS attitude) is
 //                sampled once into per-pair tables: for every ordered pair of beacons (a, b) the
 //                image direction and length of b - a, for every ordered triple the ratio of the
 //                lengths b - a and c - a. A pair of points (i, j) can be (a, b) only when its
@@ -79,7 +80,7 @@ struct AcquisitionOptions {
   // (above the UAV's X-Y plane) within elevation_min_deg..elevation_max_deg, its azimuth (from
   // Y_U toward X_U) within +-azimuth_max_deg; the relative attitude (psi, theta, phi) within
   // +-attitude_max_deg, and with an INS attitude also within prior_attitude_sigmas of its sigma.
-  double range_min_m = 15;
+  double range_min_m = 30;
   double range_max_m = 500;
   double elevation_min_deg = 0;
   double elevation_max_deg = 75;
@@ -165,6 +166,8 @@ struct AcquisitionResult {
   int predicted = 0;     // beacons it puts in the image
   int explained = 0;     // of those, within 3.7 sigma_px of a point (chi2inv_2(0.999))
   int hypotheses = 0;    // P3P calls
+  int triples = 0;       // triples of points tried (guided)
+  int refined = 0;       // hypotheses refined by LM
   bool budget_spent = false;
   bool early_stop = false;
   bool has_runner_up = false;  // a different pose with at least min_inliers (mirror check)

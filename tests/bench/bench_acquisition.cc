@@ -56,6 +56,8 @@ void Run(benchmark::State& state, const mvrp::Intrinsics& K, double pitch,
   state.counters["pos_error_m"] =
       a.search.found ? mvrp::PoseDifference(a.estimate.pose, truth).head<3>().norm() : -1;
   state.counters["hypotheses"] = a.search.hypotheses;
+  state.counters["triples"] = a.search.triples;
+  state.counters["refined"] = a.search.refined;
   state.counters["points"] = static_cast<double>(pts.size());
 }
 
