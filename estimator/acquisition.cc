@@ -341,7 +341,7 @@ struct Acquirer::Impl {
   AcquisitionOptions o;
   std::string error;
   Eigen::Matrix3d camera_from_uav;
-  AngleTest elevation_test, azimuth_test;  // of the options' envelope
+  AngleTest elevation_test, azimuth_test;   // of the options' envelope
   std::vector<std::pair<int, int>> mirror;  // of the layout
   std::vector<int> mirror_of;               // beacon -> its mirror, or -1
   EnvelopeTables tables;
@@ -413,8 +413,7 @@ Acquirer::Acquirer(const Intrinsics& K, double pitch_deg,
   if (m.error.empty() && m.beacons.size() > static_cast<size_t>(kMaxAcquisitionBeacons))
     m.error = "acquisition: expected at most " + std::to_string(kMaxAcquisitionBeacons) +
               " beacons, got " + std::to_string(m.beacons.size());
-  if (m.error.empty() && m.beacons.size() < 3)
-    m.error = "acquisition: expected at least 3 beacons";
+  if (m.error.empty() && m.beacons.size() < 3) m.error = "acquisition: expected at least 3 beacons";
   m.mirror = MirrorPairs(m.beacons);
   m.mirror_of.assign(m.beacons.size(), -1);
   for (const auto& [i, j] : m.mirror) {
@@ -447,8 +446,10 @@ AttitudeBox Acquirer::Impl::BoxFor(const AttitudePrior* prior) const {
   const double p[3] = {prior->psi, prior->theta, prior->phi};
   for (int i = 0; i < 3; ++i) {
     if (!(prior->sigma_deg[i] > 0)) continue;
-    const double lo = std::max(-o.attitude_max_deg, p[i] - o.prior_attitude_sigmas * prior->sigma_deg[i]);
-    const double hi = std::min(o.attitude_max_deg, p[i] + o.prior_attitude_sigmas * prior->sigma_deg[i]);
+    const double lo =
+        std::max(-o.attitude_max_deg, p[i] - o.prior_attitude_sigmas * prior->sigma_deg[i]);
+    const double hi =
+        std::min(o.attitude_max_deg, p[i] + o.prior_attitude_sigmas * prior->sigma_deg[i]);
     if (!(lo < hi)) continue;  // the INS contradicts the envelope: keep the envelope
     box.centre[i] = (lo + hi) / 2;
     box.half[i] = (hi - lo) / 2;
@@ -485,12 +486,12 @@ void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
          pick(5, box.centre[2] - box.half[2], box.centre[2] + box.half[2]));
   }
   // Only poses with the tanker's origin near the image (OriginNearImage) are the envelope's.
-  poses.erase(std::remove_if(poses.begin(), poses.end(),
-                             [&](const Pose& p) {
-                               return !OriginNearImage(CameraFromTanker(p, pitch_deg)
-                                                           .block<3, 1>(0, 3));
-                             }),
-              poses.end());
+  poses.erase(
+      std::remove_if(poses.begin(), poses.end(),
+                     [&](const Pose& p) {
+                       return !OriginNearImage(CameraFromTanker(p, pitch_deg).block<3, 1>(0, 3));
+                     }),
+      poses.end());
   std::mt19937_64 rng(20261217);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   for (int tries = 0, kept = 0; kept < 4000 && tries < 200000; ++tries) {
@@ -564,7 +565,6 @@ void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
     T.dir_half[ab] = h + DegToRad(o.direction_margin_deg);
   }
   has_tables = true;
-
 }
 
 bool Acquirer::Impl::OriginNearImage(const Eigen::Vector3d& origin_camera) const {
@@ -597,8 +597,10 @@ void Acquirer::Impl::BuildGrid() {
   grid_w = std::max(1, static_cast<int>(std::ceil((K.width + 2.0) / grid_cell)));
   grid_h = std::max(1, static_cast<int>(std::ceil((K.height + 2.0) / grid_cell)));
   const auto cell = [&](const Eigen::Vector2d& q) {
-    const int cx = std::clamp(static_cast<int>(std::floor((q.x() + 1.0) / grid_cell)), 0, grid_w - 1);
-    const int cy = std::clamp(static_cast<int>(std::floor((q.y() + 1.0) / grid_cell)), 0, grid_h - 1);
+    const int cx =
+        std::clamp(static_cast<int>(std::floor((q.x() + 1.0) / grid_cell)), 0, grid_w - 1);
+    const int cy =
+        std::clamp(static_cast<int>(std::floor((q.y() + 1.0) / grid_cell)), 0, grid_h - 1);
     return cy * grid_w + cx;
   };
   grid_start.assign(grid_w * grid_h + 1, 0);
@@ -650,8 +652,8 @@ void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, 
       for (int x = std::max(0, cx - reach); x <= std::min(grid_w - 1, cx + reach); ++x)
         for (int k = grid_start[y * grid_w + x]; k < grid_start[y * grid_w + x + 1]; ++k) {
           const int i = grid_items[k];
-          const double d2 = (P[i].x() - uv[0]) * (P[i].x() - uv[0]) +
-                            (P[i].y() - uv[1]) * (P[i].y() - uv[1]);
+          const double d2 =
+              (P[i].x() - uv[0]) * (P[i].x() - uv[0]) + (P[i].y() - uv[1]) * (P[i].y() - uv[1]);
           nearest = std::min(nearest, d2);
           if (d2 <= best) {
             best = d2;
@@ -894,7 +896,8 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
         const std::uint64_t* sij = &succ[(static_cast<size_t>(i) * M + j) * n];
         const std::uint64_t* sik = &succ[(static_cast<size_t>(i) * M + k) * n];
         const std::uint64_t* sjk = &succ[(static_cast<size_t>(j) * M + k) * n];
-        // The triangle's shape at each vertex: log(|ij| / |ik|), log(|jk| / |ji|), log(|ki| / |kj|).
+        // The triangle's shape at each vertex: log(|ij| / |ik|), log(|jk| / |ji|), log(|ki| /
+        // |kj|).
         const double lij = pair_len[i * M + j], lik = pair_len[i * M + k],
                      ljk = pair_len[j * M + k];
         const double lr = std::log(lij / lik), lr_j = std::log(ljk / lij),
@@ -910,7 +913,8 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
           while (bs && !stop) {
             const int b = __builtin_ctzll(bs);
             bs &= bs - 1;
-            std::uint64_t cs = sik[a] & sjk[b] & ~(std::uint64_t{1} << a) & ~(std::uint64_t{1} << b);
+            std::uint64_t cs =
+                sik[a] & sjk[b] & ~(std::uint64_t{1} << a) & ~(std::uint64_t{1} << b);
             while (cs && !stop) {
               const int c = __builtin_ctzll(cs);
               cs &= cs - 1;
@@ -1033,8 +1037,8 @@ AcquisitionResult Acquirer::Impl::Exhaustive() {
 }
 
 AcquisitionResult Acquirer::Search(const std::vector<Eigen::Vector2d>& points,
-                                   const std::vector<double>& scores,
-                                   const AttitudePrior* attitude, double sigma_px) {
+                                   const std::vector<double>& scores, const AttitudePrior* attitude,
+                                   double sigma_px) {
   const auto t0 = Clock::now();
   Impl& m = *impl_;
   // The ranking's noise, floored at 0.1 px: a detector's nominal sigma is measured on clean
@@ -1056,7 +1060,7 @@ AcquisitionResult Acquirer::Search(const std::vector<Eigen::Vector2d>& points,
   m.BuildGrid();
   m.last_box = m.BoxFor(attitude);
   res = m.o.method == AcquisitionMethod::kGuided ? m.Guided(scores, m.BoxFor(attitude))
-                                                  : m.Exhaustive();
+                                                 : m.Exhaustive();
   res.t_ms = MsSince(t0);
   m.pts = nullptr;
   return res;

@@ -32,11 +32,12 @@
 //   acceptance   the best hypothesis starts the MVRP estimator (matching, gross errors, LM, the
 //                integrity test and statuses of estimator/mvrp.h), so a wrong lock is held to the
 //                same test as a tracked frame. The symmetric layout's mirror: the runner-up
-//                hypothesis with a different pose (beyond distinct_m or distinct_deg) is refined the
-//                same way; when it also passes the residual test, stays in the envelope and
+//                hypothesis with a different pose (beyond distinct_m or distinct_deg) is refined
+//                the same way; when it also passes the residual test, stays in the envelope and
 //                pairs as many beacons as the best does,
-//                the frame is `ambiguous` (never ok, never chained). A mirror outside the envelope (a roll of about 180 deg
-//                for this layout seen from below) is resolved by the envelope itself.
+//                the frame is `ambiguous` (never ok, never chained). A mirror outside the envelope
+//                (a roll of about 180 deg for this layout seen from below) is resolved by the
+//                envelope itself.
 //
 // Evidence: a search over many hypotheses finds chance fits that one integrity test at its false-
 // alarm rate does not expect (with every beacon dark, four hull corners can fit a wrong pose to
@@ -120,8 +121,7 @@ struct AcquisitionOptions {
     v("gate_px", o.gate_px, 0.0, false, 1000.0, "verification gate, px");
     v("early_stop_px", o.early_stop_px, 0.0, true, 1000.0,
       "stop at a hypothesis explaining all visible beacons but one within this, px");
-    v("min_inliers", o.min_inliers, 4.0, true, 1000.0,
-      "fewest beacons a hypothesis must explain");
+    v("min_inliers", o.min_inliers, 4.0, true, 1000.0, "fewest beacons a hypothesis must explain");
     v("max_unexplained", o.max_unexplained, 0.0, true, 1000.0,
       "an acquired pose leaving more beacons in its image and more points unpaired: lost");
     v("max_candidates", o.max_candidates, 3.0, true, 1000.0,
@@ -160,14 +160,14 @@ struct AttitudePrior {
 };
 
 struct AcquisitionResult {
-  bool found = false;    // a hypothesis with at least min_inliers beacons
-  Pose pose;             // its pose (refined), when found
-  int inliers = 0;       // beacons it explains within gate_px
-  int predicted = 0;     // beacons it puts in the image
-  int explained = 0;     // of those, within 3.7 sigma_px of a point (chi2inv_2(0.999))
-  int hypotheses = 0;    // P3P calls
-  int triples = 0;       // triples of points tried (guided)
-  int refined = 0;       // hypotheses refined by LM
+  bool found = false;  // a hypothesis with at least min_inliers beacons
+  Pose pose;           // its pose (refined), when found
+  int inliers = 0;     // beacons it explains within gate_px
+  int predicted = 0;   // beacons it puts in the image
+  int explained = 0;   // of those, within 3.7 sigma_px of a point (chi2inv_2(0.999))
+  int hypotheses = 0;  // P3P calls
+  int triples = 0;     // triples of points tried (guided)
+  int refined = 0;     // hypotheses refined by LM
   bool budget_spent = false;
   bool early_stop = false;
   bool has_runner_up = false;  // a different pose with at least min_inliers (mirror check)

@@ -68,7 +68,7 @@ struct DetectorChain::Impl {
   std::unique_ptr<Acquirer> acquirer;
   std::optional<AttitudePrior> ins;  // the prior's attitude, for the first frame only
   bool locked = false;
-  int unusable_run = 0;       // frames in a row without a usable result
+  int unusable_run = 0;        // frames in a row without a usable result
   std::vector<double> scores;  // per extracted point (empty: given order)
 };
 
@@ -227,9 +227,9 @@ const ChainFrame& DetectorChain::Estimate(const std::vector<BeaconTruth>& truth)
     f.mvrp.pose = f.initial;
   }
   MaybeAcquire();
-  f.pnp = SolvePnpEstimate(m.scene->intrinsics, m.scene->pitch_deg, m.scene->beacons, f.extracted,
-                           f.mvrp.pairs, f.initial, m.options,
-                           f.acquired ? 1 : m.frames_since_trusted);
+  f.pnp =
+      SolvePnpEstimate(m.scene->intrinsics, m.scene->pitch_deg, m.scene->beacons, f.extracted,
+                       f.mvrp.pairs, f.initial, m.options, f.acquired ? 1 : m.frames_since_trusted);
   if (UsableAsInitialValue(f.mvrp.status)) {
     m.next_initial = f.mvrp.pose;
     m.has_start = true;
@@ -260,8 +260,7 @@ void DetectorChain::MaybeAcquire() {
   f.acq_budget_spent = a.search.budget_spent;
   f.t_acq_ms = a.t_ms;
   const FrameStatus got = a.estimate.status;
-  const bool take = !m.has_start ||
-                    (got == FrameStatus::kOk && tracked != FrameStatus::kOk) ||
+  const bool take = !m.has_start || (got == FrameStatus::kOk && tracked != FrameStatus::kOk) ||
                     (UsableAsInitialValue(got) && !usable) ||
                     (got == FrameStatus::kAmbiguous && !usable);
   if (!take) return;

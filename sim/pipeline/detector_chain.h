@@ -28,8 +28,8 @@
 
 #include <Eigen/Core>
 #include <memory>
-#include <optional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,8 +59,8 @@ struct ChainFrame {
   FrameEstimate mvrp, pnp;
   bool has_estimate = true;  // false: no start and acquisition found nothing (no pose at all)
   bool acquisition_ran = false;
-  bool acquired = false;     // the estimate came from acquisition
-  int acq_hypotheses = 0;    // P3P calls of this frame's acquisition
+  bool acquired = false;   // the estimate came from acquisition
+  int acq_hypotheses = 0;  // P3P calls of this frame's acquisition
   bool acq_budget_spent = false;
   double t_acq_ms = 0;
   int n_visible = 0, n_miss = 0;

@@ -32,8 +32,8 @@ void AppendFramesCsvRow(const FrameRow& r, std::string* out) {
     AppendFormat(out, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,", e[0], e[1], e[2], e[3], e[4], e[5]);
   else
     *out += ",,,,,,";
-  AppendFormat(out, "%d,%d,%d,%d,%d,%.4f,%d,%s,", r.n_visible, r.n_extracted, r.n_miss,
-               r.n_matched, r.n_rejected, r.reproj_rms_px, r.iterations, ToString(r.status));
+  AppendFormat(out, "%d,%d,%d,%d,%d,%.4f,%d,%s,", r.n_visible, r.n_extracted, r.n_miss, r.n_matched,
+               r.n_rejected, r.reproj_rms_px, r.iterations, ToString(r.status));
   // Integrity; the covariance's cells are empty without one.
   const auto sd = clean(r.sigma, 1e6);
   AppendFormat(out, "%.4f,", r.sigma_px);
@@ -53,7 +53,10 @@ void AppendFramesCsvRow(const FrameRow& r, std::string* out) {
     *out += ",,,";
   if (r.has_covariance) AppendFormat(out, "%.4f", r.nees);
   AppendFormat(out, ",%d,%d,%s,%d", r.hmi ? 1 : 0, r.misleading ? 1 : 0,
-               r.acquired ? "acquired" : r.acquisition_ran ? "tried" : "none", r.acq_hypotheses);
+               r.acquired          ? "acquired"
+               : r.acquisition_ran ? "tried"
+                                   : "none",
+               r.acq_hypotheses);
   // Timings last (measurements, not results).
   AppendFormat(out, ",%.4f,%.4f,%.4f,%.4f\n", r.t_fe_ms, r.t_match_ms, r.t_lm_ms, r.t_acq_ms);
 }

@@ -260,8 +260,8 @@ std::string SummaryMarkdown(const Scene& scene, const std::vector<SummaryRow>& s
       md << s.first_ok_frame << " (" << s.frames_to_first_ok << ")";
     else
       md << "none";
-    md << " | " << Fmt("%.1f%%", 100 * s.availability_after_first_ok) << " | " << s.outages
-       << " | " << Fmt("%.1f", s.reacq_latency_mean) << " | " << s.reacq_latency_max << " | "
+    md << " | " << Fmt("%.1f%%", 100 * s.availability_after_first_ok) << " | " << s.outages << " | "
+       << Fmt("%.1f", s.reacq_latency_mean) << " | " << s.reacq_latency_max << " | "
        << s.outages_unrecovered << " | " << s.acquired << " | " << s.wrong_locks << " | "
        << s.acquisition_runs << " | " << Fmt("%.2f", s.t_acq_median_ms) << " | "
        << Fmt("%.2f", s.t_acq_p99_ms) << " |\n";

@@ -58,7 +58,7 @@ class SummaryAccumulator {
     double err_sq = 0, err_n = 0;
     int pl_n = 0;  // rows with a covariance
     Eigen::Matrix<double, 6, 1> crb_sum = Eigen::Matrix<double, 6, 1>::Zero();
-    int estimated = 0;                 // rows with an estimate (the error means' count)
+    int estimated = 0;  // rows with an estimate (the error means' count)
     int after_first_ok = 0, ok_after = 0;
     bool in_outage = false, waiting = false;  // an outage; its end seen, no ok yet
     int latency = 0, latency_sum = 0, recovered = 0;

@@ -205,7 +205,7 @@ RenderView SceneRenderer::View(int index, const Pose& truth) const {
     for (const BeaconFault& f : s.render.beacon_faults)
       if (index >= f.first_frame && index <= f.last_frame)
         v.beacon_gain[f.beacon] =
-          f.failed ? 0.0 : 1.0 - f.depth * (0.5 + 0.5 * std::sin(kTwoPi * f.flicker_hz * t));
+            f.failed ? 0.0 : 1.0 - f.depth * (0.5 + 0.5 * std::sin(kTwoPi * f.flicker_hz * t));
   }
   return v;
 }

@@ -90,9 +90,10 @@ BENCHMARK(BM_Acquire)
 void BM_AcquireRendered(benchmark::State& state) {
   const bool textured = state.range(1) == 1;
   mvrp::Scene scene;
-  std::string err = mvrp::LoadScene(
-      std::string(MVRP_SOURCE_DIR) + (textured ? "/scenes/textured_tanker.yaml" : "/scenes/paper.yaml"),
-      &scene);
+  std::string err =
+      mvrp::LoadScene(std::string(MVRP_SOURCE_DIR) +
+                          (textured ? "/scenes/textured_tanker.yaml" : "/scenes/paper.yaml"),
+                      &scene);
   mvrp::RenderedSourceOptions so;
   so.frames = {0};
   std::unique_ptr<mvrp::RenderedSource> source;

@@ -97,14 +97,16 @@ TEST(Acquisition, FindsThePoseAmidDistractorsWithNoise) {
   std::uniform_real_distribution<double> U(0, 1);
   int ok = 0, wrong_ok = 0;
   for (int trial = 0; trial < 20; ++trial) {
-    const Pose truth{8 * (U(rng) - 0.5), 45 + 35 * U(rng), 25 + 35 * U(rng),
+    const Pose truth{8 * (U(rng) - 0.5),  45 + 35 * U(rng),    25 + 35 * U(rng),
                      10 * (U(rng) - 0.5), 10 * (U(rng) - 0.5), 10 * (U(rng) - 0.5)};
     auto pts = AddNoise(ProjectBeacons(truth, PaperBeacons()), 0.3, &rng);
     for (int d = 0; d < 30; ++d) pts.emplace_back(511 * U(rng), 383 * U(rng));
     std::shuffle(pts.begin(), pts.end(), rng);  // no ranking: the given order is arbitrary
     const AcquiredEstimate a = acq.Acquire(est, pts, {}, nullptr);
     ASSERT_TRUE(a.search.found) << trial;
-    if (a.estimate.status != FrameStatus::kOk) ADD_FAILURE() << trial << " " << ToString(a.estimate.status) << " " << PosError(a.estimate.pose, truth);
+    if (a.estimate.status != FrameStatus::kOk)
+      ADD_FAILURE() << trial << " " << ToString(a.estimate.status) << " "
+                    << PosError(a.estimate.pose, truth);
     if (a.estimate.status == FrameStatus::kOk) {
       ++ok;
       wrong_ok += PosError(a.estimate.pose, truth) > 1.0 || AttError(a.estimate.pose, truth) > 2;
@@ -130,8 +132,8 @@ TEST(Acquisition, TooFewPointsFindNothing) {
 // image exactly. Outside the envelope (roll bound 20 deg) it is resolved; with an envelope that
 // admits any attitude it must be reported, never ok.
 TEST(Acquisition, TheMirrorIsResolvedByTheEnvelopeOrReported) {
-  const std::vector<Eigen::Vector3d> planar = {{0, 15, 0},  {3, 7, 0},   {-3, 7, 0}, {16, -7, 0},
-                                               {6, -4, 0},  {-6, -4, 0}, {-16, -7, 0}};
+  const std::vector<Eigen::Vector3d> planar = {{0, 15, 0}, {3, 7, 0},   {-3, 7, 0},  {16, -7, 0},
+                                               {6, -4, 0}, {-6, -4, 0}, {-16, -7, 0}};
   const Pose truth{1.5, 70, 45, 4, 0, 0};  // off the symmetry plane: the two poses differ
   const MvrpEstimator est(PaperCamera(), kPaperPitchDeg, planar, Options(0.05));
   const auto pts = ProjectBeacons(truth, planar);

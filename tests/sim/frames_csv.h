@@ -6,12 +6,13 @@
 
 namespace mvrp {
 
-// frames.csv without the three timing columns (measurements, not results; the last three).
+// frames.csv without its four timing columns (measurements, not results; the last four:
+// t_fe_ms, t_match_ms, t_lm_ms, t_acq_ms).
 inline std::string WithoutTimings(const std::string& csv) {
   std::stringstream in(csv), out;
   std::string line;
   while (std::getline(in, line)) {
-    for (int k = 0; k < 3; ++k) line = line.substr(0, line.rfind(','));
+    for (int k = 0; k < 4; ++k) line = line.substr(0, line.rfind(','));
     out << line << "\n";
   }
   return out.str();

@@ -54,7 +54,8 @@ TEST(Acquisition, ColdStartIsOkAtTheFirstFrameAndAsAvailableAsThePrior) {
       ok_warm += warm.at({f, d}).status == FrameStatus::kOk;
       EXPECT_FALSE(warm.at({f, d}).acquisition_ran) << d;  // off with a prior (the default)
     }
-    EXPECT_EQ(ok_cold, ok_warm) << d;
+    // On sparse frames (7 apart) tracking misses some that acquisition then finds: no fewer.
+    EXPECT_GE(ok_cold, ok_warm) << d;
   }
 }
 

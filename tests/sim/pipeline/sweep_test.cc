@@ -81,8 +81,8 @@ TEST(Sweep, OracleRecoversTheTruthAndRowsAreComplete) {
       "frame,detector,estimator,x,y,z,psi,theta,phi,x_est,y_est,z_est,psi_est,theta_est,phi_est,"
       "n_visible,n_extracted,n_miss,n_matched,n_rejected,reproj_rms_px,iterations,status,sigma_px,"
       "sigma_x,sigma_y,sigma_z,sigma_psi,sigma_theta,sigma_phi,chi2,chi2_dof,chi2_threshold,"
-      "pl_pos_m,pl_att_deg,excluded,pos_error_m,att_error_deg,nees,hmi,misleading,t_fe_ms,"
-      "t_match_ms,t_lm_ms");
+      "pl_pos_m,pl_att_deg,excluded,pos_error_m,att_error_deg,nees,hmi,misleading,acquisition,"
+      "acq_hypotheses,t_fe_ms,t_match_ms,t_lm_ms,t_acq_ms");
 }
 
 // The integrity columns: each chain's nominal sigma_px, the test with 2N - 6 degrees of freedom,
