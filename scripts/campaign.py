@@ -272,19 +272,22 @@ def report_failures(d, tasks):
 
 
 def run_local(d, tasks, mvrp, jobs, quiet):
-    """GNU parallel over every task (done ones return at once), with its job log: --resume-failed
-    skips what the log says succeeded and reruns what failed."""
+    """GNU parallel over the tasks not done (by their done markers, not by an old job log: a run
+    removed since, or one that failed, runs again), with a fresh job log of this run."""
     if not shutil.which("parallel"):
         fail("GNU parallel is not installed (scripts/install-deps.sh installs it)", 1)
     logs = os.path.join(d, "logs")
     os.makedirs(logs, exist_ok=True)
     ids = os.path.join(logs, "ids.txt")
-    write_atomic(ids, "".join(t["id"] + "\n" for t in tasks))
-    todo = len(pending(d, tasks))
+    todo_tasks = pending(d, tasks)
+    write_atomic(ids, "".join(t["id"] + "\n" for t in todo_tasks))
+    todo = len(todo_tasks)
     if not quiet:
         print(f"{TOOL}: {len(tasks)} tasks, {todo} to run on {jobs} jobs", file=sys.stderr)
-    cmd = ["parallel", "--will-cite", "--jobs", str(jobs), "--joblog",
-           os.path.join(logs, "parallel.joblog"), "--resume-failed", "--halt", "never"]
+    joblog = os.path.join(logs, "parallel.joblog")
+    with contextlib.suppress(FileNotFoundError):
+        os.remove(joblog)
+    cmd = ["parallel", "--will-cite", "--jobs", str(jobs), "--joblog", joblog, "--halt", "never"]
     if not quiet and sys.stderr.isatty():
         cmd += ["--eta"]  # GNU parallel's progress line: jobs left, average time, ETA
     cmd += [PY, SELF, "task", d, "{}", "--mvrp", mvrp, "::::", ids]

@@ -253,8 +253,19 @@ void DetectorChain::MaybeAcquire() {
   const bool run = !m.has_start || (!m.locked && tracked != FrameStatus::kOk) ||
                    (m.locked && !usable && m.unusable_run + 1 >= m.scene->acquisition.after_frames);
   if (!run) return;
-  const AcquiredEstimate a =
+  AcquiredEstimate a =
       m.acquirer->Acquire(*m.estimator, f.extracted, m.scores, m.ins ? &*m.ins : nullptr);
+  if (m.ins && !UsableAsInitialValue(a.estimate.status) &&
+      a.estimate.status != FrameStatus::kAmbiguous) {
+    // The INS attitude may be what is wrong (a 4-sigma error): the envelope alone, once more.
+    const AcquiredEstimate again =
+        m.acquirer->Acquire(*m.estimator, f.extracted, m.scores, nullptr);
+    const int hypotheses = a.search.hypotheses + again.search.hypotheses;
+    const double t_ms = a.t_ms + again.t_ms;
+    a = again;
+    a.search.hypotheses = hypotheses;
+    a.t_ms = t_ms;
+  }
   f.acquisition_ran = true;
   f.acq_hypotheses = a.search.hypotheses;
   f.acq_budget_spent = a.search.budget_spent;
