@@ -11,7 +11,10 @@
 //   r = mvrp.estimate(scene, points, initial)        # dict: pose, status, counts, pairs
 //   chain = mvrp.Chain(scene, detector, prior=None)  # DetectorChain from a prior (default
 //   r = chain.step(f)                                #   scene.prior(0)): a frames() dict -> the
-//                                                    #   dict estimate returns, chained on
+//                                                    #   dict estimate returns, chained on, with
+//                                                    #   acquisition and acq_hypotheses
+// Under prior.source none scene.prior() is None and the chain acquires (estimator/acquisition.h);
+// its pose is None until it has one.
 //
 // render and frames pull the scene's frames from a RenderedSource (sim/pipeline/frame_source.h),
 // as the sweep and the CLI do; a scene's sources share one renderer (one GL context).
@@ -339,7 +342,12 @@ class PyChain {
       throw py::value_error("expected a frame dict with v or image (as mvrp.frames yields)");
     }
     const ChainFrame& c = chain_->Step(f);
-    return EstimateDict(estimator == "mvrp" ? c.mvrp : c.pnp, c.extracted.size());
+    py::dict r = EstimateDict(estimator == "mvrp" ? c.mvrp : c.pnp, c.extracted.size());
+    // Acquisition (sim/pipeline/detector_chain.h): as frames.csv's acquisition column.
+    r["acquisition"] = c.acquired ? "acquired" : c.acquisition_ran ? "tried" : "none";
+    r["acq_hypotheses"] = c.acq_hypotheses;
+    if (!c.has_estimate) r["pose"] = py::none();  // no pose at all yet
+    return r;
   }
   const std::string& name() const { return chain_->name(); }
 

@@ -125,6 +125,27 @@ def test_frames_and_chain_reproduce_the_sweep(scene, tmp_path):
     assert seen == [0, 1, 2]
 
 
+def test_a_chain_without_a_prior_acquires_as_the_sweep_does(tmp_path):
+    cold = os.path.join(ROOT, "scenes", "cold_start.yaml")
+    out = tmp_path / "sweep"
+    cli("sweep", cold, "--out", str(out), "--frames", "0:1", "--detectors", "harris+fit",
+        "--quiet", "--no-plots")
+    with open(out / "frames.csv") as f:
+        rows = {int(r["frame"]): r for r in csv.DictReader(f) if r["estimator"] == "mvrp"}
+    s = mvrp.load_scene(cold)
+    assert s.prior(0) is None  # prior.source: none
+    chain = mvrp.Chain(s, "harris+fit")
+    for f in mvrp.frames(s, [0, 1]):
+        r = chain.step(f)
+        want = rows[f["frame"]]
+        assert r["status"] == want["status"]
+        assert r["acquisition"] == want["acquisition"]
+        assert r["acq_hypotheses"] == int(want["acq_hypotheses"])
+        for i, k in enumerate(("x_est", "y_est", "z_est", "psi_est", "theta_est", "phi_est")):
+            assert r["pose"][i] == pytest.approx(float(want[k]), abs=1.5e-6), k
+    assert rows[0]["acquisition"] == "acquired" and rows[0]["status"] == "ok"
+
+
 def test_frames_own_their_buffers_and_report_bad_frames(scene):
     a, b = list(mvrp.frames(scene, "3:4", v_channel=False))
     assert "v" not in a and (a["frame"], b["frame"]) == (3, 4)
