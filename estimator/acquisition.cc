@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "estimator/declared_options.h"
 #include "estimator/integrity.h"
 #include "estimator/lm_pose.h"
 #include "util/options.h"
@@ -222,48 +223,16 @@ std::string AcquisitionOptionsMarkdown() {
   std::vector<OptionDoc> docs;
   docs.push_back({"acquisition.method", "guided", "guided or exhaustive",
                   "hypotheses ranked and pruned by the envelope, or every triple (the reference)"});
-  const AcquisitionOptions o;
-  AcquisitionOptions::Visit(o, [&](const char* key, const auto& field, double lo, bool lo_in,
-                                   double hi, const char* meaning) {
-    using T = std::decay_t<decltype(field)>;
-    std::string range;
-    if (std::is_same_v<T, bool>) {
-      range = "0 or 1";
-    } else {
-      range = (lo_in ? ">= " : "> ") + FormatNumber(lo) + " and <= " + FormatNumber(hi);
-      if (!std::is_floating_point_v<T>) range += ", whole";
-    }
-    docs.push_back({std::string("acquisition.") + key, FormatNumber(static_cast<double>(field)),
-                    range, meaning});
-  });
+  AppendDeclaredOptionDocs<AcquisitionOptions>("acquisition.", &docs);
   return OptionsMarkdownTable(docs);
 }
 
 std::string SetAcquisitionOption(AcquisitionOptions* o, const std::string& key, double value) {
-  bool found = false;
-  std::string e;
-  AcquisitionOptions::Visit(
-      *o, [&](const char* k, auto& field, double lo, bool lo_in, double hi, const char*) {
-        using T = std::decay_t<decltype(field)>;
-        if (found || key != k) return;
-        found = true;
-        e = CheckOptionValue(k, value, lo, lo_in, hi, !std::is_floating_point_v<T>);
-        if (e.empty()) field = static_cast<T>(value);
-      });
-  if (found) return e;
-  std::ostringstream u;
-  u << "expected one of method";
-  AcquisitionOptions::Visit(*o, [&](const char* k, auto&&...) { u << " " << k; });
-  u << ", got '" << key << "'";
-  return u.str();
+  return SetDeclaredOption(o, key, value, "method");
 }
 
 std::map<std::string, double> AcquisitionOptionValues(const AcquisitionOptions& o) {
-  std::map<std::string, double> values;
-  AcquisitionOptions::Visit(o, [&](const char* k, const auto& field, auto&&...) {
-    values[k] = static_cast<double>(field);
-  });
-  return values;
+  return DeclaredOptionValues(o);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -331,6 +300,15 @@ struct Hypothesis {
     return explained > o.explained || (explained == o.explained && fine < o.fine);
   }
 };
+
+// The search's answer from its best hypothesis.
+void Report(const Hypothesis& best, const Pose& pose, AcquisitionResult* res) {
+  res->found = true;
+  res->pose = pose;
+  res->inliers = best.inliers;
+  res->predicted = best.predicted;
+  res->explained = best.explained;
+}
 
 }  // namespace
 
@@ -948,11 +926,7 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
         runner_pose = mp;
       }
     }
-    res.found = true;
-    res.pose = best_pose;
-    res.inliers = best.inliers;
-    res.predicted = best.predicted;
-    res.explained = best.explained;
+    Report(best, best_pose, &res);
     if (runner.valid) {
       res.has_runner_up = true;
       res.runner_up = runner_pose;
@@ -1028,11 +1002,7 @@ AcquisitionResult Acquirer::Impl::Exhaustive() {
     best = h;
     pose = ToPose(best);
   }
-  res.found = true;
-  res.pose = pose;
-  res.inliers = best.inliers;
-  res.predicted = best.predicted;
-  res.explained = best.explained;
+  Report(best, pose, &res);
   return res;
 }
 

@@ -1,5 +1,6 @@
 #include "estimator/mvrp.h"
 
+#include "estimator/declared_options.h"
 #include "util/options.h"
 
 #include <algorithm>
@@ -111,14 +112,7 @@ void MvrpOptions::Visit(O& o, V&& v) {
 
 std::string MvrpOptionsMarkdown() {
   std::vector<OptionDoc> docs;
-  const MvrpOptions o;
-  MvrpOptions::Visit(o, [&](const char* key, const auto& field, double lo, bool lo_in, double hi,
-                            const char* meaning) {
-    std::string range = (lo_in ? ">= " : "> ") + FormatNumber(lo);
-    if (hi < 1e300) range += " and <= " + FormatNumber(hi);
-    if (!std::is_floating_point_v<std::decay_t<decltype(field)>>) range += ", whole";
-    docs.push_back({key, FormatNumber(static_cast<double>(field)), range, meaning});
-  });
+  AppendDeclaredOptionDocs<MvrpOptions>("", &docs);
   return OptionsMarkdownTable(docs);
 }
 
@@ -139,30 +133,11 @@ IntegrityOptions MvrpOptions::Integrity() const {
 }
 
 std::string SetMvrpOption(MvrpOptions* o, const std::string& key, double value) {
-  bool found = false;
-  std::string e;
-  MvrpOptions::Visit(
-      *o, [&](const char* k, auto& field, double lo, bool lo_in, double hi, const char*) {
-        using T = std::decay_t<decltype(field)>;
-        if (found || key != k) return;
-        found = true;
-        e = CheckOptionValue(k, value, lo, lo_in, hi, !std::is_floating_point_v<T>);
-        if (e.empty()) field = static_cast<T>(value);
-      });
-  if (found) return e;
-  std::ostringstream u;
-  u << "expected one of";
-  MvrpOptions::Visit(*o, [&](const char* k, auto&&...) { u << " " << k; });
-  u << ", got '" << key << "'";
-  return u.str();
+  return SetDeclaredOption(o, key, value);
 }
 
 std::map<std::string, double> MvrpOptionValues(const MvrpOptions& o) {
-  std::map<std::string, double> values;
-  MvrpOptions::Visit(o, [&](const char* k, const auto& field, auto&&...) {
-    values[k] = static_cast<double>(field);
-  });
-  return values;
+  return DeclaredOptionValues(o);
 }
 
 const char* ToString(FrameStatus s) {
