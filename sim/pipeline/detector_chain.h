@@ -22,9 +22,9 @@
 // not, or it is usable and the tracked one is not (so a tracked solution that fails the integrity
 // test gives way to an acquired one that passes), or there was no start. The first frame's
 // acquisition takes the prior's attitude (an INS attitude) when there is a prior, and searches
-// the envelope alone once more when that finds nothing usable (the INS may be what is wrong). Points are
-// ranked for acquisition by the V channel's peak in the 3x3 pixels around them (brightness), then
-// by the detector's own order (its response); given points keep their order.
+// the envelope alone once more when that finds nothing usable (the INS may be what is wrong).
+// Points are ranked for acquisition by the V channel's peak in the 3x3 pixels around them
+// (brightness), then by the detector's own order (its response); given points keep their order.
 #pragma once
 
 #include <Eigen/Core>
