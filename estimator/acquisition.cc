@@ -25,7 +25,8 @@ double MsSince(Clock::time_point t0) {
 }
 
 constexpr int kMaxAcquisitionBeacons = 64;
-constexpr double kDedupePx = 1.5;  // a point this close to a better one is the same light
+constexpr double kMaxPairTests = 1e8;  // max_candidates^2 x beacons^2 (CheckAcquisitionWork)
+constexpr double kDedupePx = 1.5;      // a point this close to a better one is the same light
 constexpr double kTau2 = 13.815510557964274;  // chi2inv_2(0.999)
 
 // ---------------------------------------------------------------------------------------------
@@ -108,10 +109,15 @@ std::array<double, NA + NB - 1> Mul(const std::array<double, NA>& a,
 }
 
 // An orthonormal frame from two edges of a triangle (columns: e1, n x e1, n).
+// NaN when the triangle is degenerate (collinear or coincident points): Eigen's normalized()
+// would give zero columns, a finite matrix that is not a rotation.
 Eigen::Matrix3d TriangleFrame(const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
   Eigen::Matrix3d F;
+  const Eigen::Vector3d n = e1.cross(e2);
+  if (!(n.norm() > 1e-9 * e1.norm() * e2.norm()))
+    return Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
   const Eigen::Vector3d x = e1.normalized();
-  const Eigen::Vector3d z = e1.cross(e2).normalized();
+  const Eigen::Vector3d z = n.normalized();
   F.col(0) = x;
   F.col(1) = z.cross(x);
   F.col(2) = z;
@@ -217,6 +223,15 @@ std::string AcquisitionOptions::Check() const {
     return "expected elevation_min_deg < elevation_max_deg, got " +
            FormatNumber(elevation_min_deg) + " >= " + FormatNumber(elevation_max_deg);
   return "";
+}
+
+std::string CheckAcquisitionWork(const AcquisitionOptions& o, size_t beacons) {
+  const double n = static_cast<double>(beacons), m = o.max_candidates;
+  if (m * m * n * n <= kMaxPairTests) return "";
+  return "expected max_candidates of at most " +
+         FormatNumber(std::floor(std::sqrt(kMaxPairTests) / std::max(1.0, n))) + " with " +
+         FormatNumber(n) + " beacons (its pair tables grow as candidates^2 x beacons^2), got " +
+         FormatNumber(m);
 }
 
 std::string AcquisitionOptionsMarkdown() {
@@ -492,12 +507,18 @@ void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
   T.ratio_lo.assign(n * n * n, std::numeric_limits<float>::infinity());
   T.ratio_hi.assign(n * n * n, -std::numeric_limits<float>::infinity());
   T.seen.assign(n * n, 0);
-  std::vector<Eigen::Vector2d> uv(n);
-  std::vector<char> in(n);
+  // The projections of every sample (n points each, 4 MB at 64 beacons), for two passes: the
+  // tables, then the directions' spread about their mean.
+  const size_t S = poses.size();
+  std::vector<Eigen::Vector2d> all_uv(S * n);
+  std::vector<char> all_in(S * n);
   std::vector<Eigen::Vector2d> dir_sum(n * n, Eigen::Vector2d::Zero());
-  std::vector<std::vector<double>> angles(n * n);
-  for (const Pose& p : poses) {
-    const Eigen::Matrix4d M = CameraFromTanker(p, pitch_deg);
+  // The ratio tables cost n^3 per sample: beyond 16 beacons they are left open (no pruning).
+  const bool ratios = n <= 16;
+  for (size_t si = 0; si < S; ++si) {
+    const Eigen::Matrix4d M = CameraFromTanker(poses[si], pitch_deg);
+    Eigen::Vector2d* uv = &all_uv[si * n];
+    char* in = &all_in[si * n];
     for (int b = 0; b < n; ++b) {
       const Projection pr = Project(K, M, beacons[b]);
       in[b] = pr.in_front && pr.depth > 0.1 && pr.uv.x() > -mx && pr.uv.x() < K.width + mx &&
@@ -514,11 +535,8 @@ void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
         T.seen[ab] = 1;
         T.len_lo[ab] = std::min(T.len_lo[ab], len);
         T.len_hi[ab] = std::max(T.len_hi[ab], len);
-        if (len > 0) {
-          dir_sum[ab] += d / len;
-          angles[ab].push_back(std::atan2(d.y(), d.x()));
-        }
-        for (int c = 0; c < n; ++c) {
+        if (len > 0) dir_sum[ab] += d / len;
+        for (int c = 0; c < n && ratios; ++c) {
           if (c == a || c == b || !in[c]) continue;
           const double lc = (uv[c] - uv[a]).norm();
           if (!(len > 0 && lc > 0)) continue;
@@ -531,17 +549,29 @@ void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
       }
     }
   }
-  for (int ab = 0; ab < n * n; ++ab) {
-    if (!T.seen[ab] || angles[ab].empty()) {
-      T.dir_half[ab] = 2 * kPi;
-      continue;
-    }
-    const double c = std::atan2(dir_sum[ab].y(), dir_sum[ab].x());
-    double h = 0;
-    for (const double a : angles[ab]) h = std::max(h, std::abs(WrapRad(a - c)));
-    T.dir_centre[ab] = c;
-    T.dir_half[ab] = h + DegToRad(o.direction_margin_deg);
+  if (!ratios) {
+    std::fill(T.ratio_lo.begin(), T.ratio_lo.end(), -std::numeric_limits<float>::infinity());
+    std::fill(T.ratio_hi.begin(), T.ratio_hi.end(), std::numeric_limits<float>::infinity());
   }
+  std::vector<double> spread(n * n, -1);  // the largest |direction - mean direction|
+  for (int ab = 0; ab < n * n; ++ab)
+    T.dir_centre[ab] = std::atan2(dir_sum[ab].y(), dir_sum[ab].x());
+  for (size_t si = 0; si < S; ++si) {
+    const Eigen::Vector2d* uv = &all_uv[si * n];
+    const char* in = &all_in[si * n];
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n && in[a]; ++b) {
+        if (b == a || !in[b]) continue;
+        const Eigen::Vector2d d = uv[b] - uv[a];
+        if (!(d.norm() > 0)) continue;
+        const int ab = a * n + b;
+        spread[ab] =
+            std::max(spread[ab], std::abs(WrapRad(std::atan2(d.y(), d.x()) - T.dir_centre[ab])));
+      }
+  }
+  for (int ab = 0; ab < n * n; ++ab)
+    T.dir_half[ab] =
+        T.seen[ab] && spread[ab] >= 0 ? spread[ab] + DegToRad(o.direction_margin_deg) : 2 * kPi;
   has_tables = true;
 }
 
@@ -574,11 +604,11 @@ void Acquirer::Impl::BuildGrid() {
   // cells; the lookup compares the true distances.
   grid_w = std::max(1, static_cast<int>(std::ceil((K.width + 2.0) / grid_cell)));
   grid_h = std::max(1, static_cast<int>(std::ceil((K.height + 2.0) / grid_cell)));
-  const auto cell = [&](const Eigen::Vector2d& q) {
-    const int cx =
-        std::clamp(static_cast<int>(std::floor((q.x() + 1.0) / grid_cell)), 0, grid_w - 1);
-    const int cy =
-        std::clamp(static_cast<int>(std::floor((q.y() + 1.0) / grid_cell)), 0, grid_h - 1);
+  const auto cell = [&](const Eigen::Vector2d& q) {  // clamped before the cast (any finite q)
+    const int cx = static_cast<int>(
+        std::clamp(std::floor((q.x() + 1.0) / grid_cell), 0.0, static_cast<double>(grid_w - 1)));
+    const int cy = static_cast<int>(
+        std::clamp(std::floor((q.y() + 1.0) / grid_cell), 0.0, static_cast<double>(grid_h - 1)));
     return cy * grid_w + cx;
   };
   grid_start.assign(grid_w * grid_h + 1, 0);
@@ -607,7 +637,10 @@ void Acquirer::Impl::Verify(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, 
   h->valid = true;
   const double s2 = sigma_px * sigma_px;
   match.assign(n, -1);
-  const int reach = static_cast<int>(std::ceil(o.gate_px / grid_cell));
+  // The nearest point is looked for as far as the fine score can use it (tau sigma), the pairs
+  // only within the gate.
+  const int reach =
+      static_cast<int>(std::ceil(std::max(o.gate_px, std::sqrt(kTau2) * sigma_px) / grid_cell));
   int misses = 0;
   for (int b = 0; b < n; ++b) {
     if (need > 0 && n - misses < need) {
@@ -870,6 +903,11 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
   for (int k = 2; k < M && !stop; ++k)
     for (int i = 0; i < k - 1 && !stop; ++i)
       for (int j = i + 1; j < k && !stop; ++j) {
+        if (res.triples >= o.max_hypotheses) {  // the triples are bounded by the budget too
+          res.budget_spent = true;
+          stop = true;
+          break;
+        }
         ++res.triples;
         const std::uint64_t* sij = &succ[(static_cast<size_t>(i) * M + j) * n];
         const std::uint64_t* sik = &succ[(static_cast<size_t>(i) * M + k) * n];
@@ -947,10 +985,12 @@ AcquisitionResult Acquirer::Impl::Exhaustive() {
   std::array<Eigen::Matrix3d, 4> Rs;
   std::array<Eigen::Vector3d, 4> ts;
   bool stop = false;
-  for (int i = 0; i < N && !stop; ++i)
-    for (int j = i + 1; j < N && !stop; ++j)
+  for (int i = 0; i < N && !stop; ++i) {
+    if (!usable[i]) continue;
+    for (int j = i + 1; j < N && !stop; ++j) {
+      if (!usable[j]) continue;
       for (int k = j + 1; k < N && !stop; ++k) {
-        if (!usable[i] || !usable[j] || !usable[k]) continue;
+        if (!usable[k]) continue;
         const std::array<Eigen::Vector3d, 3> f = {bearing[i], bearing[j], bearing[k]};
         for (int a = 0; a < n && !stop; ++a)
           for (int b = 0; b < n && !stop; ++b)
@@ -973,6 +1013,8 @@ AcquisitionResult Acquirer::Impl::Exhaustive() {
               }
             }
       }
+    }
+  }
   if (!best.valid) return res;
   // Each beacon its most voted point (a point to one beacon: the higher vote wins).
   std::vector<Match> pairs;

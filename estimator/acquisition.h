@@ -27,8 +27,8 @@
 //                pose bent to take in one biased point (all beacons within the gate, none within
 //                the noise) loses to the one that explains the rest to the noise. Early stop: a
 //                refined hypothesis that explains all the beacons it puts in the image but one
-//                (at least min_inliers + 1) within early_stop_px; budget: max_hypotheses P3P calls
-//                (reported when spent).
+//                (at least min_inliers + 1) within early_stop_px; budget: max_hypotheses P3P calls,
+//                and as many triples of points (reported when spent).
 //   acceptance   the best hypothesis starts the MVRP estimator (matching, gross errors, LM, the
 //                integrity test and statuses of estimator/mvrp.h), so a wrong lock is held to the
 //                same test as a tracked frame. The symmetric layout's mirror: the runner-up
@@ -137,6 +137,9 @@ struct AcquisitionOptions {
   std::string Check() const;
 };
 
+// "" or why max_candidates is too many for this many beacons (the pair tables grow as
+// max_candidates^2 x beacons^2; at most 1e8 such tests a frame).
+std::string CheckAcquisitionWork(const AcquisitionOptions& o, size_t beacons);
 // The documentation table of the acquisition keys (Markdown, `acquisition.` prefixed), with the
 // method row.
 std::string AcquisitionOptionsMarkdown();

@@ -156,6 +156,10 @@ std::unique_ptr<DetectorChain> DetectorChain::CreateRecorded(const Scene& scene,
   auto detector = SceneDetector(scene, name, error);
   if (!detector) return nullptr;
   auto c = CreateExternal(scene, name, prior);
+  if (!c) {
+    *error = "acquisition refused the scene (its beacons or options)";
+    return nullptr;
+  }
   c->impl_->detector = std::move(detector);
   c->impl_->undistort = calibration;
   return c;
@@ -262,8 +266,10 @@ void DetectorChain::MaybeAcquire() {
         m.acquirer->Acquire(*m.estimator, f.extracted, m.scores, nullptr);
     const int hypotheses = a.search.hypotheses + again.search.hypotheses;
     const double t_ms = a.t_ms + again.t_ms;
+    const bool spent = a.search.budget_spent || again.search.budget_spent;
     a = again;
     a.search.hypotheses = hypotheses;
+    a.search.budget_spent = spent;
     a.t_ms = t_ms;
   }
   f.acquisition_ran = true;
@@ -275,8 +281,10 @@ void DetectorChain::MaybeAcquire() {
                     (UsableAsInitialValue(got) && !usable) ||
                     (got == FrameStatus::kAmbiguous && !usable);
   if (!take) return;
-  f.acquired = a.search.found;
-  f.has_estimate = a.search.found || m.has_start;
+  // `acquired`: the estimate is acquisition's and passed its rules (usable). Without a start, a
+  // search that found nothing acceptable leaves no estimate at all (its status is reported).
+  f.acquired = a.search.found && UsableAsInitialValue(got);
+  f.has_estimate = m.has_start || f.acquired;
   if (a.search.found) {
     f.mvrp = a.estimate;
     f.initial = a.search.pose;

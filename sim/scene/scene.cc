@@ -658,6 +658,9 @@ void ReadAcquisition(MapReader& root, Scene* s) {
     throw SceneError(Where(root.file(), a.Mark()) +
                      ": acquisition: expected at most 64 beacons, got " +
                      std::to_string(s->beacons.size()));
+  if (const std::string e = CheckAcquisitionWork(o, s->beacons.size()); o.enabled && !e.empty())
+    throw SceneError(Where(root.file(), a.MarkOf("max_candidates")) +
+                     ": acquisition.max_candidates: " + e);
 }
 
 // The boom section (sim/boom.h): present = the boom moves and hides beacons.

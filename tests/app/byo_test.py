@@ -352,13 +352,16 @@ class Byo(unittest.TestCase):
         self.assertNotIn("n_miss", rows[0])
         self.assertIn("status", rows[0])
         self.assertFalse(os.path.exists(os.path.join(out, "summary.csv")))
-        # Without --prior nor --truth: one line, exit 2, nothing written.
+        # Without --prior nor --truth: acquisition from the first frame's detections (issue 19).
         out2 = self.path("run_noprior")
         r = mvrp("run", SCENE, "--images", self.recorded("rec_noprior"), "--calibration",
-                 self.ros_calibration(), "--out", out2)
-        self.assertEqual(r.returncode, 2)
-        self.assertEqual(r.stderr, "mvrp run: --prior x,y,z,psi,theta,phi is required without --truth\n")
-        self.assertFalse(os.path.exists(out2))
+                 self.ros_calibration(), "--detectors", "harris+fit", "--out", out2)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = [x for x in read_csv(os.path.join(out2, "estimates.csv")) if x["estimator"] == "mvrp"]
+        self.assertEqual(rows[0]["acquisition"], "acquired")
+        self.assertIn(rows[0]["status"], ("ok", "unavailable"))
+        # The same frames from the truth-noise prior give the same pose to the estimator's noise.
+        self.assertAlmostEqual(float(rows[0]["y_est"]), 80.0, delta=0.5)
 
     def test_run_on_a_video(self):
         import cv2
