@@ -316,6 +316,16 @@ struct Hypothesis {
   }
 };
 
+// The state of one guided search: the best and the runner-up (a different pose), the most beacons
+// a refined hypothesis paired, and whether to stop.
+struct GuidedSearch {
+  AcquisitionResult res;
+  Hypothesis best, runner;
+  Pose best_pose, runner_pose;
+  int best_coarse = 0;
+  bool stop = false;
+};
+
 // The search's answer from its best hypothesis.
 void Report(const Hypothesis& best, const Pose& pose, AcquisitionResult* res) {
   res->found = true;
@@ -345,7 +355,7 @@ struct Acquirer::Impl {
   std::vector<Eigen::Vector3d> bearing;
   std::vector<char> usable;
   std::vector<int> order, cand;
-  std::vector<double> pair_len, pair_dir;
+  std::vector<double> pair_len;     // M * M, px
   std::vector<std::uint64_t> succ;  // (p * M + q) * n + a -> the b's
   std::vector<int> grid_start, grid_items;
   int grid_w = 0, grid_h = 0;
@@ -357,7 +367,12 @@ struct Acquirer::Impl {
   double sigma_px = 1.0;  // the detector's, for the fine score
 
   AttitudeBox BoxFor(const AttitudePrior* prior) const;
+  // The envelope's tables (acquisition.h "pruning"): its sampled poses, then the pair and
+  // triple tables from their projections, then the spread of each pair's direction.
   void BuildTables(const AttitudeBox& box);
+  std::vector<Pose> SampleEnvelope(const AttitudeBox& box) const;
+  void DirectionSpreads(const std::vector<Eigen::Vector2d>& all_uv,
+                        const std::vector<char>& all_in);
   bool InEnvelope(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const AttitudeBox& box) const;
   // The tanker's origin (camera frame) in front and within the image widened by a tenth of its
   // size each side (pinhole): the tanker whose beacons are seen is in view.
@@ -378,7 +393,18 @@ struct Acquirer::Impl {
     const Eigen::Matrix<double, 6, 1> d = PoseDifference(a, b);
     return d.head<3>().norm() > o.distinct_m || d.tail<3>().cwiseAbs().maxCoeff() > o.distinct_deg;
   }
+  // The guided search in named steps (acquisition.h): candidates (how many), their pair tables,
+  // the order without scores, the progressive triples, one pose considered.
   AcquisitionResult Guided(const std::vector<double>& scores, const AttitudeBox& box);
+  int RankCandidates(const std::vector<double>& scores);
+  void BuildPairTables();
+  void OrderByPairDegree();
+  void SearchTriples(const AttitudeBox& box, GuidedSearch* g);
+  void Consider(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const AttitudeBox& box,
+                GuidedSearch* g);
+  // The noise margin of a point in the pair tables: half the gate (two points' errors add to at
+  // most a gate along a pair).
+  double TableNoise() const { return o.gate_px / 2; }
   AttitudeBox last_box;  // of the last search
   bool PoseInEnvelope(const Pose& p) const {
     const Eigen::Matrix4d M = CameraFromTanker(p, pitch_deg);
@@ -451,12 +477,8 @@ AttitudeBox Acquirer::Impl::BoxFor(const AttitudePrior* prior) const {
   return box;
 }
 
-void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
-  const int n = static_cast<int>(beacons.size());
-  EnvelopeTables& T = tables;
-  T.box = box;
-  T.n = n;
-  // Samples of the envelope: its corners and seeded random poses (deterministic).
+std::vector<Pose> Acquirer::Impl::SampleEnvelope(const AttitudeBox& box) const {
+  // Its corners and seeded random poses (deterministic).
   std::vector<Pose> poses;
   const double lr0 = std::log(o.range_min_m), lr1 = std::log(o.range_max_m);
   const double e0 = o.elevation_min_deg, e1 = o.elevation_max_deg, az = o.azimuth_max_deg;
@@ -498,6 +520,15 @@ void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
     else
       poses.pop_back();
   }
+  return poses;
+}
+
+void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
+  const int n = static_cast<int>(beacons.size());
+  EnvelopeTables& T = tables;
+  T.box = box;
+  T.n = n;
+  const std::vector<Pose> poses = SampleEnvelope(box);
   // The image, widened by a quarter each side (a light near the edge is still a light).
   const double mx = 0.25 * K.width, my = 0.25 * K.height;
   T.dir_centre.assign(n * n, 0);
@@ -553,9 +584,18 @@ void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
     std::fill(T.ratio_lo.begin(), T.ratio_lo.end(), -std::numeric_limits<float>::infinity());
     std::fill(T.ratio_hi.begin(), T.ratio_hi.end(), std::numeric_limits<float>::infinity());
   }
-  std::vector<double> spread(n * n, -1);  // the largest |direction - mean direction|
   for (int ab = 0; ab < n * n; ++ab)
     T.dir_centre[ab] = std::atan2(dir_sum[ab].y(), dir_sum[ab].x());
+  DirectionSpreads(all_uv, all_in);
+  has_tables = true;
+}
+
+void Acquirer::Impl::DirectionSpreads(const std::vector<Eigen::Vector2d>& all_uv,
+                                      const std::vector<char>& all_in) {
+  EnvelopeTables& T = tables;
+  const int n = T.n;
+  const size_t S = all_uv.size() / n;
+  std::vector<double> spread(n * n, -1);  // the largest |direction - mean direction|
   for (size_t si = 0; si < S; ++si) {
     const Eigen::Vector2d* uv = &all_uv[si * n];
     const char* in = &all_in[si * n];
@@ -572,7 +612,6 @@ void Acquirer::Impl::BuildTables(const AttitudeBox& box) {
   for (int ab = 0; ab < n * n; ++ab)
     T.dir_half[ab] =
         T.seen[ab] && spread[ab] >= 0 ? spread[ab] + DegToRad(o.direction_margin_deg) : 2 * kPi;
-  has_tables = true;
 }
 
 bool Acquirer::Impl::OriginNearImage(const Eigen::Vector3d& origin_camera) const {
@@ -790,14 +829,9 @@ bool Acquirer::Impl::MirrorHypothesis(const Hypothesis& best, Hypothesis* out) {
   return true;
 }
 
-AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
-                                         const AttitudeBox& box) {
+int Acquirer::Impl::RankCandidates(const std::vector<double>& scores) {
   const std::vector<Eigen::Vector2d>& P = *pts;
-  const int N = static_cast<int>(P.size()), n = static_cast<int>(beacons.size());
-  AcquisitionResult res;
-  if (!has_tables || !(tables.box == box)) BuildTables(box);
-  const EnvelopeTables& T = tables;
-  // Candidates: ranked, de-duplicated, capped.
+  const int N = static_cast<int>(P.size());
   order.resize(N);
   for (int i = 0; i < N; ++i) order[i] = i;
   if (scores.size() == P.size())
@@ -813,107 +847,110 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
     cand.push_back(i);
     if (static_cast<int>(cand.size()) >= o.max_candidates) break;
   }
-  const int M = static_cast<int>(cand.size());
-  if (M < 3) return res;
-  // Pair tables of the candidates; the noise margin of a point is half the gate (two points'
-  // errors add to at most a gate along a pair).
-  const double table_noise = o.gate_px / 2;
-  const auto build_pairs = [&]() {
-    pair_len.assign(M * M, 0);
-    pair_dir.assign(M * M, 0);
-    succ.assign(static_cast<size_t>(M) * M * n, 0);
-    for (int p = 0; p < M; ++p)
-      for (int q = 0; q < M; ++q) {
-        if (p == q) continue;
-        const Eigen::Vector2d d = P[cand[q]] - P[cand[p]];
-        const double len = d.norm(), dir = std::atan2(d.y(), d.x());
-        pair_len[p * M + q] = len;
-        pair_dir[p * M + q] = dir;
-        const double noise_dir = std::atan2(table_noise, std::max(len, 1e-9));
-        std::uint64_t* s = &succ[(static_cast<size_t>(p) * M + q) * n];
-        for (int a = 0; a < n; ++a)
-          for (int b = 0; b < n; ++b) {
-            const int ab = a * n + b;
-            if (a == b || !T.seen[ab]) continue;
-            if (len < T.len_lo[ab] * 0.95 - table_noise || len > T.len_hi[ab] * 1.05 + table_noise)
-              continue;
-            if (T.dir_half[ab] < kPi &&
-                std::abs(WrapRad(dir - T.dir_centre[ab])) > T.dir_half[ab] + noise_dir)
-              continue;
-            s[a] |= std::uint64_t{1} << b;
-          }
-      }
-  };
-  build_pairs();
-  if (scores.size() != P.size()) {
-    // No ranking given: the candidates that pair with the most others as some beacon pair come
-    // first (the beacons all pair with one another; a stray point pairs by chance).
-    std::vector<int> degree(M, 0);
-    for (int p = 0; p < M; ++p)
-      for (int q = 0; q < M; ++q)
-        for (int a2 = 0; a2 < n && p != q; ++a2)
-          degree[p] += __builtin_popcountll(succ[(static_cast<size_t>(p) * M + q) * n + a2]);
-    std::vector<int> idx(M);
-    for (int p = 0; p < M; ++p) idx[p] = p;
-    std::stable_sort(idx.begin(), idx.end(), [&](int x, int y) { return degree[x] > degree[y]; });
-    std::vector<int> reordered(M);
-    for (int p = 0; p < M; ++p) reordered[p] = cand[idx[p]];
-    cand = reordered;
-    build_pairs();
+  return static_cast<int>(cand.size());
+}
+
+void Acquirer::Impl::BuildPairTables() {
+  const std::vector<Eigen::Vector2d>& P = *pts;
+  const EnvelopeTables& T = tables;
+  const int M = static_cast<int>(cand.size()), n = static_cast<int>(beacons.size());
+  const double table_noise = TableNoise();
+  pair_len.assign(M * M, 0);
+  succ.assign(static_cast<size_t>(M) * M * n, 0);
+  for (int p = 0; p < M; ++p)
+    for (int q = 0; q < M; ++q) {
+      if (p == q) continue;
+      const Eigen::Vector2d d = P[cand[q]] - P[cand[p]];
+      const double len = d.norm(), dir = std::atan2(d.y(), d.x());
+      pair_len[p * M + q] = len;
+      const double noise_dir = std::atan2(table_noise, std::max(len, 1e-9));
+      std::uint64_t* s = &succ[(static_cast<size_t>(p) * M + q) * n];
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) {
+          const int ab = a * n + b;
+          if (a == b || !T.seen[ab]) continue;
+          if (len < T.len_lo[ab] * 0.95 - table_noise || len > T.len_hi[ab] * 1.05 + table_noise)
+            continue;
+          if (T.dir_half[ab] < kPi &&
+              std::abs(WrapRad(dir - T.dir_centre[ab])) > T.dir_half[ab] + noise_dir)
+            continue;
+          s[a] |= std::uint64_t{1} << b;
+        }
+    }
+}
+
+void Acquirer::Impl::OrderByPairDegree() {
+  const int M = static_cast<int>(cand.size()), n = static_cast<int>(beacons.size());
+  std::vector<int> degree(M, 0);
+  for (int p = 0; p < M; ++p)
+    for (int q = 0; q < M; ++q)
+      for (int a = 0; a < n && p != q; ++a)
+        degree[p] += __builtin_popcountll(succ[(static_cast<size_t>(p) * M + q) * n + a]);
+  std::vector<int> idx(M);
+  for (int p = 0; p < M; ++p) idx[p] = p;
+  std::stable_sort(idx.begin(), idx.end(), [&](int x, int y) { return degree[x] > degree[y]; });
+  std::vector<int> reordered(M);
+  for (int p = 0; p < M; ++p) reordered[p] = cand[idx[p]];
+  cand = reordered;
+}
+
+void Acquirer::Impl::Consider(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                              const AttitudeBox& box, GuidedSearch* g) {
+  if (!InEnvelope(R, t, box)) return;
+  Hypothesis h;
+  const int need = std::max(o.min_inliers, g->best_coarse - 1);
+  Verify(R, t, &h, need);
+  if (!h.valid || h.inliers < need) return;
+  // A pose already refined (the same lights from another triple) is not refined again.
+  const Pose raw = ToPose(h);
+  if ((g->best.valid && !Distinct(raw, g->best_pose)) ||
+      (g->runner.valid && !Distinct(raw, g->runner_pose)))
+    return;
+  ++g->res.refined;
+  Refine(&h);
+  if (!InEnvelope(h.R, h.t, box)) return;
+  g->best_coarse = std::max(g->best_coarse, h.inliers);
+  const Pose hp = ToPose(h);
+  if (!g->best.valid || h.FineBetter(g->best)) {
+    if (g->best.valid && Distinct(hp, g->best_pose)) {
+      g->runner = g->best;
+      g->runner_pose = g->best_pose;
+    } else if (g->runner.valid && !Distinct(hp, g->runner_pose)) {
+      g->runner = Hypothesis();
+    }
+    g->best = h;
+    g->best_pose = hp;
+    if (h.tight >= std::max(o.min_inliers + 1, h.predicted - 1)) {
+      g->res.early_stop = true;
+      g->stop = true;
+    }
+  } else if (Distinct(hp, g->best_pose) && (!g->runner.valid || h.FineBetter(g->runner))) {
+    g->runner = h;
+    g->runner_pose = hp;
   }
-  Hypothesis best, runner;
-  Pose best_pose, runner_pose;
+}
+
+void Acquirer::Impl::SearchTriples(const AttitudeBox& box, GuidedSearch* g) {
+  const EnvelopeTables& T = tables;
+  const int M = static_cast<int>(cand.size()), n = static_cast<int>(beacons.size());
+  const double table_noise = TableNoise();
+  AcquisitionResult& res = g->res;
   std::array<Eigen::Matrix3d, 4> Rs;
   std::array<Eigen::Vector3d, 4> ts;
-  bool stop = false;
-  int best_coarse = 0;  // the most beacons any refined hypothesis explained within gate_px
-  const auto consider = [&](const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
-    if (!InEnvelope(R, t, box)) return;
-    Hypothesis h;
-    const int need = std::max(o.min_inliers, best_coarse - 1);
-    Verify(R, t, &h, need);
-    if (!h.valid || h.inliers < need) return;
-    // A pose already refined (the same lights from another triple) is not refined again.
-    const Pose raw = ToPose(h);
-    if ((best.valid && !Distinct(raw, best_pose)) || (runner.valid && !Distinct(raw, runner_pose)))
-      return;
-    ++res.refined;
-    Refine(&h);
-    if (!InEnvelope(h.R, h.t, box)) return;
-    best_coarse = std::max(best_coarse, h.inliers);
-    const Pose hp = ToPose(h);
-    if (!best.valid || h.FineBetter(best)) {
-      if (best.valid && Distinct(hp, best_pose)) {
-        runner = best;
-        runner_pose = best_pose;
-      } else if (runner.valid && !Distinct(hp, runner_pose)) {
-        runner = Hypothesis();
-      }
-      best = h;
-      best_pose = hp;
-      if (best.tight >= std::max(o.min_inliers + 1, best.predicted - 1)) {
-        res.early_stop = true;
-        stop = true;
-      }
-    } else if (Distinct(hp, best_pose) && (!runner.valid || h.FineBetter(runner))) {
-      runner = h;
-      runner_pose = hp;
-    }
-  };
-  for (int k = 2; k < M && !stop; ++k)
-    for (int i = 0; i < k - 1 && !stop; ++i)
-      for (int j = i + 1; j < k && !stop; ++j) {
+  for (int k = 2; k < M && !g->stop; ++k)
+    for (int i = 0; i < k - 1 && !g->stop; ++i)
+      for (int j = i + 1; j < k && !g->stop; ++j) {
         if (res.triples >= o.max_hypotheses) {  // the triples are bounded by the budget too
           res.budget_spent = true;
-          stop = true;
+          g->stop = true;
           break;
         }
         ++res.triples;
         const std::uint64_t* sij = &succ[(static_cast<size_t>(i) * M + j) * n];
         const std::uint64_t* sik = &succ[(static_cast<size_t>(i) * M + k) * n];
         const std::uint64_t* sjk = &succ[(static_cast<size_t>(j) * M + k) * n];
-        // The triangle's shape at each vertex: log(|ij| / |ik|), log(|jk| / |ji|), log(|ki| /
-        // |kj|).
+        // The triangle's shape at each vertex: log(|ij| / |ik|), log(|jk| / |ji|),
+        // log(|ki| / |kj|).
         const double lij = pair_len[i * M + j], lik = pair_len[i * M + k],
                      ljk = pair_len[j * M + k];
         const double lr = std::log(lij / lik), lr_j = std::log(ljk / lij),
@@ -923,15 +960,15 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
         const double lr_noise_k = table_noise / lik + table_noise / ljk + 0.02;
         const std::array<Eigen::Vector3d, 3> f = {bearing[cand[i]], bearing[cand[j]],
                                                   bearing[cand[k]]};
-        for (int a = 0; a < n && !stop; ++a) {
+        for (int a = 0; a < n && !g->stop; ++a) {
           std::uint64_t bs = sij[a];
           if (!bs || !sik[a]) continue;
-          while (bs && !stop) {
+          while (bs && !g->stop) {
             const int b = __builtin_ctzll(bs);
             bs &= bs - 1;
             std::uint64_t cs =
                 sik[a] & sjk[b] & ~(std::uint64_t{1} << a) & ~(std::uint64_t{1} << b);
-            while (cs && !stop) {
+            while (cs && !g->stop) {
               const int c = __builtin_ctzll(cs);
               cs &= cs - 1;
               const int abc = (a * n + b) * n + c;
@@ -942,38 +979,52 @@ AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
                 continue;
               if (res.hypotheses >= o.max_hypotheses) {
                 res.budget_spent = true;
-                stop = true;
+                g->stop = true;
                 break;
               }
               ++res.hypotheses;
               const int ns = SolveP3PWithFrame(f, {beacons[a], beacons[b], beacons[c]},
                                                world_frame[abc], &Rs, &ts);
-              for (int s = 0; s < ns && !stop; ++s) consider(Rs[s], ts[s]);
+              for (int s = 0; s < ns && !g->stop; ++s) Consider(Rs[s], ts[s], box, g);
             }
           }
         }
       }
-  if (best.valid) {
-    // The mirrored labelling, in case the search stopped before it.
-    Hypothesis mh;
-    if (!mirror.empty() && MirrorHypothesis(best, &mh) && mh.inliers >= o.min_inliers &&
-        InEnvelope(mh.R, mh.t, box)) {
-      const Pose mp = ToPose(mh);
-      if (Distinct(mp, best_pose) && (!runner.valid || mh.FineBetter(runner))) {
-        runner = mh;
-        runner_pose = mp;
-      }
-    }
-    Report(best, best_pose, &res);
-    if (runner.valid) {
-      res.has_runner_up = true;
-      res.runner_up = runner_pose;
-      res.runner_up_inliers = runner.inliers;
-      res.runner_up_predicted = runner.predicted;
-      res.runner_up_explained = runner.explained;
+}
+
+AcquisitionResult Acquirer::Impl::Guided(const std::vector<double>& scores,
+                                         const AttitudeBox& box) {
+  if (!has_tables || !(tables.box == box)) BuildTables(box);
+  GuidedSearch g;
+  if (RankCandidates(scores) < 3) return g.res;
+  BuildPairTables();
+  if (scores.size() != pts->size()) {
+    // No ranking given: the candidates that pair with the most others as some beacon pair come
+    // first (the beacons all pair with one another; a stray point pairs by chance).
+    OrderByPairDegree();
+    BuildPairTables();
+  }
+  SearchTriples(box, &g);
+  if (!g.best.valid) return g.res;
+  // The mirrored labelling, in case the search stopped before it.
+  Hypothesis mh;
+  if (!mirror.empty() && MirrorHypothesis(g.best, &mh) && mh.inliers >= o.min_inliers &&
+      InEnvelope(mh.R, mh.t, box)) {
+    const Pose mp = ToPose(mh);
+    if (Distinct(mp, g.best_pose) && (!g.runner.valid || mh.FineBetter(g.runner))) {
+      g.runner = mh;
+      g.runner_pose = mp;
     }
   }
-  return res;
+  Report(g.best, g.best_pose, &g.res);
+  if (g.runner.valid) {
+    g.res.has_runner_up = true;
+    g.res.runner_up = g.runner_pose;
+    g.res.runner_up_inliers = g.runner.inliers;
+    g.res.runner_up_predicted = g.runner.predicted;
+    g.res.runner_up_explained = g.runner.explained;
+  }
+  return g.res;
 }
 
 AcquisitionResult Acquirer::Impl::Exhaustive() {

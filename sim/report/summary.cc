@@ -196,6 +196,35 @@ std::string SummaryCsv(const Scene& scene, const std::vector<SummaryRow>& summar
   return out;
 }
 
+namespace {
+
+// The acquisition section of summary.md.
+void AppendAcquisitionMarkdown(const std::vector<SummaryRow>& summary, std::ostringstream& md) {
+  md << "\n## Acquisition (estimator/acquisition.h)\n\n"
+        "First ok: the frame of the first `ok` fix (frames before it). Availability after it: the "
+        "`ok` share from that frame on. Outages: stretches of frames with fewer than four visible "
+        "beacons after the first fix; re-acquisition latency: frames from the first frame with "
+        "four again to the next `ok` (mean, max; never: outages not recovered). Wrong locks: HMI "
+        "among the acquired frames. Acquisition time over the frames it ran on.\n\n"
+        "| detector | estimator | first ok | avail. after | outages | latency mean | latency max "
+        "| never | acquired | wrong locks | runs | t_acq median (ms) | t_acq p99 (ms) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : summary) {
+    md << "| " << s.detector << " | " << ToString(s.estimator) << " | ";
+    if (s.first_ok_frame >= 0)
+      md << s.first_ok_frame << " (" << s.frames_to_first_ok << ")";
+    else
+      md << "none";
+    md << " | " << Fmt("%.1f%%", 100 * s.availability_after_first_ok) << " | " << s.outages << " | "
+       << Fmt("%.1f", s.reacq_latency_mean) << " | " << s.reacq_latency_max << " | "
+       << s.outages_unrecovered << " | " << s.acquired << " | " << s.wrong_locks << " | "
+       << s.acquisition_runs << " | " << Fmt("%.2f", s.t_acq_median_ms) << " | "
+       << Fmt("%.2f", s.t_acq_p99_ms) << " |\n";
+  }
+}
+
+}  // namespace
+
 std::string SummaryMarkdown(const Scene& scene, const std::vector<SummaryRow>& summary) {
   const bool paper = IsPaperScene(scene);
   std::ostringstream md;
@@ -245,27 +274,7 @@ std::string SummaryMarkdown(const Scene& scene, const std::vector<SummaryRow>& s
        << " | " << Fmt("%.3f", s.mean_pl_att_deg) << " | " << Fmt("%.1f", s.mean_nees_ok) << " | "
        << s.excluded << " |\n";
   }
-  md << "\n## Acquisition (estimator/acquisition.h)\n\n"
-        "First ok: the frame of the first `ok` fix (frames before it). Availability after it: the "
-        "`ok` share from that frame on. Outages: stretches of frames with fewer than four visible "
-        "beacons after the first fix; re-acquisition latency: frames from the first frame with "
-        "four again to the next `ok` (mean, max; never: outages not recovered). Wrong locks: HMI "
-        "among the acquired frames. Acquisition time over the frames it ran on.\n\n"
-        "| detector | estimator | first ok | avail. after | outages | latency mean | latency max "
-        "| never | acquired | wrong locks | runs | t_acq median (ms) | t_acq p99 (ms) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& s : summary) {
-    md << "| " << s.detector << " | " << ToString(s.estimator) << " | ";
-    if (s.first_ok_frame >= 0)
-      md << s.first_ok_frame << " (" << s.frames_to_first_ok << ")";
-    else
-      md << "none";
-    md << " | " << Fmt("%.1f%%", 100 * s.availability_after_first_ok) << " | " << s.outages << " | "
-       << Fmt("%.1f", s.reacq_latency_mean) << " | " << s.reacq_latency_max << " | "
-       << s.outages_unrecovered << " | " << s.acquired << " | " << s.wrong_locks << " | "
-       << s.acquisition_runs << " | " << Fmt("%.2f", s.t_acq_median_ms) << " | "
-       << Fmt("%.2f", s.t_acq_p99_ms) << " |\n";
-  }
+  AppendAcquisitionMarkdown(summary, md);
   md << "\n## Cramér–Rao bound at each detector's measured pixel error\n\n"
         "Mean over frames of sqrt(2/pi)·sigma_i, the expected |e| of an efficient estimator, where "
         "sigma_i comes from (JᵀJ)⁻¹σ² at the truth with the visible beacons and σ is the "
