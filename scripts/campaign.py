@@ -197,6 +197,16 @@ def is_done(d, task_id):
 # One task (what GNU parallel and the SLURM array elements run)
 
 
+def wait_through_signals(child):
+    """Waits for a child that was told to stop, through any further SIGINT/SIGTERM (GNU parallel
+    repeats its signal): leaving early would orphan a sweep that is still removing its staging."""
+    while True:
+        try:
+            return child.wait()
+        except KeyboardInterrupt:
+            continue
+
+
 def run_task(d, t, mvrp):
     """Runs one sweep unless done. Returns True on success."""
     if is_done(d, t["id"]):
@@ -215,7 +225,7 @@ def run_task(d, t, mvrp):
         err = child.communicate()[1]
     except BaseException:
         child.terminate()
-        child.wait()
+        wait_through_signals(child)  # the sweep removes its staging before it exits
         raise
     failed = os.path.join(d, "failed", t["id"] + ".txt")
     if child.returncode in (130, 143):
@@ -287,7 +297,10 @@ def run_local(d, tasks, mvrp, jobs, quiet):
     joblog = os.path.join(logs, "parallel.joblog")
     with contextlib.suppress(FileNotFoundError):
         os.remove(joblog)
-    cmd = ["parallel", "--will-cite", "--jobs", str(jobs), "--joblog", joblog, "--halt", "never"]
+    # Stopped, GNU parallel signals each task's process tree; its default sequence ends in KILL
+    # after 375 ms, too soon for a sweep on a loaded machine to remove its staging: 10 s of TERM.
+    cmd = ["parallel", "--will-cite", "--jobs", str(jobs), "--joblog", joblog, "--halt", "never",
+           "--termseq", "TERM,10000,KILL,25"]
     if not quiet and sys.stderr.isatty():
         cmd += ["--eta"]  # GNU parallel's progress line: jobs left, average time, ETA
     cmd += [PY, SELF, "task", d, "{}", "--mvrp", mvrp, "::::", ids]
@@ -297,7 +310,7 @@ def run_local(d, tasks, mvrp, jobs, quiet):
         child.wait()
     except BaseException:
         child.terminate()
-        child.wait()
+        wait_through_signals(child)
         raise
     left = pending(d, tasks)
     if not quiet and todo:

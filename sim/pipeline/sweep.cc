@@ -65,6 +65,7 @@ class Blocks {
   void StepChain(size_t c, const std::vector<SourceFrame>& block) {
     rows_[c].clear();
     for (const SourceFrame& f : block) {
+      if (Interrupted()) return;  // a frame's latency, not a block's (RunPipeline emits nothing)
       const ChainFrame& cf = chains_[c]->Step(f);
       if (f.bad.empty()) AppendFrameRows(f, *chains_[c], cf, options_, &rows_[c]);
     }
@@ -99,6 +100,7 @@ std::string RunPipeline(FrameSource* source, const std::vector<DetectorChain*>& 
       blocks.Step(current);
       blocks.Pull(&next, &next_err);
     }
+    if (Interrupted()) return "interrupted (nothing written)";  // the block may be cut short
     if (err = blocks.Emit(current, sink); !err.empty()) return err;
     done += static_cast<int>(current.size());
     if (run.progress) run.progress(done, total);
