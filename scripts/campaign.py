@@ -7,6 +7,8 @@ parallel or on a cluster as SLURM job arrays, merged into statistics with confid
         [--time T] [--mem M] [--throttle K] [--tasks-per-job N] [--wait]
     /usr/bin/python3 scripts/campaign.py status DIR
     /usr/bin/python3 scripts/campaign.py merge DIR
+    /usr/bin/python3 scripts/campaign.py plan [DIR] --target-risk R [--confidence C]
+        [--condition C] [--detector D] [--estimator E]
 
 A campaign file (YAML; paths relative to it):
 
@@ -17,13 +19,17 @@ A campaign file (YAML; paths relative to it):
     detectors: harris,susan,fast  # or all
     frames: "0:70:5"              # optional, as `mvrp sweep --frames`
 
-`plan` (done by run and submit) writes DIR/tasks.csv, one row per sweep (id, scene, seed,
+Planning (done by run and submit) writes DIR/tasks.csv, one row per sweep (id, scene, seed,
 settings); every task is one idempotent `mvrp sweep` into DIR/runs/<id>/, which appears only when
 complete (its done marker is the sweep's own .mvrp-result). Running again runs only the tasks that
 are not done, so a killed or failed campaign resumes where it stopped and a finished one is a
 no-op; a failed task leaves DIR/failed/<id>.txt with its error line. The merge (DIR/merged/) is a
 function of the runs alone, so the same campaign merges to the same bytes on any engine;
-timings, which differ from run to run, are kept apart in DIR/merged/timings.csv.
+timings, which differ from run to run, are kept apart in DIR/merged/timings.csv. The merge counts
+what was measured: sweeps of a condition that gave the same frames.csv count once, and the HMI
+and misleading bounds are given per `ok` frame, per independent trial (the effective sample size
+of the correlated frames) and per sweep (docs/campaigns.md). `plan --target-risk R` says how many
+independent trials, and from a merged DIR how many sweeps, a zero-event bound at R needs.
 """
 import argparse
 import contextlib
@@ -169,8 +175,12 @@ def plan(spec, d, mvrp, force, tool=TOOL):
     for t in tasks:
         key = (t["scene"], t["settings"])
         if key not in checked:
-            sweeplib.check_settings(tool, mvrp, t["scene"], json.loads(t["settings"]))
+            scene = sweeplib.check_settings(tool, mvrp, t["scene"], json.loads(t["settings"]))
             checked.add(key)
+            sources = seed_sources(scene)
+            if len(spec["seeds"]) > 1 and "render.sensor.noise_sigma" not in dict(sources):
+                print(f"{tool}: {t['condition']}: {seed_note(sources)}; the merge counts "
+                      "identical sweeps once", file=sys.stderr)
     existing = os.path.join(d, "tasks.csv")
     if os.path.isfile(existing) and os.path.isfile(os.path.join(d, sweeplib.MARKER)):
         with open(existing) as f:
@@ -413,6 +423,164 @@ def clopper_pearson_upper(k, n, conf=0.95):
     return 1.0 if k >= n else float(beta.ppf(conf, k + 1, n - k))
 
 
+def trials_needed(risk, conf=0.95):
+    """The fewest independent trials n with (1 - risk)^n <= 1 - conf: with zero events, the
+    one-sided Clopper-Pearson upper bound at conf is then at most `risk` (about 3/risk at 95 %)."""
+    if not 0 < risk < 1:
+        raise ValueError("risk: expected 0 < risk < 1")
+    n = max(1, math.ceil(math.log(1 - conf) / math.log1p(-risk)))
+    while n > 1 and (1 - risk) ** (n - 1) <= 1 - conf:  # the float log may overshoot by one
+        n -= 1
+    while (1 - risk) ** n > 1 - conf:
+        n += 1
+    return n
+
+
+# ---------------------------------------------------------------------------------------------
+# Counting what was measured: seeds that change nothing, identical sweeps, correlated frames
+
+
+def is_timing(column):
+    """The timing columns of frames.csv (t_fe_ms, t_match_ms, t_lm_ms, t_acq_ms, any later
+    t_*_ms): measurements, not results (tests/sim/frames_csv.h WithoutTimings)."""
+    return column.startswith("t_") and column.endswith("_ms")
+
+
+def seed_sources(scene):
+    """What the seed of `mvrp sweep --seed` drives in a resolved scene (scene.json, `mvrp scene`):
+    a list of (key, text). The seed replaces the master, sensor and prior seeds; of the scene's
+    options only the sensor's read noise and the prior's noise draw from them (strobes and
+    flicker have fixed phases, a turbulent flight is a recorded CSV, acquisition's sampler has a
+    fixed seed). Empty: every seed gives the same sweep."""
+    out = []
+    sigma = ((scene.get("render") or {}).get("sensor") or {}).get("noise_sigma", 0) or 0
+    if sigma > 0:
+        out.append(("render.sensor.noise_sigma", f"the sensor noise ({g(sigma)} DN) of every frame"))
+    prior = scene.get("prior") or {}
+    if prior.get("source", "truth_noise") == "truth_noise" and any(
+            v > 0 for v in prior.get("sigma", [0])):
+        out.append(("prior", "the GPS/INS prior of the first frame"))
+    return out
+
+
+def seed_note(sources):
+    if not sources:
+        return "the seed drives nothing: every seed gives the same sweep"
+    if [k for k, _ in sources] == ["prior"]:
+        return ("the seed drives only the GPS/INS prior of the first frame (no random source "
+                "beyond it): sweeps may converge to the same frames")
+    return "the seed drives " + " and ".join(t for _, t in sources)
+
+
+def _last_unit(text):
+    """The value of one unit in the last printed digit of a decimal number ("1.25" -> 0.01,
+    "3e-05" -> 1e-05), or None when the cell is not a number."""
+    try:
+        float(text)
+    except ValueError:
+        return None
+    mant, _, exp = text.lower().partition("e")
+    decimals = len(mant.partition(".")[2])
+    return 10.0 ** ((int(exp) if exp else 0) - decimals)
+
+
+def same_cells(a, b):
+    """Two frames.csv cells the same: equal text, or numbers within one unit of their last
+    printed digit (the same value rounded after a float difference in the 7th digit)."""
+    if a == b:
+        return True
+    ua, ub = _last_unit(a), _last_unit(b)
+    if ua is None or ub is None:
+        return False
+    return abs(float(a) - float(b)) <= 1.5 * max(ua, ub)
+
+
+def same_chain(ra, rb):
+    """Two sweeps' rows of one detector and estimator the same (timing columns aside)."""
+    if len(ra) != len(rb):
+        return False
+    for x, y in zip(ra, rb):
+        if x.keys() != y.keys():
+            return False
+        for k, v in x.items():
+            if not is_timing(k) and not same_cells(v, y[k]):
+                return False
+    return True
+
+
+def distinct_classes(chains):
+    """chains: per sweep, its rows. Returns per sweep the index of the first sweep it is the same
+    as (itself when it is the first of its kind): greedy in sweep order, so deterministic."""
+    reps, cls = [], []
+    for i, rows in enumerate(chains):
+        for r in reps:
+            if same_chain(chains[r], rows):
+                cls.append(r)
+                break
+        else:
+            reps.append(i)
+            cls.append(i)
+    return cls
+
+
+def integrated_time(x):
+    """The integrated autocorrelation time tau = 1 + 2 sum_k rho_k of a series, by Geyer's initial
+    positive sequence: the sums Gamma_m = rho_2m + rho_2m+1 of the sample autocorrelation are
+    added while positive and made non-increasing, tau = -1 + 2 sum Gamma_m. Clamped to [1, n]: a
+    series no more correlated than white noise counts n trials, a constant one (or one that never
+    decorrelates) one. n_eff = n / tau, the block length of the block bootstrap ceil(tau)."""
+    import numpy as np
+    v = np.asarray(x, dtype=float)
+    n = len(v)
+    if n < 2:
+        return 1.0
+    v = v - v.mean()
+    c0 = float(v @ v) / n
+    if c0 <= 1e-300 * n or not np.isfinite(c0):
+        return float(n)
+    m = 1 << (2 * n - 1).bit_length()
+    f = np.fft.rfft(v, m)
+    acf = np.fft.irfft(f * np.conj(f), m)[:n] / n / c0
+    tau, prev = -1.0, math.inf
+    for k in range(0, n - 1, 2):
+        gamma = float(acf[k] + acf[k + 1])
+        if gamma <= 0:
+            break
+        prev = min(prev, gamma)
+        tau += 2 * prev
+    return float(min(max(tau, 1.0), n))
+
+
+def neff_bound(k, n, n_eff, conf=0.95):
+    """The Clopper-Pearson upper bound per independent trial: n' = floor(n_eff) trials and the
+    events scaled with them, k' = min(n', ceil(k n' / n)) (rounded up: never fewer events per
+    trial than measured). Returns (k', n', bound)."""
+    nn = int(math.floor(n_eff + 1e-9))
+    kk = min(nn, math.ceil(k * nn / n - 1e-9)) if n else 0
+    return kk, nn, clopper_pearson_upper(kk, nn, conf)
+
+
+def block_bootstrap_mean(sweeps, blocks, rng, b=2000):
+    """95 % interval of the mean over sweeps of each sweep's per-frame mean (a rate when the values
+    are 0/1), resampling the sweeps with replacement and, within each, moving blocks of
+    `blocks[i]` consecutive frames (from the series' autocorrelation)."""
+    import numpy as np
+    reps = []
+    for v, L in zip(sweeps, blocks):
+        v = np.asarray(v, dtype=float)
+        n = len(v)
+        L = int(min(max(L, 1), n))
+        nb = -(-n // L)
+        starts = rng.integers(0, n - L + 1, size=(b, nb))
+        idx = (starts[:, :, None] + np.arange(L)).reshape(b, nb * L)[:, :n]
+        reps.append(v[idx].mean(axis=1))
+    reps = np.array(reps)  # sweeps x b
+    s = len(sweeps)
+    pick = rng.integers(0, s, size=(b, s)) if s > 1 else np.zeros((b, 1), dtype=int)
+    means = reps[pick, np.arange(b)[:, None]].mean(axis=1)
+    return float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))
+
+
 def bootstrap_ci(values, rng, b=2000):
     import numpy as np
     v = np.asarray(values, dtype=float)
@@ -432,9 +600,72 @@ def g(x):
     return f"{x:.10g}"
 
 
-def merge(d):
+def read_scene(path):
+    """The resolved scene a sweep ran (its scene.json), or {} when it has none."""
+    try:
+        with open(os.path.join(path, "scene.json")) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
+def chain_stats(rows):
+    """One sweep's chain (one detector and estimator): its rows with an estimate, their |error|
+    per axis and position error, and tau of the position error series (frames in order)."""
+    import numpy as np
+    rows = [r for r in rows if r["x_est"]]  # rows without any estimate have no error
+    if not rows:
+        return None
+    errs = np.array([abs_errors(r) for r in rows])
+    pos = np.sqrt((errs[:, :3] ** 2).sum(axis=1))
+    return rows, errs, pos, integrated_time(pos)
+
+
+def load_campaign(d, tasks):
+    """condition -> {"sweeps": [task], "chains": (detector, estimator) -> [rows per sweep],
+    "distinct": (detector, estimator) -> [sweep index per sweep: the first sweep it equals],
+    "whole": [the first sweep each sweep equals in every chain], "sources": seed_sources}."""
+    conds, order = {}, []
+    for t in tasks:
+        c = conds.get(t["condition"])
+        if c is None:
+            run0 = os.path.join(d, "runs", t["id"])
+            c = conds[t["condition"]] = {"sweeps": [], "chains": {},
+                                         "sources": seed_sources(read_scene(run0))}
+            order.append(t["condition"])
+        i = len(c["sweeps"])
+        c["sweeps"].append(t)
+        for key, rows in read_run(os.path.join(d, "runs", t["id"])).items():
+            c["chains"].setdefault(key, {})[i] = rows
+    for c in conds.values():
+        n = len(c["sweeps"])
+        c["chains"] = {k: [v.get(i, []) for i in range(n)] for k, v in c["chains"].items()}
+        c["distinct"] = {k: distinct_classes(v) for k, v in c["chains"].items()}
+        sig = [tuple(c["distinct"][k][i] for k in sorted(c["distinct"])) for i in range(n)]
+        c["whole"] = [sig.index(s) for s in sig]
+    return conds, order
+
+
+def duplicate_note(c):
+    """One sentence on the sweeps of a condition that gave the same frames.csv, or ""."""
+    n = len(c["sweeps"])
+    distinct = sorted(set(c["whole"]))
+    if len(distinct) == n:
+        return ""
+    if len(distinct) == 1:
+        return (f"all {n} sweeps give the same frames.csv (timing columns aside, numbers to the "
+                "last printed digit): counted once")
+    dup = n - len(distinct)
+    return (f"{dup} of {n} sweeps repeat the frames.csv of an earlier one (timing columns aside, "
+            f"numbers to the last printed digit): {len(distinct)} distinct sweeps counted")
+
+
+def merge(d, quiet=False):
     """DIR/merged/: merged.csv and merged.md (per condition, detector and estimator), timings.csv,
-    envelope_<n>.png, cdf_<n>.png and metric_<key>.png."""
+    envelope_<n>.png, cdf_<n>.png and metric_<key>.png. Counts and intervals use each chain's
+    distinct sweeps only (a sweep whose rows equal an earlier one's counts once); the HMI and
+    misleading bounds are given per `ok` frame, per independent trial (the frames' effective
+    sample size) and per sweep. Returns load_campaign's conditions and their order."""
     import numpy as np
     tasks = read_tasks(d)
     missing = [t for t in tasks if not is_done(d, t["id"])]
@@ -443,14 +674,7 @@ def merge(d):
         fail(f"{d}: {len(missing)} of {len(tasks)} tasks not done "
              f"({', '.join(t['id'] for t in missing[:10])}{' ...' if len(missing) > 10 else ''}); "
              "run or submit the campaign again to complete them", 1)
-    # condition -> (detector, estimator) -> per sweep: list of rows
-    groups, order = {}, []
-    for t in tasks:
-        if t["condition"] not in groups:
-            groups[t["condition"]] = {}
-            order.append(t["condition"])
-        for key, rows in read_run(os.path.join(d, "runs", t["id"])).items():
-            groups[t["condition"]].setdefault(key, []).append(rows)
+    conds, order = load_campaign(d, tasks)
     rng = np.random.default_rng(20261214)
     metrics = [f"e_{a}" for a in AXES] + ["e_pos", "n_miss", "availability"]
     header = ["condition", "detector", "estimator", "sweeps", "frames"]
@@ -459,31 +683,61 @@ def merge(d):
     for a in AXES + ["pos"]:
         header += [f"{a}_p50", f"{a}_p95", f"{a}_p99", f"{a}_max"]
     header += ["ok", "hmi", "hmi_ub95", "misleading", "misleading_ub95", "first_fix_prompt",
-               "sweeps_wrong_ok"]
+               "sweeps_wrong_ok", "sweeps_run", "seed_drives", "tau_mean", "block_max", "n_eff",
+               "hmi_eff", "hmi_ub95_eff", "misleading_eff", "misleading_ub95_eff",
+               "sweeps_with_ok", "sweeps_hmi", "hmi_ub95_sweep", "misleading_ub95_sweep"]
     lines = [header]
     timing_lines = [["condition", "detector", "estimator", "frames", "t_fe_ms_mean",
                      "t_match_ms_mean", "t_lm_ms_mean"]]
     with open(os.path.join(d, "campaign.json")) as f:
         name = json.load(f).get("name", "")
-    md = [f"# Campaign {name}: {len(tasks)} sweeps\n",
-          "Mean over sweeps of each sweep's mean |error| (m, deg), with its bootstrap 95 % interval; "
-          "p95 and p99 of the per-frame position error (m); availability = share of `ok` frames; "
-          "HMI and misleading counted over `ok` frames, with one-sided 95 % Clopper–Pearson upper "
-          "bounds on their rate.\n"]
-    envelopes = {}
+    n_distinct = sum(len(set(conds[c]["whole"])) for c in order)
+    md = [f"# Campaign {name}: {len(tasks)} sweeps, {n_distinct} distinct\n",
+          "Counts and intervals use each condition's distinct sweeps: a sweep whose frames.csv "
+          "rows of a detector and estimator equal an earlier sweep's (timing columns aside, "
+          "numbers to one unit of their last printed digit) counts once. Mean over sweeps of "
+          "each sweep's mean |error| (m, deg), with its bootstrap 95 % interval (sweeps "
+          "resampled); p95 and p99 of the per-frame position error (m); availability = share of "
+          "`ok` frames, its interval from a block bootstrap (sweeps resampled, and within each "
+          "moving blocks of ceil(τ) consecutive frames).\n",
+          "Integrity: HMI and misleading as k/n (one-sided 95 % Clopper–Pearson upper bound on "
+          "the rate), n being the sample size the bound counts: per `ok` frame (n = `ok` "
+          "frames, each frame taken as an independent trial); per independent trial (n = "
+          "n_eff = Σ over the sweeps of their `ok` frames / τ, rounded down, τ the integrated "
+          "autocorrelation time of the sweep's position error series (Geyer's initial positive "
+          "sequence), k scaled to k·n/`ok` rounded up); per sweep (n = sweeps with an `ok` "
+          "frame, k = those with an HMI, or a misleading, `ok` frame). The two estimators are "
+          "separate rows, never pooled.\n"]
+    envelopes, distinct_groups = {}, {}
     for cond in order:
-        md += [f"\n## {cond}\n", "| detector | estimator | sweeps | e_y (m) | e_z (m) | e_θ (°) | "
-               "pos p95 | pos p99 | availability | HMI (ub95) | misleading (ub95) | first fix ≤ 1 frame "
-               "late | sweeps with a wrong ok |",
-               "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-        for (det, est), sweeps in sorted(groups[cond].items()):
+        c = conds[cond]
+        note = seed_note(c["sources"])
+        dup = duplicate_note(c)
+        if dup and not quiet:
+            print(f"{TOOL}: {cond}: {dup} ({note})", file=sys.stderr)
+        md += [f"\n## {cond}\n", f"{note[0].upper()}{note[1:]}." + (f" {dup[0].upper()}{dup[1:]}."
+                                                                    if dup else "") + "\n",
+               "| detector | estimator | sweeps | e_y (m) | e_z (m) | e_θ (°) | pos p95 | pos p99 | "
+               "availability | first fix ≤ 1 frame late |",
+               "|---|---|---|---|---|---|---|---|---|---|"]
+        integ_md = ["", "| detector | estimator | `ok` frames | τ (frames) | HMI per `ok` frame | "
+                    "HMI per independent trial | HMI per sweep | misleading per `ok` frame | "
+                    "misleading per independent trial | misleading per sweep |",
+                    "|---|---|---|---|---|---|---|---|---|---|"]
+        any_integrity = False
+        for (det, est), chains in sorted(c["chains"].items()):
+            cls = c["distinct"][(det, est)]
+            sweeps = [rows for i, rows in enumerate(chains) if cls[i] == i]
+            distinct_groups.setdefault(cond, {})[(det, est)] = sweeps
             per_sweep = {m: [] for m in metrics}
             pooled = [[] for _ in range(7)]
             ok = hmi = mis = 0
             frames = 0
             t_sum = [0.0, 0.0, 0.0]
-            has_integrity = "hmi" in sweeps[0][0]
+            has_integrity = "hmi" in (chains[0][0] if chains and chains[0] else {})
             prompt = wrong_sweeps = 0
+            taus, n_eff, oks_series, blocks = [], 0.0, [], []
+            sweeps_ok = sweeps_hmi = 0
             for rows in sweeps:
                 # Acquisition: the first ok within one frame of the first frame with four visible
                 # beacons (frames counted as rows); a sweep with any misleading ok is a wrong lock.
@@ -491,11 +745,10 @@ def merge(d):
                 first = next((i for i, r in enumerate(rows) if r["status"] == "ok"), None)
                 prompt += four is not None and first is not None and first <= four + 1
                 wrong_sweeps += any(r.get("misleading") == "1" for r in rows)
-                rows = [r for r in rows if r["x_est"]]  # rows without any estimate have no error
-                if not rows:
+                st = chain_stats(rows)
+                if st is None:
                     continue
-                errs = np.array([abs_errors(r) for r in rows])
-                pos = np.sqrt((errs[:, :3] ** 2).sum(axis=1))
+                rows, errs, pos, tau = st
                 for i, a in enumerate(AXES):
                     per_sweep[f"e_{a}"].append(errs[:, i].mean())
                     pooled[i].extend(errs[:, i])
@@ -504,56 +757,93 @@ def merge(d):
                 per_sweep["n_miss"].append(np.mean([float(r["n_miss"]) for r in rows]))
                 oks = [r["status"] == "ok" for r in rows]
                 per_sweep["availability"].append(np.mean(oks))
+                oks_series.append(oks)
+                blocks.append(math.ceil(tau - 1e-9))
+                taus.append(tau)
+                n_eff += sum(oks) / tau
                 ok += sum(oks)
+                sweeps_ok += any(oks)
                 if has_integrity:
-                    hmi += sum(int(r["hmi"]) for r in rows)
+                    h = sum(int(r["hmi"]) for r in rows)
+                    hmi += h
+                    sweeps_hmi += h > 0
                     mis += sum(int(r["misleading"]) for r in rows)
                 frames += len(rows)
-                for i, c in enumerate(("t_fe_ms", "t_match_ms", "t_lm_ms")):
-                    t_sum[i] += sum(float(r[c]) for r in rows)
                 if est == "mvrp":
                     env = envelopes.setdefault(cond, {}).setdefault(det, {})
                     for r, p in zip(rows, pos):
                         env.setdefault(int(r["frame"]), []).append(p)
+            for i, rows in enumerate(chains):  # timings: every sweep run (measurements)
+                for r in rows:
+                    if r["x_est"]:
+                        for j, col in enumerate(("t_fe_ms", "t_match_ms", "t_lm_ms")):
+                            t_sum[j] += float(r[col])
+            t_frames = sum(1 for rows in chains for r in rows if r["x_est"])
             cells = [cond, det, est, str(len(sweeps)), str(frames)]
             stats = {}
             for m in metrics:
                 v = per_sweep[m]
+                if not v:
+                    v = [math.nan]
                 mean = float(np.mean(v))
                 sd = float(np.std(v, ddof=1)) if len(v) > 1 else 0.0
-                lo, hi = bootstrap_ci(v, rng)
+                if m == "availability" and oks_series:
+                    lo, hi = block_bootstrap_mean(oks_series, blocks, rng)
+                else:
+                    lo, hi = bootstrap_ci(v, rng)
                 stats[m] = (mean, lo, hi)
                 cells += [g(mean), g(sd), g(lo), g(hi)]
             pct = {}
             for i, a in enumerate(AXES + ["pos"]):
-                q = np.percentile(pooled[i], [50, 95, 99])
+                q = np.percentile(pooled[i], [50, 95, 99]) if pooled[i] else [math.nan] * 3
                 pct[a] = q
-                cells += [g(q[0]), g(q[1]), g(q[2]), g(float(np.max(pooled[i])))]
+                cells += [g(q[0]), g(q[1]), g(q[2]),
+                          g(float(np.max(pooled[i])) if pooled[i] else math.nan)]
+            tau_mean = float(np.mean(taus)) if taus else math.nan
+            sources = ";".join(k for k, _ in c["sources"]) or "none"
+            extra = [str(len(chains)), sources, g(tau_mean), str(max(blocks, default=0)),
+                     g(n_eff)]
             if has_integrity:
+                any_integrity = True
                 hub, mub = clopper_pearson_upper(hmi, ok), clopper_pearson_upper(mis, ok)
+                hk, hn, hub_e = neff_bound(hmi, ok, n_eff)
+                mk, mn, mub_e = neff_bound(mis, ok, n_eff)
+                hub_s = clopper_pearson_upper(sweeps_hmi, sweeps_ok)
+                mub_s = clopper_pearson_upper(wrong_sweeps, sweeps_ok)
                 cells += [str(ok), str(hmi), g(hub), str(mis), g(mub)]
-                integ = f"{hmi} ({hub:.2g}) | {mis} ({mub:.2g})"
+                extra += [str(hk), g(hub_e), str(mk), g(mub_e), str(sweeps_ok), str(sweeps_hmi),
+                          g(hub_s), g(mub_s)]
+                integ_md.append(
+                    f"| {det} | {est} | {ok} | {tau_mean:.1f} | {hmi}/{ok} ({hub:.2g}) | "
+                    f"{hk}/{hn} ({hub_e:.2g}) | {sweeps_hmi}/{sweeps_ok} ({hub_s:.2g}) | "
+                    f"{mis}/{ok} ({mub:.2g}) | {mk}/{mn} ({mub_e:.2g}) | "
+                    f"{wrong_sweeps}/{sweeps_ok} ({mub_s:.2g}) |")
             else:
                 cells += [str(ok), "", "", "", ""]
-                integ = "– | –"
-            cells += [str(prompt), str(wrong_sweeps)]
+                extra += [""] * 8
+            cells += [str(prompt), str(wrong_sweeps)] + extra
             lines.append(cells)
-            timing_lines.append([cond, det, est, str(frames)] +
-                                [g(s / max(frames, 1)) for s in t_sum])
+            timing_lines.append([cond, det, est, str(t_frames)] +
+                                [g(s / max(t_frames, 1)) for s in t_sum])
 
             def ci(m, digits=3):
                 mean, lo, hi = stats[m]
                 return f"{mean:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
-            md.append(f"| {det} | {est} | {len(sweeps)} | {ci('e_y')} | {ci('e_z')} | "
+            shown = f"{len(sweeps)}" if len(sweeps) == len(chains) else \
+                f"{len(sweeps)} of {len(chains)}"
+            md.append(f"| {det} | {est} | {shown} | {ci('e_y')} | {ci('e_z')} | "
                       f"{ci('e_theta')} | {pct['pos'][1]:.3f} | {pct['pos'][2]:.3f} | "
-                      f"{stats['availability'][0]:.3f} | {integ} | {prompt}/{len(sweeps)} | "
-                      f"{wrong_sweeps} |")
+                      f"{ci('availability')} | {prompt}/{len(sweeps)} |")
+        if any_integrity:
+            md += integ_md
     with sweeplib.staged(TOOL, os.path.join(d, "merged"), True) as staging:
         write_atomic(os.path.join(staging, "merged.csv"), csv_text(lines))
         write_atomic(os.path.join(staging, "merged.md"), "\n".join(md) + "\n")
         write_atomic(os.path.join(staging, "timings.csv"), csv_text(timing_lines))
-        plot(staging, tasks, order, groups, envelopes)
-    print(f"{TOOL}: merged {len(tasks)} sweeps into {os.path.join(d, 'merged')}", file=sys.stderr)
+        plot(staging, tasks, order, distinct_groups, envelopes)
+    print(f"{TOOL}: merged {len(tasks)} sweeps ({n_distinct} distinct) into "
+          f"{os.path.join(d, 'merged')}", file=sys.stderr)
+    return conds, order
 
 
 def plot(out, tasks, order, groups, envelopes):
@@ -661,6 +951,78 @@ def cmd_submit(args):
     print(json.dumps({"array": array_id, "merge": merge_id}))
 
 
+def budget_rows(d):
+    """merged.csv of a merged campaign directory, as dicts."""
+    path = os.path.join(d, "merged", "merged.csv")
+    if not os.path.isfile(path):
+        fail(f"{d}: no merged/merged.csv (`campaign.py merge {d}` writes it)")
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if rows and "n_eff" not in rows[0]:
+        fail(f"{path}: merged before effective sample sizes were counted; merge it again")
+    return rows
+
+
+def cmd_plan(args):
+    """The trial budget: how many independent trials a zero-event bound at the target risk needs
+    and, from a merged campaign's effective sample sizes, how many sweeps of each condition."""
+    risk, conf = args.target_risk, args.confidence
+    if not 0 < risk < 1 or not 0 < conf < 1:
+        fail("--target-risk and --confidence: expected values in (0, 1)")
+    need = trials_needed(risk, conf)
+    out = [f"target risk {risk:g} at {100 * conf:g} % confidence: {need} independent trials with "
+           f"zero events (the fewest n with (1 - {risk:g})^n <= {1 - conf:g}: the one-sided "
+           "Clopper–Pearson upper bound with 0 events)"]
+    if args.dir:
+        d = os.path.abspath(args.dir)
+        rows = [r for r in budget_rows(d)
+                if (not args.condition or r["condition"] in args.condition)
+                and (not args.detector or r["detector"] in args.detector)
+                and (not args.estimator or r["estimator"] == args.estimator)]
+        if not rows:
+            fail(f"{d}: no merged row matches --condition, --detector and --estimator")
+        out += ["", f"From {os.path.join(d, 'merged', 'merged.csv')}: independent trials (n_eff "
+                "of the `ok` frames) per distinct sweep, and the sweeps of each condition the "
+                "bound needs (each estimator on its own; per `ok` frame: what counting every `ok` "
+                "frame as a trial would claim).", "",
+                "| condition | detector | estimator | sweeps (distinct/run) | ok frames per sweep | "
+                "n_eff per sweep | sweeps needed (per independent trial) | "
+                "sweeps needed (per ok frame) | note |", "|---|---|---|---|---|---|---|---|---|"]
+        worst = {}
+        for r in rows:
+            s, run = int(r["sweeps"]), int(r["sweeps_run"])
+            ok, n_eff = float(r["ok"] or 0), float(r["n_eff"] or 0)
+            note = ""
+            if r["seed_drives"] == "none" or (s == 1 and run > 1):
+                note = ("seeds add nothing (every seed gives the same sweep): vary the scene or "
+                        "settings")
+                sweeps_eff = sweeps_ok = "–" if n_eff <= 0 else (
+                    "1" if n_eff >= need else "never")
+            elif n_eff <= 0:
+                note = "no `ok` frame: no bound from this row"
+                sweeps_eff = sweeps_ok = "–"
+            else:
+                sweeps_eff = str(math.ceil(need * s / n_eff - 1e-9))
+                sweeps_ok = str(math.ceil(need * s / ok - 1e-9))
+                if r["seed_drives"] == "prior":
+                    note = "the seed drives only the prior"
+                cur = worst.get(r["condition"])
+                if cur is None or int(sweeps_eff) > cur[0]:
+                    worst[r["condition"]] = (int(sweeps_eff), r["detector"], r["estimator"])
+            out.append(f"| {r['condition']} | {r['detector']} | {r['estimator']} | {s}/{run} | "
+                       f"{ok / max(s, 1):.1f} | {n_eff / max(s, 1):.2f} | {sweeps_eff} | "
+                       f"{sweeps_ok} | {note} |")
+        if worst:
+            total = sum(v[0] for v in worst.values())
+            out += ["", f"Every row above within the target: {total} sweeps in all "
+                    f"({len(worst)} condition{'s' * (len(worst) > 1)}; seeds: {{from: 1, count: N}}"
+                    " with N per condition: " + ", ".join(f"{c} {v[0]} ({v[1]}, {v[2]})"
+                                                          for c, v in sorted(worst.items())) +
+                    f"). A bound per sweep (an approach with no HMI frame) needs {need} distinct "
+                    "sweeps per condition."]
+    print("\n".join(out))
+
+
 def cmd_status(args):
     d = os.path.abspath(args.dir)
     tasks = read_tasks(d)
@@ -692,6 +1054,13 @@ def main():
     sp.add_argument("--tasks-per-job", type=int, default=1)
     for name in ("status", "merge"):
         sub.add_parser(name).add_argument("dir")
+    pp = sub.add_parser("plan", help="the trial budget of a zero-event bound at a target risk")
+    pp.add_argument("dir", nargs="?", help="a merged campaign: its effective sample sizes")
+    pp.add_argument("--target-risk", type=float, required=True)
+    pp.add_argument("--confidence", type=float, default=0.95)
+    pp.add_argument("--condition", action="append", help="only this condition (repeatable)")
+    pp.add_argument("--detector", action="append", help="only this detector (repeatable)")
+    pp.add_argument("--estimator", choices=["mvrp", "solvepnp"])
     tp = sub.add_parser("task", help="run tasks by id (what the engines call)")
     tp.add_argument("dir")
     tp.add_argument("ids", nargs="*")
@@ -705,7 +1074,8 @@ def main():
     if hasattr(args, "mvrp"):
         args.mvrp = os.path.abspath(args.mvrp)
     {"run": cmd_run, "submit": cmd_submit, "status": cmd_status,
-     "merge": lambda a: merge(os.path.abspath(a.dir)), "task": cmd_task}[args.command](args)
+     "merge": lambda a: merge(os.path.abspath(a.dir)), "task": cmd_task,
+     "plan": cmd_plan}[args.command](args)
 
 
 if __name__ == "__main__":

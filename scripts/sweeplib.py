@@ -4,6 +4,7 @@ its summary.csv, and write a result directory under a staging name that is renam
 import contextlib
 import csv
 import ctypes
+import json
 import math
 import os
 import shutil
@@ -199,11 +200,16 @@ def staged(tool, out, force):
 
 
 def check_settings(tool, mvrp, scene, sets):
-    """Validates scene overrides (["KEY=VALUE", ...]) with `mvrp scene` before any sweep runs."""
+    """Validates scene overrides (["KEY=VALUE", ...]) with `mvrp scene` before any sweep runs;
+    returns the resolved scene (its JSON; {} when it is not JSON)."""
     cmd = [mvrp, "scene", scene] + [a for kv in sets for a in ("--set", kv)]
-    r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:
         fail(tool, r.stderr.strip().splitlines()[-1] if r.stderr.strip() else " ".join(cmd))
+    try:
+        return json.loads(r.stdout)
+    except ValueError:
+        return {}
 
 
 def split_values(text):
