@@ -474,10 +474,13 @@ def seed_note(sources):
 
 def _last_unit(text):
     """The value of one unit in the last printed digit of a decimal number ("1.25" -> 0.01,
-    "3e-05" -> 1e-05), or None when the cell is not a number."""
+    "3e-05" -> 1e-05), or None when the cell is not one (an integer, a count or a flag, is
+    compared as text)."""
     try:
         float(text)
     except ValueError:
+        return None
+    if not any(c in text for c in ".eE"):
         return None
     mant, _, exp = text.lower().partition("e")
     decimals = len(mant.partition(".")[2])
@@ -485,7 +488,7 @@ def _last_unit(text):
 
 
 def same_cells(a, b):
-    """Two frames.csv cells the same: equal text, or numbers within one unit of their last
+    """Two frames.csv cells the same: equal text, or decimal numbers within one unit of their last
     printed digit (the same value rounded after a float difference in the 7th digit)."""
     if a == b:
         return True
