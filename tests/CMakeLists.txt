@@ -77,6 +77,7 @@ endfunction()
 mvrp_script_test(scripts.PythonTools "python;slow" scripts/scripts_test.py $<TARGET_FILE:mvrp>)
 # Campaigns through GNU parallel and a real single-node SLURM cluster the test starts (as root).
 mvrp_script_test(scripts.Campaign "python;slow" scripts/campaign_test.py $<TARGET_FILE:mvrp>)
+mvrp_script_test(scripts.PsfFrames "python;slow" scripts/psf_frames_test.py $<TARGET_FILE:mvrp>)
 # Issue 23: campaign statistics that count what they measured (identical sweeps, n_eff, budget).
 mvrp_script_test(scripts.CampaignStats "python;slow" scripts/campaign_stats_test.py $<TARGET_FILE:mvrp>)
 # Issue 10's promises through the real command line (signals, --force, disk full, drivers).
