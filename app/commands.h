@@ -69,6 +69,7 @@ struct SweepCommandOptions {
   unsigned long long seed = 0;  // --seed N replaces the scene's master and prior seeds
   FramesArg frames;
   int jobs = 0;  // --jobs N; 0: all cores
+  bool points_csv = false;  // --points-csv: points.csv beside frames.csv
   std::string command_line;
 };
 int RunSweepCommand(const SweepCommandOptions& o);

@@ -95,6 +95,9 @@ void DeclareSweep(CLI::App* c, Options* o) {
   AddFrames(c, &s.frames);
   c->add_option("--jobs", s.jobs, "threads for the detector chains (default: all cores)")
       ->check(CLI::Range(1, 1024));
+  c->add_flag("--points-csv", s.points_csv,
+              "also write points.csv: every extracted point, its covariance and its error "
+              "(scripts/calibrate.py)");
 }
 
 void DeclareEstimate(CLI::App* c, Options* o) {

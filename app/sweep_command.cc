@@ -33,8 +33,10 @@ std::string Sweep(const SweepCommandOptions& o, const Scene& scene,
   spec.detectors = detectors;
   spec.command_line = o.command_line;
   spec.plots = o.output.plots;
+  spec.points = o.points_csv;
   SweepDirWriter writer(staged, spec);
   SweepConfig config;
+  config.points = o.points_csv;
   config.detectors = detectors;
   config.frames = frames;
   config.jobs = o.jobs > 0 ? o.jobs : DefaultJobs();

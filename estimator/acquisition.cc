@@ -1132,13 +1132,14 @@ AcquisitionResult Acquirer::Search(const std::vector<Eigen::Vector2d>& points,
 AcquiredEstimate Acquirer::Acquire(const MvrpEstimator& estimator,
                                    const std::vector<Eigen::Vector2d>& points,
                                    const std::vector<double>& scores,
-                                   const AttitudePrior* attitude) {
+                                   const AttitudePrior* attitude,
+                                   const PointCovariances* cov) {
   const auto t0 = Clock::now();
   AcquiredEstimate out;
   out.search = Search(points, scores, attitude, estimator.options().sigma_px);
   out.estimate.status = FrameStatus::kLost;
   if (out.search.found) {
-    out.estimate = estimator.Estimate(points, out.search.pose, 1);
+    out.estimate = estimator.Estimate(points, out.search.pose, 1, cov);
     if (UsableAsInitialValue(out.estimate.status)) {
       // The evidence rule (acquisition.h): enough beacons paired, few in the image unpaired.
       const Eigen::Matrix4d M = CameraFromTanker(out.estimate.pose, impl_->pitch_deg);
@@ -1155,7 +1156,7 @@ AcquiredEstimate Acquirer::Acquire(const MvrpEstimator& estimator,
     }
     const AcquisitionResult& r = out.search;
     if (UsableAsInitialValue(out.estimate.status) && r.has_runner_up) {
-      const FrameEstimate other = estimator.Estimate(points, r.runner_up, 1);
+      const FrameEstimate other = estimator.Estimate(points, r.runner_up, 1, cov);
       if ((other.status == FrameStatus::kOk || other.status == FrameStatus::kUnavailable) &&
           other.pairs.size() >= out.estimate.pairs.size() &&
           impl_->Distinct(other.pose, out.estimate.pose) && impl_->PoseInEnvelope(other.pose)) {

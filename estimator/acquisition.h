@@ -207,7 +207,8 @@ class Acquirer {
   // The search, then the estimator from its best hypothesis (and the mirror check).
   AcquiredEstimate Acquire(const MvrpEstimator& estimator,
                            const std::vector<Eigen::Vector2d>& points,
-                           const std::vector<double>& scores, const AttitudePrior* attitude);
+                           const std::vector<double>& scores, const AttitudePrior* attitude,
+                           const PointCovariances* cov = nullptr);
   const AcquisitionOptions& options() const;
 
  private:

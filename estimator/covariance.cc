@@ -6,9 +6,11 @@
 
 namespace mvrp {
 
-bool PoseCovariance(const Intrinsics& K, double pitch_deg,
-                    const std::vector<Eigen::Vector3d>& beacons, const Pose& pose, double sigma_px,
-                    Eigen::Matrix<double, 6, 6>* cov) {
+namespace {
+
+bool Covariance(const Intrinsics& K, double pitch_deg, const std::vector<Eigen::Vector3d>& beacons,
+                const Pose& pose, double sigma_px, const PointWhitenings* whitenings,
+                Eigen::Matrix<double, 6, 6>* cov) {
   if (beacons.size() < 3) return false;
   Eigen::Matrix<double, Eigen::Dynamic, 6> J;
   if (!ProjectionJacobian(K, pitch_deg, beacons, pose, &J)) return false;
@@ -16,6 +18,13 @@ bool PoseCovariance(const Intrinsics& K, double pitch_deg,
   Eigen::Matrix<double, 6, 1> scale;
   scale << 1, 1, 1, DegToRad(1), DegToRad(1), DegToRad(1);
   J = J * scale.asDiagonal();
+  if (whitenings) {
+    for (size_t i = 0; i < beacons.size(); ++i) {
+      const Eigen::Matrix<double, 2, 6> rows = (*whitenings)[i] * J.block<2, 6>(2 * i, 0);
+      J.block<2, 6>(2 * i, 0) = rows;
+    }
+    sigma_px = 1.0;  // the whitened residuals are unit
+  }
   const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(JtJ);
   if (eig.info() != Eigen::Success) return false;
@@ -24,6 +33,21 @@ bool PoseCovariance(const Intrinsics& K, double pitch_deg,
   const Eigen::Matrix<double, 6, 6> V = eig.eigenvectors();
   *cov = sigma_px * sigma_px * V * lambda.cwiseInverse().asDiagonal() * V.transpose();
   return true;
+}
+
+}  // namespace
+
+bool PoseCovariance(const Intrinsics& K, double pitch_deg,
+                    const std::vector<Eigen::Vector3d>& beacons, const Pose& pose, double sigma_px,
+                    Eigen::Matrix<double, 6, 6>* cov) {
+  return Covariance(K, pitch_deg, beacons, pose, sigma_px, nullptr, cov);
+}
+
+bool PoseCovariance(const Intrinsics& K, double pitch_deg,
+                    const std::vector<Eigen::Vector3d>& beacons, const Pose& pose,
+                    const PointWhitenings& whitenings, Eigen::Matrix<double, 6, 6>* cov) {
+  if (whitenings.size() != beacons.size()) return false;
+  return Covariance(K, pitch_deg, beacons, pose, 1.0, &whitenings, cov);
 }
 
 }  // namespace mvrp

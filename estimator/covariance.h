@@ -20,5 +20,10 @@ namespace mvrp {
 bool PoseCovariance(const Intrinsics& K, double pitch_deg,
                     const std::vector<Eigen::Vector3d>& beacons, const Pose& pose, double sigma_px,
                     Eigen::Matrix<double, 6, 6>* cov);
+// The same with a covariance per used beacon's point, given as whitenings W_i (imaging_model.h):
+// Cov(X) = (sum_i J_i^T W_i^T W_i J_i)^-1 (the weighted least-squares estimate's).
+bool PoseCovariance(const Intrinsics& K, double pitch_deg,
+                    const std::vector<Eigen::Vector3d>& beacons, const Pose& pose,
+                    const PointWhitenings& whitenings, Eigen::Matrix<double, 6, 6>* cov);
 
 }  // namespace mvrp

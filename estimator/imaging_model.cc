@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include <Eigen/Cholesky>
+
 namespace mvrp {
 
 Eigen::Matrix<double, 6, 1> Pose::Vector() const {
@@ -193,4 +195,21 @@ Projection Project(const Intrinsics& K, const Eigen::Matrix4d& camera_from_tanke
   }
   return p;
 }
+
+PointWhitenings WhitenPoints(const PointCovariances& cov, double sigma_px) {
+  PointWhitenings w;
+  w.reserve(cov.size());
+  for (const Eigen::Matrix2d& c : cov) {
+    const Eigen::LLT<Eigen::Matrix2d> llt(c);
+    if (c.allFinite() && llt.info() == Eigen::Success && c(0, 0) > 0 && c(1, 1) > 0 &&
+        c.determinant() > 1e-24) {
+      const Eigen::Matrix2d L = llt.matrixL();
+      w.push_back(L.inverse());
+    } else {
+      w.push_back(Eigen::Matrix2d::Identity() / sigma_px);
+    }
+  }
+  return w;
+}
+
 }  // namespace mvrp

@@ -171,4 +171,15 @@ struct Projection {
 Projection Project(const Intrinsics& K, const Eigen::Matrix4d& camera_from_tanker,
                    const Eigen::Vector3d& p_tanker);
 
+// Per extracted point, the covariance C_i of its pixel position (px², u then v; vision/
+// point_uncertainty.h). The estimator works with whitenings: W_i with W_i^T W_i = C_i^-1 (W_i =
+// L_i^-1 for the Cholesky factor C_i = L_i L_i^T), so that W_i r_i of a residual r_i is unit
+// Gaussian. A list of whitenings is indexed by point like the points; a null list means every
+// point has sigma_px² I.
+using PointCovariances = std::vector<Eigen::Matrix2d>;
+using PointWhitenings = std::vector<Eigen::Matrix2d>;
+// The whitenings of `cov` (empty: an empty list); a covariance that is not finite and positive
+// definite gets sigma_px² I.
+PointWhitenings WhitenPoints(const PointCovariances& cov, double sigma_px);
+
 }  // namespace mvrp

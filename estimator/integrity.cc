@@ -178,26 +178,35 @@ IntegrityResult EvaluateIntegrity(const Intrinsics& K, double pitch_deg,
                                   const std::vector<Eigen::Vector3d>& beacons_tanker,
                                   const std::vector<Eigen::Vector2d>& extracted,
                                   const std::vector<Match>& pairs, const Pose& pose,
-                                  const IntegrityOptions& options) {
+                                  const IntegrityOptions& options,
+                                  const PointWhitenings* whitenings) {
   IntegrityResult r;
   const int n = static_cast<int>(pairs.size());
   if (n < 3) return r;  // unchecked, no covariance
   r.dof = 2 * n - 6;
-  // The statistic: squared reprojection residuals in units of sigma_px.
+  // The statistic: squared reprojection residuals in units of sigma_px, or whitened.
   const Eigen::Matrix4d camera_from_tanker = CameraFromTanker(pose, pitch_deg);
   std::vector<Eigen::Vector3d> used;
+  PointWhitenings used_w;
   double sum = 0;
   for (const Match& m : pairs) {
     const Projection p = Project(K, camera_from_tanker, beacons_tanker.at(m.beacon));
-    sum += p.in_front ? (p.uv - extracted.at(m.point)).squaredNorm() : kInf;
+    const Eigen::Vector2d res = p.uv - extracted.at(m.point);
+    if (!p.in_front)
+      sum += kInf;
+    else
+      sum += whitenings ? (whitenings->at(m.point) * res).squaredNorm() : res.squaredNorm();
     used.push_back(beacons_tanker.at(m.beacon));
+    if (whitenings) used_w.push_back(whitenings->at(m.point));
   }
-  r.chi2 = sum / (options.sigma_px * options.sigma_px);
+  r.chi2 = whitenings ? sum : sum / (options.sigma_px * options.sigma_px);
   if (r.dof > 0) {
     r.chi2_threshold = ChiSquareQuantile(1.0 - options.false_alarm, r.dof);
     r.passed = r.chi2 <= r.chi2_threshold;
   }
-  r.has_covariance = PoseCovariance(K, pitch_deg, used, pose, options.sigma_px, &r.cov);
+  r.has_covariance = whitenings
+                         ? PoseCovariance(K, pitch_deg, used, pose, used_w, &r.cov)
+                         : PoseCovariance(K, pitch_deg, used, pose, options.sigma_px, &r.cov);
   if (r.has_covariance) {
     r.sigma = r.cov.diagonal().cwiseMax(0.0).cwiseSqrt();
     // Half the risk each to position and attitude (see the header).
@@ -234,7 +243,8 @@ void FaultProtectionLevels(const Intrinsics& K, double pitch_deg,
                            const std::vector<Eigen::Vector3d>& beacons_tanker,
                            const std::vector<Eigen::Vector2d>& extracted,
                            const IntegrityOptions& options, const SubsetSolver& solve,
-                           const std::vector<Match>& pairs, const Pose& pose, IntegrityResult* r) {
+                           const std::vector<Match>& pairs, const Pose& pose,
+                           const PointWhitenings* whitenings, IntegrityResult* r) {
   const int n = static_cast<int>(pairs.size());
   if (!options.fault_pl || r->verdict != IntegrityVerdict::kPassed || n < 4) return;
   for (int k = 0; k < n; ++k) {
@@ -245,7 +255,8 @@ void FaultProtectionLevels(const Intrinsics& K, double pitch_deg,
     ++r->fault_subsets;
     IntegrityResult s;
     if (solve(subset, &p))
-      s = EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, subset, p, options);
+      s = EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, subset, p, options,
+                            whitenings);
     if (!s.has_covariance) {  // a subset that cannot be solved bounds nothing: no protection
       r->pl_pos_m = r->pl_att_deg = kInf;
       break;
@@ -263,13 +274,15 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
                                const std::vector<Eigen::Vector3d>& beacons_tanker,
                                const std::vector<Eigen::Vector2d>& extracted,
                                const IntegrityOptions& options, const SubsetSolver& solve,
-                               std::vector<Match>* pairs, Pose* pose) {
-  IntegrityResult first =
-      EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, *pairs, *pose, options);
+                               std::vector<Match>* pairs, Pose* pose,
+                               const PointWhitenings* whitenings) {
+  IntegrityResult first = EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, *pairs, *pose,
+                                            options, whitenings);
+  first.alarm = first.dof > 0 && !first.passed;
   const int n = static_cast<int>(pairs->size());
   if (first.verdict != IntegrityVerdict::kInconsistent || !options.exclusion || n < 5) {
     FaultProtectionLevels(K, pitch_deg, beacons_tanker, extracted, options, solve, *pairs, *pose,
-                          &first);
+                          whitenings, &first);
     return first;
   }
 
@@ -278,6 +291,13 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
   IntegrityResult best;
   std::vector<Match> best_pairs;
   Pose best_pose;
+  // Every subset that passed: its solution and fault-free protection levels (the bound after
+  // exclusion, below).
+  struct Candidate {
+    Pose pose;
+    double pl_pos_m, pl_att_deg;
+  };
+  std::vector<Candidate> passing;
   // Re-solves without the pairs at the given indices; keeps the passing subset with the lowest T.
   auto try_without = [&](std::initializer_list<int> drop) {
     std::vector<Match> subset, removed;
@@ -288,7 +308,9 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
     ++tried;
     if (!solve(subset, &p)) return;
     IntegrityResult r =
-        EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, subset, p, options);
+        EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, subset, p, options, whitenings);
+    if (r.passed && r.has_covariance)
+      passing.push_back({p, r.pl_pos_fault_free_m, r.pl_att_fault_free_deg});
     if (!r.passed || (found && r.chi2 >= best.chi2)) return;
     found = true;
     best = std::move(r);
@@ -312,10 +334,21 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
     return first;
   }
   best.subsets_tried = tried;
+  best.alarm = true;
   *pairs = std::move(best_pairs);
   *pose = best_pose;
   FaultProtectionLevels(K, pitch_deg, beacons_tanker, extracted, options, solve, *pairs, *pose,
-                        &best);
+                        whitenings, &best);
+  // After exclusion: the fault-free subset is among those that passed (with probability 1 -
+  // false_alarm), but not necessarily the one chosen. The output's error is bounded by the
+  // separation from each passing subset's solution plus that subset's fault-free protection level.
+  best.exclusion_candidates = static_cast<int>(passing.size());
+  for (const Candidate& c : passing) {
+    const Eigen::Matrix<double, 6, 1> d = PoseDifference(c.pose, best_pose);
+    best.pl_pos_m = std::max(best.pl_pos_m, d.head<3>().norm() + c.pl_pos_m);
+    best.pl_att_deg = std::max(best.pl_att_deg, d.tail<3>().norm() + c.pl_att_deg);
+  }
+  SetVerdict(options, &best);
   return best;
 }
 

@@ -25,6 +25,15 @@
 //                e.g. a corner of the hull's texture a few pixels from a beacon, pulls the full
 //                solution away from the subset that lacks it). Each hypothesis gets the whole
 //                risk: no prior probability of a fault is assumed.
+//   after exclusion (the subset chosen, X_c): the fault-free subset passes the test with
+//                probability 1 - false_alarm, but it need not be the one chosen (the lowest T), so
+//                    PL_b = max(PL_b(c, single-fault), max_{k passing} ||X_b(c) - X_b(k)|| + PL_b(k))
+//                over every subset k that passed: two subsets that both explain the data but
+//                disagree give a large PL (unavailable), not an ok on the wrong one. The risk is
+//                integrity_risk + false_alarm.
+//   per-point covariances (whitenings, imaging_model.h; vision/point_uncertainty.h): with them,
+//                every sum of squares above is of whitened residuals W_i r_i (T ~ chi2(2N - 6) as
+//                before), and P = (sum J_i^T W_i^T W_i J_i)^-1; sigma_px is not used.
 // Assumptions: the pixel errors are zero-mean Gaussian with sigma_px (a biased detector needs a
 // sigma_px that covers its bias), and a fault is a wrong pair (or a mirror pair of them) large
 // enough for the test to see, or a single wrong pair the single-fault protection levels cover;
@@ -122,6 +131,8 @@ struct IntegrityResult {
   int fault_subsets = 0;        // single-fault protection levels: subsets re-solved
   std::vector<Match> excluded;  // pairs removed by exclusion (empty: none)
   int subsets_tried = 0;        // exclusion: subsets re-solved
+  int exclusion_candidates = 0;  // exclusion: subsets that passed the test
+  bool alarm = false;            // the residual test of all the pairs failed (CheckIntegrity)
 };
 
 // The test and protection levels of `pairs` at `pose` (no exclusion).
@@ -129,7 +140,8 @@ IntegrityResult EvaluateIntegrity(const Intrinsics& K, double pitch_deg,
                                   const std::vector<Eigen::Vector3d>& beacons_tanker,
                                   const std::vector<Eigen::Vector2d>& extracted,
                                   const std::vector<Match>& pairs, const Pose& pose,
-                                  const IntegrityOptions& options);
+                                  const IntegrityOptions& options,
+                                  const PointWhitenings* whitenings = nullptr);
 
 // Re-solves the pose from a subset of pairs (returns false when the solver fails).
 using SubsetSolver = std::function<bool(const std::vector<Match>& pairs, Pose* pose)>;
@@ -141,7 +153,8 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
                                const std::vector<Eigen::Vector3d>& beacons_tanker,
                                const std::vector<Eigen::Vector2d>& extracted,
                                const IntegrityOptions& options, const SubsetSolver& solve,
-                               std::vector<Match>* pairs, Pose* pose);
+                               std::vector<Match>* pairs, Pose* pose,
+                               const PointWhitenings* whitenings = nullptr);
 
 // Mirror pairs of the layout: beacons (i, j), i < j, with b_j = (-x_i, y_i, z_i) within 1 cm and
 // x_i != 0.

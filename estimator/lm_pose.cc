@@ -17,8 +17,10 @@ namespace {
 // distorted before K: PixelFromCamera). Undefined (returns false) for z_C <= 0.
 struct ReprojectionError {
   ReprojectionError(const Intrinsics& K, double pitch_rad, const Eigen::Vector3d& p_tanker,
-                    const Eigen::Vector2d& observed)
-      : K(K), pitch_rad(pitch_rad), p_t(p_tanker), uv(observed) {}
+                    const Eigen::Vector2d& observed, const Eigen::Matrix2d* whitening = nullptr)
+      : K(K), pitch_rad(pitch_rad), p_t(p_tanker), uv(observed), weighted(whitening != nullptr) {
+    if (whitening) w = *whitening;
+  }
 
   template <typename T>
   bool operator()(const T* const params, T* residuals) const {
@@ -30,14 +32,20 @@ struct ReprojectionError {
     PixelFromCamera(K, p_c, px);
     residuals[0] = px[0] - T(uv.x());
     residuals[1] = px[1] - T(uv.y());
+    if (weighted) {
+      const T r0 = residuals[0], r1 = residuals[1];
+      residuals[0] = T(w(0, 0)) * r0 + T(w(0, 1)) * r1;
+      residuals[1] = T(w(1, 0)) * r0 + T(w(1, 1)) * r1;
+    }
     return true;
   }
 
   static ceres::CostFunction* Create(const Intrinsics& K, double pitch_rad,
                                      const Eigen::Vector3d& p_tanker,
-                                     const Eigen::Vector2d& observed) {
+                                     const Eigen::Vector2d& observed,
+                                     const Eigen::Matrix2d* whitening = nullptr) {
     return new ceres::AutoDiffCostFunction<ReprojectionError, 2, 6>(
-        new ReprojectionError(K, pitch_rad, p_tanker, observed));
+        new ReprojectionError(K, pitch_rad, p_tanker, observed, whitening));
   }
 
   static constexpr double kMinDepth = 1e-6;  // metres
@@ -45,6 +53,8 @@ struct ReprojectionError {
   double pitch_rad;
   Eigen::Vector3d p_t;
   Eigen::Vector2d uv;
+  bool weighted = false;
+  Eigen::Matrix2d w = Eigen::Matrix2d::Identity();
 };
 
 }  // namespace
@@ -53,7 +63,7 @@ bool SolveLmPose(const Intrinsics& K, double pitch_deg,
                  const std::vector<Eigen::Vector3d>& beacons_tanker,
                  const std::vector<Eigen::Vector2d>& extracted, const std::vector<Match>& pairs,
                  const Pose& initial, const LmPoseOptions& options, Pose* pose,
-                 LmPoseSummary* summary) {
+                 LmPoseSummary* summary, const PointWhitenings* whitenings) {
   LmPoseSummary local;
   LmPoseSummary& s = summary ? *summary : local;
   s = LmPoseSummary{};
@@ -69,7 +79,8 @@ bool SolveLmPose(const Intrinsics& K, double pitch_deg,
   ceres::Problem problem(problem_options);
   for (const Match& m : pairs) {
     problem.AddResidualBlock(
-        ReprojectionError::Create(K, pitch_rad, beacons_tanker.at(m.beacon), extracted.at(m.point)),
+        ReprojectionError::Create(K, pitch_rad, beacons_tanker.at(m.beacon), extracted.at(m.point),
+                                  whitenings ? &whitenings->at(m.point) : nullptr),
         nullptr, params.data());
   }
 

@@ -43,7 +43,9 @@ bool SolveLmPose(const Intrinsics& K, double pitch_deg,
                  const std::vector<Eigen::Vector3d>& beacons_tanker,
                  const std::vector<Eigen::Vector2d>& extracted, const std::vector<Match>& pairs,
                  const Pose& initial, const LmPoseOptions& options, Pose* pose,
-                 LmPoseSummary* summary = nullptr);
+                 LmPoseSummary* summary = nullptr, const PointWhitenings* whitenings = nullptr);
+// With whitenings (imaging_model.h, indexed by point), the residual of pair i is W_i r_i: the
+// weighted least squares of per-point covariances; null: the plain sum of squares above.
 
 // The Jacobian d(u, v)/d(x, y, z, psi, theta, phi) of every beacon's projection at `pose`, rows
 // (2i, 2i+1) for beacon i, columns in metres and RADIANS; from the same auto-differentiated

@@ -57,9 +57,9 @@ bool Diverged(const Pose& result, const Pose& initial, double rms, const MvrpOpt
 void Finish(const Intrinsics& K, double pitch_deg, const std::vector<Eigen::Vector3d>& beacons,
             const std::vector<Eigen::Vector2d>& extracted, const Pose& initial,
             const MvrpOptions& o, int frames_since_trusted, const SubsetSolver& solve,
-            FrameEstimate* out) {
+            const PointWhitenings* whitenings, FrameEstimate* out) {
   out->integrity = CheckIntegrity(K, pitch_deg, beacons, extracted, o.Integrity(), solve,
-                                  &out->pairs, &out->pose);
+                                  &out->pairs, &out->pose, whitenings);
   out->pose = WrapAngles(out->pose);
   out->reproj_rms_px = ReprojectionRms(K, pitch_deg, beacons, extracted, out->pairs, out->pose);
   if (Diverged(out->pose, initial, out->reproj_rms_px, o, frames_since_trusted)) {
@@ -82,6 +82,15 @@ void Finish(const Intrinsics& K, double pitch_deg, const std::vector<Eigen::Vect
         break;
     }
   }
+}
+
+// The whitenings of the points' covariances (null without: sigma_px for every point).
+const PointWhitenings* Whitenings(const PointCovariances* cov, size_t points, double sigma_px,
+                                  PointWhitenings* storage) {
+  if (!cov || cov->empty()) return nullptr;
+  *storage = WhitenPoints(*cov, sigma_px);
+  storage->resize(points, Eigen::Matrix2d::Identity() / sigma_px);
+  return storage;
 }
 
 }  // namespace
@@ -169,8 +178,11 @@ MvrpEstimator::MvrpEstimator(const Intrinsics& K, double pitch_deg,
     : K_(K), pitch_deg_(pitch_deg), beacons_(std::move(beacons_tanker)), options_(o) {}
 
 FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extracted,
-                                      const Pose& initial, int frames_since_trusted) const {
+                                      const Pose& initial, int frames_since_trusted,
+                                      const PointCovariances* cov) const {
   FrameEstimate out;
+  PointWhitenings storage;
+  const PointWhitenings* w = Whitenings(cov, extracted.size(), options_.sigma_px, &storage);
   out.pose = initial;
   out.status = FrameStatus::kLost;
 
@@ -210,7 +222,8 @@ FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extrac
     // Step 5: LM from the current estimate.
     const auto t_lm = Clock::now();
     Pose next = current;
-    const bool ok = SolveLmPose(K_, pitch_deg_, beacons_, extracted, out.pairs, current, lm, &next);
+    const bool ok =
+        SolveLmPose(K_, pitch_deg_, beacons_, extracted, out.pairs, current, lm, &next, nullptr, w);
     out.t_lm_ms += MsSince(t_lm);
     if (!ok) {  // the solver gave nothing usable: report where we are, diverged
       out.pose = WrapAngles(current);
@@ -228,11 +241,13 @@ FrameEstimate MvrpEstimator::Estimate(const std::vector<Eigen::Vector2d>& extrac
   const auto t_fde = Clock::now();
   const SubsetSolver solve = [&](const std::vector<Match>& subset, Pose* p) {
     Pose next = *p;
-    if (!SolveLmPose(K_, pitch_deg_, beacons_, extracted, subset, *p, lm, &next)) return false;
+    if (!SolveLmPose(K_, pitch_deg_, beacons_, extracted, subset, *p, lm, &next, nullptr, w))
+      return false;
     *p = next;
     return true;
   };
-  Finish(K_, pitch_deg_, beacons_, extracted, initial, options_, frames_since_trusted, solve, &out);
+  Finish(K_, pitch_deg_, beacons_, extracted, initial, options_, frames_since_trusted, solve, w,
+         &out);
   out.t_lm_ms += MsSince(t_fde);
   return out;
 }
@@ -241,8 +256,11 @@ FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
                                const std::vector<Eigen::Vector3d>& beacons,
                                const std::vector<Eigen::Vector2d>& extracted,
                                const std::vector<Match>& pairs, const Pose& initial,
-                               const MvrpOptions& o, int frames_since_trusted) {
+                               const MvrpOptions& o, int frames_since_trusted,
+                               const PointCovariances* cov) {
   FrameEstimate out;
+  PointWhitenings storage;
+  const PointWhitenings* w = Whitenings(cov, extracted.size(), o.sigma_px, &storage);
   out.pose = initial;
   out.pairs = pairs;
   out.iterations = 1;
@@ -263,7 +281,7 @@ FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
   const SubsetSolver solve = [&](const std::vector<Match>& subset, Pose* p) {
     return SolvePnpPose(K, pitch_deg, beacons, extracted, subset, *p, p);
   };
-  Finish(K, pitch_deg, beacons, extracted, initial, o, frames_since_trusted, solve, &out);
+  Finish(K, pitch_deg, beacons, extracted, initial, o, frames_since_trusted, solve, w, &out);
   out.t_lm_ms = MsSince(t0);
   return out;
 }

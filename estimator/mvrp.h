@@ -141,8 +141,12 @@ class MvrpEstimator {
   // bound is multiplied by it (at most 5 times), since the receiver moved that many frames' worth
   // (the attitude bound is not: see mvrp.cc). A "frame" is one call: with a sparse frame list
   // (--frames 0:70:5) it spans several trajectory frames. Thread-safe.
+  // cov: per extracted point, its covariance (px²; vision/point_uncertainty.h): the LM fit, the
+  // residual test, the covariance, the protection levels and the exclusion use the whitened
+  // residuals (estimator/integrity.h); null or empty: every point has options().sigma_px.
   FrameEstimate Estimate(const std::vector<Eigen::Vector2d>& extracted, const Pose& initial,
-                         int frames_since_trusted = 1) const;
+                         int frames_since_trusted = 1,
+                         const PointCovariances* cov = nullptr) const;
   const MvrpOptions& options() const { return options_; }
 
  private:
@@ -155,11 +159,14 @@ class MvrpEstimator {
 // The same final correspondences solved by cv::solvePnP (SOLVEPNP_ITERATIVE, useExtrinsicGuess with
 // `initial`), converted back to the paper's (x,y,z,psi,theta,phi). Fills status (same rules as
 // Estimate, exclusion re-solving by solvePnP), pairs, integrity, reproj_rms_px and t_lm_ms (the
-// solvePnP calls); iterations = 1, no rejections.
+// solvePnP calls); iterations = 1, no rejections. With cov, the solve is still OpenCV's unweighted
+// one; the residual test, covariance and protection levels are the weighted ones at its solution
+// (an approximation: the unweighted estimate's covariance is the larger sandwich form).
 FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
                                const std::vector<Eigen::Vector3d>& beacons,
                                const std::vector<Eigen::Vector2d>& extracted,
                                const std::vector<Match>& pairs, const Pose& initial,
-                               const MvrpOptions& o, int frames_since_trusted = 1);
+                               const MvrpOptions& o, int frames_since_trusted = 1,
+                               const PointCovariances* cov = nullptr);
 
 }  // namespace mvrp

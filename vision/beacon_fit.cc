@@ -149,7 +149,8 @@ using Vec = Eigen::Matrix<double, NP, 1>;
 // and g = Σ w·r·j, w = 1 / (1 + r²/σ²) (Cauchy's loss, iteratively reweighted).
 template <int NP>
 double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
-                Eigen::Matrix<double, NP, NP>* H, Vec<NP>* g) {
+                Eigen::Matrix<double, NP, NP>* H, Vec<NP>* g, double* weighted_rss = nullptr,
+                int* residuals = nullptr) {
   const double u0 = p[kU0], v0 = p[kV0], A = p[kA], R = p[kR], s = p[kS];
   const double inv_s = 1 / (kSqrt2 * s);
   double cphi = 1, sphi = 0, iw = 1, h = 0, c = 0;
@@ -223,6 +224,8 @@ double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
     H->template selfadjointView<Eigen::Lower>().rankUpdate(Jr.transpose());
     *H = H->template selfadjointView<Eigen::Lower>();
     *g = Jr.transpose() * Eigen::Map<const Eigen::VectorXd>(rbuf.data(), rows);
+    if (weighted_rss) *weighted_rss = Eigen::Map<const Eigen::VectorXd>(rbuf.data(), rows).squaredNorm();
+    if (residuals) *residuals = rows;
   }
   return 0.5 * o.robust_scale * o.robust_scale * cost;
 }
@@ -298,8 +301,34 @@ double LightRms(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o) {
   return n ? std::sqrt(sum / n) : 1e9;
 }
 
+// The covariance of the light's centre (u0, v0) at the solution: the (u0, v0) block of H^-1, H
+// the robust-weighted normal matrix, scaled by the larger of the weighted residual variance
+// (sum w r² / (n - NP)) and the frame's noise variance. False when H is singular there.
 template <int NP>
-BeaconFitResult FitModel(const Window& w, const Start& s, const BeaconFitOptions& o) {
+bool CentreCovariance(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
+                      double noise_dn, double cov[3]) {
+  Eigen::Matrix<double, NP, NP> H;
+  Vec<NP> g;
+  double wrss = 0;
+  int rows = 0;
+  Evaluate<NP>(w, p, o, &H, &g, &wrss, &rows);
+  if (rows <= NP) return false;
+  const double s2 = std::max(wrss / (rows - NP), noise_dn * noise_dn);
+  // Parameters at a bound (R = 0, the blur's floor) leave H nearly singular along them: a tiny
+  // ridge keeps the inverse finite without touching the well-determined centre.
+  H.diagonal() += 1e-9 * (H.diagonal().array() + 1e-12).matrix();
+  const Eigen::LDLT<Eigen::Matrix<double, NP, NP>> ldlt(H);
+  if (ldlt.info() != Eigen::Success) return false;
+  const Eigen::Matrix<double, NP, NP> inv = ldlt.solve(Eigen::Matrix<double, NP, NP>::Identity());
+  cov[0] = s2 * inv(kU0, kU0), cov[1] = s2 * 0.5 * (inv(kU0, kV0) + inv(kV0, kU0));
+  cov[2] = s2 * inv(kV0, kV0);
+  return std::isfinite(cov[0]) && std::isfinite(cov[1]) && std::isfinite(cov[2]) && cov[0] > 0 &&
+         cov[2] > 0 && cov[0] * cov[2] > cov[1] * cov[1];
+}
+
+template <int NP>
+BeaconFitResult FitModel(const Window& w, const Start& s, const BeaconFitOptions& o,
+                         double noise_dn) {
   Vec<NP> p = Vec<NP>::Zero();
   const double b = s.step ? s.step_base : s.median;
   p[kU0] = s.u0, p[kV0] = s.v0, p[kR] = s.disc_radius, p[kS] = 0.7;
@@ -321,12 +350,15 @@ BeaconFitResult FitModel(const Window& w, const Start& s, const BeaconFitOptions
     out.status = BeaconFitStatus::kBadLight;
   else if (!(out.rms <= o.max_rms))
     out.status = BeaconFitStatus::kPoorFit;
+  else if (!CentreCovariance<NP>(w, p, o, noise_dn, out.cov))
+    out.status = BeaconFitStatus::kNotConverged;
   return out;
 }
 
 }  // namespace
 
-BeaconFitResult FitBeacon(const cv::Mat& v, cv::Point2f start, const BeaconFitOptions& o) {
+BeaconFitResult FitBeacon(const cv::Mat& v, cv::Point2f start, const BeaconFitOptions& o,
+                          double noise_dn) {
   CV_Assert(v.type() == CV_8UC1);
   BeaconFitResult out;
   out.centre = start;
@@ -357,7 +389,7 @@ BeaconFitResult FitBeacon(const cv::Mat& v, cv::Point2f start, const BeaconFitOp
     out.status = BeaconFitStatus::kMovedTooFar;
     return out;
   }
-  BeaconFitResult fit = s.step ? FitModel<12>(w, s, o) : FitModel<8>(w, s, o);
+  BeaconFitResult fit = s.step ? FitModel<12>(w, s, o, noise_dn) : FitModel<8>(w, s, o, noise_dn);
   if (fit.status == BeaconFitStatus::kRefined &&
       std::hypot(fit.centre.x - start.x, fit.centre.y - start.y) > o.max_shift)
     fit.status = BeaconFitStatus::kMovedTooFar;
@@ -366,14 +398,17 @@ BeaconFitResult FitBeacon(const cv::Mat& v, cv::Point2f start, const BeaconFitOp
 }
 
 void RefineBeaconFit(const cv::Mat& v, const BeaconFitOptions& options,
-                     std::vector<FeaturePoint>* points) {
+                     std::vector<FeaturePoint>* points, double noise_dn) {
   size_t kept = 0;
   for (size_t i = 0; i < points->size(); ++i) {
     FeaturePoint fp = (*points)[i];
-    const BeaconFitResult fit = FitBeacon(v, fp.pt, options);
-    if (fit.status == BeaconFitStatus::kRefined)
+    const BeaconFitResult fit = FitBeacon(v, fp.pt, options, noise_dn);
+    if (fit.status == BeaconFitStatus::kRefined) {
       fp.pt = cv::Point2f(static_cast<float>(fit.centre.x), static_cast<float>(fit.centre.y));
-    else if (options.drop_rejected)
+      fp.fit_uu = static_cast<float>(fit.cov[0]);
+      fp.fit_uv = static_cast<float>(fit.cov[1]);
+      fp.fit_vv = static_cast<float>(fit.cov[2]);
+    } else if (options.drop_rejected)
       continue;
     (*points)[kept++] = fp;
   }
@@ -386,7 +421,7 @@ BeaconFitDetector::BeaconFitDetector(std::unique_ptr<Detector> base,
 
 void BeaconFitDetector::Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) {
   base_->Detect(v, out);
-  RefineBeaconFit(v, options_, out);
+  RefineBeaconFit(v, options_, out, frame_noise_dn());
 }
 
 DetectorParams BeaconFitDetector::Params() const {

@@ -95,15 +95,23 @@ struct BeaconFitResult {
   bool step = false;  // the background model had a step
   double rms = 0;     // DN over the light's pixels
   int iterations = 0;
+  // The centre's covariance (uu, uv, vv), px², when refined: the (u0, v0) block of the inverse
+  // robust-weighted normal matrix at the solution, times the larger of the weighted residual
+  // variance (sum w r² / (n - parameters)) and noise_dn². A refined fit whose normal matrix is
+  // singular there is not refined (kNotConverged).
+  double cov[3] = {0, 0, 0};
 };
 
-// Fits the model around `start` (image coordinates). v: CV_8UC1.
-BeaconFitResult FitBeacon(const cv::Mat& v, cv::Point2f start, const BeaconFitOptions& options);
+// Fits the model around `start` (image coordinates). v: CV_8UC1. noise_dn: the frame's pixel
+// noise (vision/point_uncertainty.h ImageNoiseDn), a floor under the residual's for cov.
+BeaconFitResult FitBeacon(const cv::Mat& v, cv::Point2f start, const BeaconFitOptions& options,
+                          double noise_dn = 0);
 
-// Refines every point of *points in place (responses unchanged); rejected points are kept or,
-// with drop_rejected, removed (the order of the others is kept).
+// Refines every point of *points in place (responses unchanged; fit_uu, fit_uv, fit_vv the fit's
+// cov); rejected points are kept or, with drop_rejected, removed (the order of the others is
+// kept).
 void RefineBeaconFit(const cv::Mat& v, const BeaconFitOptions& options,
-                     std::vector<FeaturePoint>* points);
+                     std::vector<FeaturePoint>* points, double noise_dn = 0);
 
 // A base detector followed by RefineBeaconFit. Its parameters are the base's plus the fit options
 // with the prefix "fit_" (fit_radius, fit_max_iterations, ...).

@@ -178,7 +178,42 @@ static std::unique_ptr<Detector> CreateStages(const std::string& name, const Det
   return detector;
 }
 
-// sigma_px is every detector's: taken out here, the rest goes to the detector and its stages.
+namespace {
+
+// The error model's keys, every detector's (vision/point_uncertainty.h).
+struct ModelKey {
+  const char* key;
+  double ErrorModel::*field;
+};
+const ModelKey kModelKeys[] = {
+    {"model_floor_px", &ErrorModel::floor_px},
+    {"model_size_gain", &ErrorModel::size_gain},
+    {"model_noise_gain", &ErrorModel::noise_gain},
+    {"model_fit_scale", &ErrorModel::fit_scale},
+    {"model_fit_floor_px", &ErrorModel::fit_floor_px},
+};
+
+}  // namespace
+
+DetectorParams ErrorModelParams(const ErrorModel& m) {
+  DetectorParams p;
+  for (const ModelKey& k : kModelKeys) p[k.key] = m.*k.field;
+  return p;
+}
+
+void Detector::Extract(const cv::Mat& v, double noise_dn, std::vector<FeaturePoint>* out) {
+  frame_noise_dn_ = noise_dn;
+  Detect(v, out);
+  if (sigma_override_) {
+    const float s2 = static_cast<float>(nominal_sigma_px_ * nominal_sigma_px_);
+    for (FeaturePoint& p : *out) p.cov_uu = p.cov_vv = s2, p.cov_uv = 0;
+    return;
+  }
+  AssignCovariances(v, noise_dn, model_, out);
+}
+
+// sigma_px and the error model are every detector's: taken out here, the rest goes to the
+// detector and its stages.
 std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params,
                                          std::string* error, std::string* bad_key) {
   std::string error_local, bad_key_local;
@@ -186,15 +221,30 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
   if (!bad_key) bad_key = &bad_key_local;
   DetectorParams rest = params;
   double sigma_px = DefaultSigmaPx(name);
+  bool override_sigma = false;
   if (const auto it = rest.find(kSigmaPxKey); it != rest.end()) {
     sigma_px = it->second;
+    override_sigma = true;
     rest.erase(it);
   }
+  ErrorModel model = DefaultErrorModel(name);
+  std::string bad_model;
+  for (const ModelKey& k : kModelKeys)
+    if (const auto it = rest.find(k.key); it != rest.end()) {
+      if (!(std::isfinite(it->second) && it->second >= 0 && it->second <= 1000) &&
+          bad_model.empty())
+        bad_model = k.key;
+      model.*k.field = it->second;
+      rest.erase(it);
+    }
   std::unique_ptr<Detector> detector = CreateStages(name, rest, error, bad_key);
   if (!detector) {
     const std::string unknown = "expected one of ";
-    if (error->rfind(unknown, 0) == 0)  // list sigma_px among the valid keys
-      error->insert(unknown.size(), std::string(kSigmaPxKey) + ", ");
+    if (error->rfind(unknown, 0) == 0) {  // list sigma_px and the model among the valid keys
+      std::string keys = std::string(kSigmaPxKey) + ", ";
+      for (const ModelKey& k : kModelKeys) keys += std::string(k.key) + ", ";
+      error->insert(unknown.size(), keys);
+    }
     return nullptr;
   }
   if (!(std::isfinite(sigma_px) && sigma_px > 0)) {
@@ -202,7 +252,14 @@ std::unique_ptr<Detector> CreateDetector(const std::string& name, const Detector
     *error = "expected a finite number > 0, got " + FormatNumber(sigma_px);
     return nullptr;
   }
+  if (!bad_model.empty()) {
+    *bad_key = bad_model;
+    *error = "expected a finite number >= 0 and <= 1000, got " + FormatNumber(params.at(bad_model));
+    return nullptr;
+  }
   detector->set_nominal_sigma_px(sigma_px);
+  detector->set_sigma_override(override_sigma);
+  detector->set_error_model(model);
   return detector;
 }
 
@@ -215,8 +272,12 @@ std::string DetectorOptionsMarkdown() {
   out += "#### `NAME+fit` (vision/beacon_fit.h), keys prefixed `fit_`\n\n" +
          OptionsMarkdownTable(DescribeOptions<BeaconFitOptions>("fit_")) + "\n";
   out +=
-      "Every detector also takes `sigma_px` (> 0): its nominal per-axis pixel noise for the "
-      "estimator's integrity (default by name, `DefaultSigmaPx`).\n";
+      "Every detector also takes `sigma_px` (> 0): a per-axis pixel noise that overrides its "
+      "error model for every point (without it each point's covariance comes from the model; "
+      "`DefaultSigmaPx` by name is then only the noise of points that carry none), and the error "
+      "model's `model_floor_px`, `model_size_gain`, `model_noise_gain`, `model_fit_scale`, "
+      "`model_fit_floor_px` (each in [0, 1000]; defaults by name, `DefaultErrorModel`; "
+      "vision/point_uncertainty.h).\n";
   return out;
 }
 

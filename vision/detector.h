@@ -17,6 +17,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "vision/point_uncertainty.h"
+
 namespace mvrp {
 
 // One extracted point: position (sub-pixel capable) and the detector's corner response (larger is
@@ -24,6 +26,12 @@ namespace mvrp {
 struct FeaturePoint {
   cv::Point2f pt;
   float response = 0;
+  // The covariance of pt, px² (vision/point_uncertainty.h; cov_uu = 0: none assigned).
+  float cov_uu = 0, cov_uv = 0, cov_vv = 0;
+  // The +fit stage's own covariance of a refined point, px² (fit_uu = 0: not refined).
+  float fit_uu = 0, fit_uv = 0, fit_vv = 0;
+  // What the error model read: the light's apparent radius (px) and contrast (DN) at the point.
+  float light_radius_px = 0, light_contrast = 0;
 };
 
 // Option values by key; booleans as 0/1, integers as whole numbers.
@@ -39,19 +47,37 @@ class Detector {
   virtual void Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) = 0;
   // Every resolved option value (for printing the resolved scene).
   virtual DetectorParams Params() const = 0;
-  // Nominal per-axis pixel noise of the points (px) for the estimator's integrity check: the
-  // `sigma_px` option every detector accepts, by default DefaultSigmaPx(name()).
+  // Detect, then every point's covariance (vision/point_uncertainty.h): from the error model, on
+  // the frame's noise noise_dn (ImageNoiseDn of v; a refinement stage reads it as
+  // frame_noise_dn()), or sigma_px² I when the detector was given `sigma_px`.
+  void Extract(const cv::Mat& v, double noise_dn, std::vector<FeaturePoint>* out);
+  // Nominal per-axis pixel noise of the points (px): the `sigma_px` option every detector accepts,
+  // by default DefaultSigmaPx(name()); the estimator's noise for points without a covariance.
   double nominal_sigma_px() const { return nominal_sigma_px_; }
   void set_nominal_sigma_px(double sigma_px) { nominal_sigma_px_ = sigma_px; }
+  // Whether sigma_px was given (then it overrides the error model).
+  bool sigma_override() const { return sigma_override_; }
+  void set_sigma_override(bool on) { sigma_override_ = on; }
+  const ErrorModel& error_model() const { return model_; }
+  void set_error_model(const ErrorModel& m) { model_ = m; }
+
+ protected:
+  double frame_noise_dn() const { return frame_noise_dn_; }
 
  private:
   double nominal_sigma_px_ = 1.0;
+  bool sigma_override_ = false;
+  ErrorModel model_;
+  double frame_noise_dn_ = 0;
 };
 
 // The default `sigma_px` of a registered name, from a table by name (measured on the paper scene;
 // README, "Integrity"); a name not in it falls back to the name without its last "+stage" suffix
 // (e.g. "harris+fit" to "harris"), then to 1 px.
 double DefaultSigmaPx(const std::string& name);
+
+// The error model's keys and values (model_floor_px, ...), for printing a resolved detector.
+DetectorParams ErrorModelParams(const ErrorModel& m);
 
 // All registered names, including the +subpix and +fit variants.
 std::vector<std::string> DetectorNames();
@@ -63,7 +89,9 @@ std::string DetectorOptionsMarkdown();
 // Creates a registered detector; params override its defaults. On failure returns nullptr, sets
 // *error to "expected ..., got ..." text and *bad_key to the offending parameter key (empty when
 // the name itself is unknown; then *error lists the known names). Unknown parameter keys are
-// errors; `sigma_px` (> 0) is every detector's. error and bad_key may be null.
+// errors; `sigma_px` (> 0) and the error model's `model_floor_px`, `model_size_gain`,
+// `model_noise_gain`, `model_fit_scale`, `model_fit_floor_px` (each >= 0; defaults
+// DefaultErrorModel(name)) are every detector's. error and bad_key may be null.
 std::unique_ptr<Detector> CreateDetector(const std::string& name, const DetectorParams& params,
                                          std::string* error, std::string* bad_key);
 

@@ -22,6 +22,27 @@ const char* kOracleInt = "oracle-int";
 constexpr double kOracleSigmaPx = 0.01;
 const double kOracleIntSigmaPx = 1.0 / std::sqrt(12.0);
 
+// Undistorts the points to the pinhole K and carries each covariance through the undistortion's
+// Jacobian (central differences of 0.5 px).
+void UndistortWithCovariances(const Calibration& c, std::vector<Eigen::Vector2d>* points,
+                              std::vector<Eigen::Matrix2d>* cov) {
+  constexpr double h = 0.5;
+  std::vector<Eigen::Vector2d> probe;
+  probe.reserve(points->size() * 4);
+  for (const auto& p : *points)
+    for (const Eigen::Vector2d d : {Eigen::Vector2d(h, 0), Eigen::Vector2d(-h, 0),
+                                    Eigen::Vector2d(0, h), Eigen::Vector2d(0, -h)})
+      probe.push_back(p + d);
+  UndistortToPinhole(c, points);
+  UndistortToPinhole(c, &probe);
+  for (size_t i = 0; i < points->size() && i < cov->size(); ++i) {
+    Eigen::Matrix2d J;
+    J.col(0) = (probe[4 * i] - probe[4 * i + 1]) / (2 * h);
+    J.col(1) = (probe[4 * i + 2] - probe[4 * i + 3]) / (2 * h);
+    if (J.allFinite()) (*cov)[i] = J * (*cov)[i] * J.transpose();
+  }
+}
+
 }  // namespace
 
 Pose PriorPose(const Scene& scene, const Pose& truth) {
@@ -168,6 +189,9 @@ std::unique_ptr<DetectorChain> DetectorChain::CreateRecorded(const Scene& scene,
 const ChainFrame& DetectorChain::StepPoints(const std::vector<Eigen::Vector2d>& points,
                                             const std::vector<BeaconTruth>& truth, double t_fe_ms) {
   frame_.extracted = points;
+  frame_.point_cov.clear();
+  frame_.features.clear();
+  frame_.noise_dn = 0;
   frame_.t_fe_ms = t_fe_ms;
   impl_->scores.clear();
   return Estimate(truth);
@@ -176,7 +200,15 @@ const ChainFrame& DetectorChain::StepPoints(const std::vector<Eigen::Vector2d>& 
 const ChainFrame& DetectorChain::Step(const SourceFrame& in) {
   static const std::vector<Eigen::Vector2d> kNone;
   if (!in.bad.empty()) return StepPoints(kNone, in.truth);  // carried forward as a lost frame
-  if (in.has_points) return StepPoints(in.points, in.truth);
+  if (in.has_points) {
+    frame_.extracted = in.points;
+    frame_.point_cov = in.point_cov;  // given sigmas, or none
+    frame_.features.clear();
+    frame_.noise_dn = 0;
+    frame_.t_fe_ms = 0;
+    impl_->scores.clear();
+    return Estimate(in.truth);
+  }
   Extract(in.v, in.truth);
   return Estimate(in.truth);
 }
@@ -185,13 +217,23 @@ void DetectorChain::Extract(const cv::Mat& v, const std::vector<BeaconTruth>& tr
   Impl& m = *impl_;
   ChainFrame& f = frame_;
   f.extracted.clear();
+  f.point_cov.clear();
+  f.features.clear();
+  f.noise_dn = 0;
   f.t_fe_ms = 0;
   m.scores.clear();
   if (m.detector) {
     const auto t0 = Clock::now();
-    m.detector->Detect(v, &m.points);
-    for (const auto& p : m.points) f.extracted.emplace_back(p.pt.x, p.pt.y);
-    if (m.undistort) UndistortToPinhole(*m.undistort, &f.extracted);
+    f.noise_dn = ImageNoiseDn(v);
+    m.detector->Extract(v, f.noise_dn, &m.points);
+    f.features = m.points;
+    for (const auto& p : m.points) {
+      f.extracted.emplace_back(p.pt.x, p.pt.y);
+      Eigen::Matrix2d c;
+      c << p.cov_uu, p.cov_uv, p.cov_uv, p.cov_vv;
+      f.point_cov.push_back(c);
+    }
+    if (m.undistort) UndistortWithCovariances(*m.undistort, &f.extracted, &f.point_cov);
     f.t_fe_ms = Ms(Clock::now() - t0);
     if (m.acquirer) LightScores(v, m.points, &m.scores);
   } else if (!m.external) {
@@ -224,8 +266,9 @@ const ChainFrame& DetectorChain::Estimate(const std::vector<BeaconTruth>& truth)
   f.acquisition_ran = f.acquired = f.acq_budget_spent = false;
   f.acq_hypotheses = 0;
   f.t_acq_ms = 0;
+  const PointCovariances* cov = f.point_cov.empty() ? nullptr : &f.point_cov;
   if (m.has_start) {
-    f.mvrp = m.estimator->Estimate(f.extracted, f.initial, m.frames_since_trusted);
+    f.mvrp = m.estimator->Estimate(f.extracted, f.initial, m.frames_since_trusted, cov);
   } else {
     f.mvrp = FrameEstimate();
     f.mvrp.pose = f.initial;
@@ -233,7 +276,8 @@ const ChainFrame& DetectorChain::Estimate(const std::vector<BeaconTruth>& truth)
   MaybeAcquire();
   f.pnp =
       SolvePnpEstimate(m.scene->intrinsics, m.scene->pitch_deg, m.scene->beacons, f.extracted,
-                       f.mvrp.pairs, f.initial, m.options, f.acquired ? 1 : m.frames_since_trusted);
+                       f.mvrp.pairs, f.initial, m.options, f.acquired ? 1 : m.frames_since_trusted,
+                       cov);
   if (UsableAsInitialValue(f.mvrp.status)) {
     m.next_initial = f.mvrp.pose;
     m.has_start = true;
@@ -257,13 +301,14 @@ void DetectorChain::MaybeAcquire() {
   const bool run = !m.has_start || (!m.locked && tracked != FrameStatus::kOk) ||
                    (m.locked && !usable && m.unusable_run + 1 >= m.scene->acquisition.after_frames);
   if (!run) return;
+  const PointCovariances* cov = f.point_cov.empty() ? nullptr : &f.point_cov;
   AcquiredEstimate a =
-      m.acquirer->Acquire(*m.estimator, f.extracted, m.scores, m.ins ? &*m.ins : nullptr);
+      m.acquirer->Acquire(*m.estimator, f.extracted, m.scores, m.ins ? &*m.ins : nullptr, cov);
   if (m.ins && !UsableAsInitialValue(a.estimate.status) &&
       a.estimate.status != FrameStatus::kAmbiguous) {
     // The INS attitude may be what is wrong (a 4-sigma error): the envelope alone, once more.
     const AcquiredEstimate again =
-        m.acquirer->Acquire(*m.estimator, f.extracted, m.scores, nullptr);
+        m.acquirer->Acquire(*m.estimator, f.extracted, m.scores, nullptr, cov);
     const int hypotheses = a.search.hypotheses + again.search.hypotheses;
     const double t_ms = a.t_ms + again.t_ms;
     const bool spent = a.search.budget_spent || again.search.budget_spent;

@@ -38,6 +38,7 @@
 #include "sim/scene/calibration.h"
 #include "sim/scene/scene.h"
 #include "sim/scene/truth.h"
+#include "vision/detector.h"
 
 namespace mvrp {
 
@@ -45,7 +46,6 @@ struct SourceFrame;
 
 // The §4.3 prior for the first frame: truth plus the scene's seeded GPS/INS noise.
 Pose PriorPose(const Scene& scene, const Pose& truth);
-struct FeaturePoint;
 // The acquisition's ranking of a detector's points (strongest first) on the V channel: the peak
 // of the 3x3 pixels around each (0..255) plus a fraction for the detector's order.
 void LightScores(const cv::Mat& v, const std::vector<FeaturePoint>& points,
@@ -56,6 +56,11 @@ std::optional<Pose> StartPose(const Scene& scene, const Pose& truth);
 // What one chain made of one frame.
 struct ChainFrame {
   std::vector<Eigen::Vector2d> extracted;  // the detector's points (or the oracle's, or given)
+  // Their covariances (px², vision/point_uncertainty.h), parallel to extracted; empty: every
+  // point has the chain's sigma_px (oracles, points given without sigmas, a sigma_px override).
+  std::vector<Eigen::Matrix2d> point_cov;
+  double noise_dn = 0;  // the frame's pixel noise, DN (ImageNoiseDn; 0 without an image)
+  std::vector<FeaturePoint> features;  // the detector's points as it gave them (empty: none)
   Pose initial;                            // the estimate chain's value going in (or acquisition's)
   FrameEstimate mvrp, pnp;
   bool has_estimate = true;  // false: no start and acquisition found nothing (no pose at all)

@@ -3,6 +3,7 @@
 #include "estimator/covariance.h"
 #include "sim/pipeline/detector_chain.h"
 #include "sim/pipeline/frame_source.h"
+#include "util/format.h"
 
 namespace mvrp {
 
@@ -50,8 +51,46 @@ void ScoreIntegrity(const FrameEstimate& e, const MvrpOptions& o, FrameRow* r) {
 // The rows (mvrp, then solvepnp) of one chain's frame.
 }  // namespace
 
+const char* PointsCsvHeader() {
+  return "frame,detector,point,u,v,cov_uu,cov_uv,cov_vv,fit_uu,fit_uv,fit_vv,radius_px,"
+         "contrast_dn,noise_dn,beacon,err_u,err_v,paired\n";
+}
+
+namespace {
+
+void AppendPointsCsv(const SourceFrame& in, const DetectorChain& chain, const ChainFrame& cf,
+                     double t1, std::string* out) {
+  std::vector<int> paired(cf.extracted.size(), -1);
+  for (const auto& m : cf.mvrp.pairs) paired[m.point] = m.beacon;
+  for (size_t i = 0; i < cf.extracted.size(); ++i) {
+    const Eigen::Vector2d& uv = cf.extracted[i];
+    int beacon = -1;
+    double best = t1 * t1;
+    for (size_t b = 0; b < in.truth.size(); ++b) {
+      if (!in.truth[b].visible) continue;
+      const double d2 = (uv - in.truth[b].uv).squaredNorm();
+      if (d2 <= best) best = d2, beacon = static_cast<int>(b);
+    }
+    const Eigen::Matrix2d c = i < cf.point_cov.size() ? cf.point_cov[i] : Eigen::Matrix2d::Zero();
+    FeaturePoint fp;
+    if (i < cf.features.size()) fp = cf.features[i];
+    AppendFormat(out, "%d,%s,%zu,%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.3f,%.1f,%.3f,%d,",
+                 in.index, chain.name().c_str(), i, uv.x(), uv.y(), c(0, 0), c(0, 1), c(1, 1),
+                 fp.fit_uu, fp.fit_uv, fp.fit_vv, fp.light_radius_px, fp.light_contrast,
+                 cf.noise_dn, beacon);
+    if (beacon >= 0)
+      AppendFormat(out, "%.4f,%.4f", uv.x() - in.truth[beacon].uv.x(),
+                   uv.y() - in.truth[beacon].uv.y());
+    else
+      out->append(",");
+    AppendFormat(out, ",%d\n", paired[i]);
+  }
+}
+
+}  // namespace
+
 void AppendFrameRows(const SourceFrame& in, const DetectorChain& chain, const ChainFrame& cf,
-                     const MvrpOptions& base_options, std::vector<FrameRow>* out) {
+                     const MvrpOptions& base_options, std::vector<FrameRow>* out, bool points) {
   const double t1 = base_options.t1_px;
   MvrpOptions options = base_options;
   options.sigma_px = chain.sigma_px();
@@ -92,6 +131,8 @@ void AppendFrameRows(const SourceFrame& in, const DetectorChain& chain, const Ch
     r.acquired = cf.acquired;
     r.acq_hypotheses = cf.acq_hypotheses;
     r.t_acq_ms = cf.t_acq_ms;
+    r.alarm = e->integrity.alarm;
+    if (points && e == &cf.mvrp) AppendPointsCsv(in, chain, cf, t1, &r.points_csv);
     ScoreIntegrity(*e, options, &r);
     out->push_back(std::move(r));
   }

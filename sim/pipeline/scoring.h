@@ -59,7 +59,15 @@ struct FrameRow {
   bool acquisition_ran = false, acquired = false;
   int acq_hypotheses = 0;
   double t_acq_ms = 0;
+  bool alarm = false;  // the residual test of all the pairs failed (before any exclusion)
+  // points.csv lines of this chain's frame (the mvrp row only, when asked for: PointsCsvHeader).
+  std::string points_csv;
 };
+
+// points.csv (`mvrp sweep --points`): every extracted point of every chain with what its
+// uncertainty came from and its error against the nearest visible beacon's truth projection
+// within T1 (beacon -1 and empty errors when none): the calibration data of scripts/calibrate.py.
+const char* PointsCsvHeader();
 
 // The Cramér–Rao standard deviations (unit pixel sigma) at the truth with the visible beacons;
 // zero with fewer than 3 or when singular.
@@ -73,6 +81,7 @@ struct ChainFrame;
 // integrity columns scored against the frame's truth; options: the scene's estimator options (T1
 // is the inlier radius of the measured pixel error; the chain's sigma_px replaces theirs).
 void AppendFrameRows(const SourceFrame& in, const DetectorChain& chain, const ChainFrame& cf,
-                     const MvrpOptions& options, std::vector<FrameRow>* out);
+                     const MvrpOptions& options, std::vector<FrameRow>* out,
+                     bool points = false);
 
 }  // namespace mvrp

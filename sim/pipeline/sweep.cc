@@ -67,7 +67,7 @@ class Blocks {
     for (const SourceFrame& f : block) {
       if (Interrupted()) return;  // a frame's latency, not a block's (RunPipeline emits nothing)
       const ChainFrame& cf = chains_[c]->Step(f);
-      if (f.bad.empty()) AppendFrameRows(f, *chains_[c], cf, options_, &rows_[c]);
+      if (f.bad.empty()) AppendFrameRows(f, *chains_[c], cf, options_, &rows_[c], run_.points);
     }
   }
 
@@ -170,6 +170,7 @@ std::string RunRenderedSweep(const Scene& scene, const SweepConfig& config, RowS
   PipelineOptions run;
   run.jobs = config.jobs;
   run.progress = config.progress;
+  run.points = config.points;
   return RunPipeline(source.get(), chains, EstimatorOptions(scene), run, sink);
 }
 

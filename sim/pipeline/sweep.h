@@ -35,6 +35,7 @@ struct PipelineOptions {
   std::function<void(int, int)> progress;
   // Called for each frame the source marked bad (before its rows, of which it has none).
   std::function<void(const SourceFrame&)> bad_frame;
+  bool points = false;  // fill each mvrp row's points_csv (points.csv, `mvrp sweep --points`)
 };
 
 // Runs the chains over every frame of the source. `options` are the scene's estimator options
@@ -48,6 +49,7 @@ struct SweepConfig {
   std::vector<int> frames;  // frame indices in order; empty = all
   std::function<void(int, int)> progress;
   int jobs = 1;
+  bool points = false;  // PipelineOptions::points
 };
 struct SweepResult {
   std::vector<FrameRow> rows;  // frame-major, then detector, then estimator

@@ -41,6 +41,7 @@ SweepDirWriter::SweepDirWriter(const StagedDir& staged, SweepDirSpec spec)
     return f;
   };
   if (spec_.inputs) inputs_csv_ = open("inputs.csv", InputsCsvHeader());
+  if (spec_.points) points_csv_ = open("points.csv", PointsCsvHeader());
   if (spec_.truth) {
     frames_csv_ = open("frames.csv", FramesCsvHeader());
     truth_csv_ =
@@ -82,6 +83,9 @@ std::string SweepDirWriter::Add(const SourceFrame& f, const std::vector<FrameRow
     summary_.Add(r);
   }
   frames_csv_->Append(estimates_ ? estimates_->Apply(text_) : text_);
+  if (points_csv_)
+    for (const FrameRow& r : rows)
+      if (!r.points_csv.empty()) points_csv_->Append(r.points_csv);
   for (const FrameRow& r : rows) {
     const auto it = tum_index_.find(r.detector);
     if (it == tum_index_.end() || !r.has_estimate) continue;
@@ -95,7 +99,7 @@ std::string SweepDirWriter::Add(const SourceFrame& f, const std::vector<FrameRow
 
 std::string SweepDirWriter::Finish() {
   std::vector<StreamFile*> streams = {frames_csv_.get(), truth_csv_.get(), inputs_csv_.get(),
-                                      truth_tum_.get()};
+                                      truth_tum_.get(), points_csv_.get()};
   for (auto& t : tum_) {
     streams.push_back(t->mvrp.get());
     streams.push_back(t->pnp.get());

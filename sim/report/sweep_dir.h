@@ -29,6 +29,7 @@ struct SweepDirSpec {
   bool truth = true;
   bool rendered_visibility = true;  // truth.csv's last column: `visible` (else `in_view`)
   bool inputs = false;              // inputs.csv (`mvrp run`): every frame, read or skipped
+  bool points = false;  // points.csv (sim/pipeline/scoring.h PointsCsvHeader): the rows' points
 };
 
 // Writes a sweep directory into `staged` (not committed) as the rows come: the per-frame files
@@ -50,7 +51,7 @@ class SweepDirWriter : public RowSink {
   struct Tum;
   const StagedDir& staged_;
   SweepDirSpec spec_;
-  std::unique_ptr<StreamFile> frames_csv_, truth_csv_, inputs_csv_, truth_tum_;
+  std::unique_ptr<StreamFile> frames_csv_, truth_csv_, inputs_csv_, truth_tum_, points_csv_;
   std::vector<std::unique_ptr<Tum>> tum_;    // parallel to spec_.detectors
   std::map<std::string, size_t> tum_index_;  // detector name -> its tum_ entry
   std::unique_ptr<CsvColumnFilter> estimates_;

@@ -911,7 +911,43 @@ void ReadRender(MapReader& root, const std::string& scene_dir, Scene* s) {
 
 // The estimator and detector sections are validated by their own modules' option setters; errors
 // point at the offending key.
+void ReadErrorModels(MapReader& root, Scene* s) {
+  YAML::Node n = root.Node("error_models");
+  if (!n.IsScalar()) root.Fail(n, "error_models", "a file path", Shown(n));
+  fs::path p = n.Scalar();
+  if (p.is_relative()) p = fs::path(root.file()).parent_path() / p;
+  s->error_models_file = p.lexically_normal().string();
+  const std::string at = Where(root.file(), n.Mark()) + ": error_models: ";
+  std::string text, why;
+  if (!ReadBounded(s->error_models_file, kMaxSceneFileBytes, &text, &why))
+    throw SceneError(at + s->error_models_file + ": cannot open (" + why + ")");
+  YAML::Node file;
+  try {
+    file = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw SceneError(Where(s->error_models_file, e.mark) + ": malformed YAML: " +
+                     ShownText(e.msg, 200));
+  }
+  MapReader models(s->error_models_file, file, "");
+  const auto names = DetectorNames();
+  std::set<std::string> keys;
+  for (const auto& kv : ErrorModelParams(ErrorModel())) keys.insert(kv.first);
+  for (const auto& kv : file) {
+    const std::string name = kv.first.Scalar();
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw SceneError(Where(s->error_models_file, kv.first.Mark()) + ": " + ShownText(name) +
+                       ": unknown detector");
+    MapReader one(s->error_models_file, models.Node(name), name);
+    s->error_models[name] = one.Params(keys);
+    std::string err, bad_key;
+    if (!CreateDetector(name, s->error_models[name], &err, &bad_key))
+      throw SceneError(Where(s->error_models_file, one.MarkOf(bad_key)) + ": " + name + "." +
+                       bad_key + ": " + err);
+  }
+}
+
 void ReadParamSections(MapReader& root, Scene* s) {
+  if (root.Has("error_models")) ReadErrorModels(root, s);
   if (root.Has("estimator")) {
     MapReader e(root.file(), root.Node("estimator"), "estimator");
     MvrpOptions o;
@@ -944,7 +980,8 @@ void ReadParamSections(MapReader& root, Scene* s) {
       std::set<std::string> known_keys;
       if (auto defaults = CreateDetector(name, {}, nullptr, nullptr))
         for (const auto& kv : defaults->Params()) known_keys.insert(kv.first);
-      known_keys.insert("sigma_px");  // every detector's (vision/detector.h)
+      known_keys.insert("sigma_px");  // every detector's (vision/detector.h), as is its model
+      for (const auto& kv : ErrorModelParams(ErrorModel())) known_keys.insert(kv.first);
       s->detectors[name] = one.Params(known_keys);
       std::string err, bad_key;
       if (!CreateDetector(name, DetectorParamsFor(*s, name), &err, &bad_key)) {
@@ -1163,10 +1200,14 @@ MvrpOptions EstimatorOptions(const Scene& scene) {
 
 ParamMap DetectorParamsFor(const Scene& scene, const std::string& detector) {
   ParamMap p;
+  if (const auto file = scene.error_models.find(detector); file != scene.error_models.end())
+    p = file->second;
   const auto plus = detector.find('+');
   if (plus != std::string::npos) {
     const auto base = scene.detectors.find(detector.substr(0, plus));
-    if (base != scene.detectors.end()) p = base->second;
+    if (base != scene.detectors.end())
+      for (const auto& [k, v] : base->second)
+        if (k.rfind("model_", 0) != 0) p[k] = v;  // a stage has an error model of its own
   }
   const auto own = scene.detectors.find(detector);
   if (own != scene.detectors.end())
@@ -1225,6 +1266,7 @@ void AppendEstimatorDetectorsJson(const Scene& s, std::ostringstream& j) {
     if (!d) continue;
     DetectorParams p = d->Params();
     p["sigma_px"] = d->nominal_sigma_px();  // every detector's (vision/detector.h)
+    for (const auto& [k, v] : ErrorModelParams(d->error_model())) p[k] = v;
     j << (first ? "\n    " : ",\n    ") << Quote(name) << ": " << Params(p);
     first = false;
   }

@@ -72,6 +72,10 @@ struct Scene {
 
   // Detector name -> its options, as given in the `detectors:` section.
   std::map<std::string, ParamMap> detectors;
+  // `error_models: FILE` (relative to the scene): detector name -> its error model's keys
+  // (model_floor_px, ...; vision/point_uncertainty.h), under what `detectors:` sets.
+  std::string error_models_file;
+  std::map<std::string, ParamMap> error_models;
 
   // Render section; render.mesh is resolved relative to the scene file.
   RenderOptions render;
