@@ -68,7 +68,7 @@ struct SweepCommandOptions {
   bool has_seed = false;
   unsigned long long seed = 0;  // --seed N replaces the scene's master and prior seeds
   FramesArg frames;
-  int jobs = 0;  // --jobs N; 0: all cores
+  int jobs = 0;             // --jobs N; 0: all cores
   bool points_csv = false;  // --points-csv: points.csv beside frames.csv
   std::string command_line;
 };

@@ -103,7 +103,7 @@ void DeclareSweep(CLI::App* c, Options* o) {
 void DeclareEstimate(CLI::App* c, Options* o) {
   EstimateCommandOptions& e = o->estimate;
   AddScene(c, &e.scene);
-  c->add_option("--points", e.points, "CSV of frame,u,v[,score]")->required();
+  c->add_option("--points", e.points, "CSV of frame,u,v[,score][,sigma_u,sigma_v]")->required();
   c->add_option("--detector", e.detector, "the detector's name in the outputs")->required();
   c->add_option("--visibility", e.visibility,
                 "truth.csv of `mvrp render --all` (occlusion; default: in view = visible)");
@@ -153,7 +153,8 @@ const std::vector<Command>& Commands() {
          o->sweep.command_line = line;
          return RunSweepCommand(o->sweep);
        }},
-      {"estimate", "the estimator on an external detector's points (CSV frame,u,v[,score])",
+      {"estimate",
+       "the estimator on an external detector's points (CSV frame,u,v[,score][,sigma_u,sigma_v])",
        DeclareEstimate,
        [](CLI::App* c, Options* o, const std::string& line) {
          o->estimate.frames.given = c->count("--frames") > 0;

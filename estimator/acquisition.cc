@@ -1131,8 +1131,7 @@ AcquisitionResult Acquirer::Search(const std::vector<Eigen::Vector2d>& points,
 
 AcquiredEstimate Acquirer::Acquire(const MvrpEstimator& estimator,
                                    const std::vector<Eigen::Vector2d>& points,
-                                   const std::vector<double>& scores,
-                                   const AttitudePrior* attitude,
+                                   const std::vector<double>& scores, const AttitudePrior* attitude,
                                    const PointCovariances* cov) {
   const auto t0 = Clock::now();
   AcquiredEstimate out;

@@ -27,7 +27,8 @@
 //                risk: no prior probability of a fault is assumed.
 //   after exclusion (the subset chosen, X_c): the fault-free subset passes the test with
 //                probability 1 - false_alarm, but it need not be the one chosen (the lowest T), so
-//                    PL_b = max(PL_b(c, single-fault), max_{k passing} ||X_b(c) - X_b(k)|| + PL_b(k))
+//                    PL_b = max(PL_b(c, single-fault), max_{k passing} ||X_b(c) - X_b(k)|| +
+//                    PL_b(k))
 //                over every subset k that passed: two subsets that both explain the data but
 //                disagree give a large PL (unavailable), not an ok on the wrong one. The risk is
 //                integrity_risk + false_alarm.
@@ -128,9 +129,9 @@ struct IntegrityResult {
   double pl_pos_m = 0, pl_att_deg = 0;  // 0 without a covariance
   // The fault-free protection levels (pl_* are the larger single-fault ones when fault_pl ran).
   double pl_pos_fault_free_m = 0, pl_att_fault_free_deg = 0;
-  int fault_subsets = 0;        // single-fault protection levels: subsets re-solved
-  std::vector<Match> excluded;  // pairs removed by exclusion (empty: none)
-  int subsets_tried = 0;        // exclusion: subsets re-solved
+  int fault_subsets = 0;         // single-fault protection levels: subsets re-solved
+  std::vector<Match> excluded;   // pairs removed by exclusion (empty: none)
+  int subsets_tried = 0;         // exclusion: subsets re-solved
   int exclusion_candidates = 0;  // exclusion: subsets that passed the test
   bool alarm = false;            // the residual test of all the pairs failed (CheckIntegrity)
 };

@@ -145,8 +145,7 @@ class MvrpEstimator {
   // residual test, the covariance, the protection levels and the exclusion use the whitened
   // residuals (estimator/integrity.h); null or empty: every point has options().sigma_px.
   FrameEstimate Estimate(const std::vector<Eigen::Vector2d>& extracted, const Pose& initial,
-                         int frames_since_trusted = 1,
-                         const PointCovariances* cov = nullptr) const;
+                         int frames_since_trusted = 1, const PointCovariances* cov = nullptr) const;
   const MvrpOptions& options() const { return options_; }
 
  private:

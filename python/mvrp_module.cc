@@ -226,7 +226,8 @@ class PyFrames {
 
 py::object Detect(const std::string& name,
                   const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& v,
-                  const std::map<std::string, double>& options, bool with_response) {
+                  const std::map<std::string, double>& options, bool with_response,
+                  bool with_covariance) {
   if (v.ndim() != 2) throw py::value_error("expected the V channel, an HxW uint8 image");
   std::string err, bad_key;
   auto detector = CreateDetector(name, options, &err, &bad_key);
@@ -236,17 +237,24 @@ py::object Detect(const std::string& name,
   std::vector<FeaturePoint> points;
   {
     py::gil_scoped_release release;
-    detector->Detect(MatOf(v), &points);
+    const cv::Mat image = MatOf(v);
+    detector->Extract(image, ImageNoiseDn(image), &points);  // with each point's covariance
   }
   const py::ssize_t n = static_cast<py::ssize_t>(points.size());
   py::array_t<double> uv({n, py::ssize_t(2)});
   py::array_t<float> response(n);
+  py::array_t<double> cov({n, py::ssize_t(2), py::ssize_t(2)});
   for (py::ssize_t i = 0; i < n; ++i) {
     uv.mutable_at(i, 0) = points[i].pt.x;
     uv.mutable_at(i, 1) = points[i].pt.y;
     response.mutable_at(i) = points[i].response;
+    cov.mutable_at(i, 0, 0) = points[i].cov_uu;
+    cov.mutable_at(i, 0, 1) = cov.mutable_at(i, 1, 0) = points[i].cov_uv;
+    cov.mutable_at(i, 1, 1) = points[i].cov_vv;
   }
+  if (with_response && with_covariance) return py::make_tuple(uv, response, cov);
   if (with_response) return py::make_tuple(uv, response);
+  if (with_covariance) return py::make_tuple(uv, cov);
   return uv;
 }
 
@@ -272,9 +280,33 @@ py::dict EstimateDict(const FrameEstimate& e, size_t n_extracted) {
 py::dict Estimate(const PyScene& s,
                   const py::array_t<double, py::array::c_style | py::array::forcecast>& points,
                   py::array_t<double, py::array::c_style | py::array::forcecast> initial,
-                  int frames_since_trusted, const std::string& estimator) {
+                  int frames_since_trusted, const std::string& estimator,
+                  const py::object& covariances) {
   if (points.ndim() != 2 || points.shape(1) != 2)
     throw py::value_error("expected points as an Nx2 array of pixels");
+  // Per-point uncertainty: None, Nx2 per-axis sigmas (px) or Nx2x2 covariances (px²).
+  PointCovariances cov;
+  if (!covariances.is_none()) {
+    const auto c = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(covariances);
+    const bool sigmas = c && c.ndim() == 2 && c.shape(0) == points.shape(0) && c.shape(1) == 2;
+    const bool full = c && c.ndim() == 3 && c.shape(0) == points.shape(0) && c.shape(1) == 2 &&
+                      c.shape(2) == 2;
+    if (!sigmas && !full)
+      throw py::value_error(
+          "covariances: expected None, Nx2 sigmas or Nx2x2 covariances for the N points");
+    for (py::ssize_t i = 0; i < points.shape(0); ++i) {
+      Eigen::Matrix2d m;
+      if (sigmas)
+        m << c.at(i, 0) * c.at(i, 0), 0, 0, c.at(i, 1) * c.at(i, 1);
+      else
+        m << c.at(i, 0, 0), c.at(i, 0, 1), c.at(i, 1, 0), c.at(i, 1, 1);
+      if (!m.allFinite() || !(m(0, 0) > 0) || !(m(1, 1) > 0) || !(m.determinant() > 0))
+        throw py::value_error("covariances: point " + std::to_string(i) +
+                              ": expected positive sigmas or a positive definite covariance");
+      cov.push_back(m);
+    }
+  }
+  const PointCovariances* cov_ptr = cov.empty() ? nullptr : &cov;
   if (estimator != "mvrp" && estimator != "solvepnp")
     throw py::value_error("estimator: expected mvrp or solvepnp, got '" + estimator + "'");
   std::vector<Eigen::Vector2d> uv(points.shape(0));
@@ -285,11 +317,11 @@ py::dict Estimate(const PyScene& s,
   {
     py::gil_scoped_release release;
     const MvrpEstimator mvrp(s.scene.intrinsics, s.scene.pitch_deg, s.scene.beacons, options);
-    e = mvrp.Estimate(uv, init, frames_since_trusted);
+    e = mvrp.Estimate(uv, init, frames_since_trusted, cov_ptr);
     if (estimator == "solvepnp") {
       const auto rejected = e.rejected.size();
       e = SolvePnpEstimate(s.scene.intrinsics, s.scene.pitch_deg, s.scene.beacons, uv, e.pairs,
-                           init, options, frames_since_trusted);
+                           init, options, frames_since_trusted, cov_ptr);
       e.rejected.resize(rejected);
     }
   }
@@ -459,14 +491,18 @@ void BindVision(py::module_& m) {
       py::arg("image"), "the V channel (max of R, G, B) every detector works on");
   m.def("detect", &Detect, py::arg("name"), py::arg("v"),
         py::arg("options") = std::map<std::string, double>(), py::arg("with_response") = false,
+        py::arg("with_covariance") = false,
         "run a registered detector on a V channel: Nx2 float64 pixels, strongest first "
-        "(and the responses with with_response=True)");
+        "(and the responses with with_response=True, and each point's Nx2x2 covariance in px² "
+        "with with_covariance=True, last)");
   m.def("detector_names", &DetectorNames, "the registered detector names");
   m.def("estimate", &Estimate, py::arg("scene"), py::arg("points"), py::arg("initial"),
         py::arg("frames_since_trusted") = 1, py::arg("estimator") = "mvrp",
+        py::arg("covariances") = py::none(),
         "the MVRP estimator (or solvePnP on its final pairs) on one frame's points from an "
-        "initial pose: dict of pose, status, n_extracted, n_matched, n_rejected, iterations, "
-        "reproj_rms_px, pairs");
+        "initial pose, each point weighted by its covariance (None: the scene's sigma for all; "
+        "Nx2 sigmas or Nx2x2 covariances): dict of pose, status, n_extracted, n_matched, "
+        "n_rejected, iterations, reproj_rms_px, pairs");
 }
 
 }  // namespace

@@ -50,9 +50,10 @@ import sweeplib  # noqa: E402
 TOOL = "campaign.py"
 SELF = os.path.abspath(__file__)
 PY = "/usr/bin/python3"
-SPEC_KEYS = {"scenes", "seeds", "grid", "set", "detectors", "frames", "name"}
+SPEC_KEYS = {"scenes", "seeds", "grid", "set", "detectors", "frames", "name", "conditions",
+             "points"}
 AXES = ["x", "y", "z", "psi", "theta", "phi"]
-TASK_FIELDS = ["id", "condition", "scene", "seed", "settings", "detectors", "frames"]
+TASK_FIELDS = ["id", "condition", "scene", "seed", "settings", "detectors", "frames", "points"]
 
 
 def fail(message, status=2):
@@ -88,7 +89,10 @@ def load_spec(path):
         if k not in SPEC_KEYS:
             fail(f"{where}: {k}: unknown key (expected one of {', '.join(sorted(SPEC_KEYS))})")
     base = os.path.dirname(os.path.abspath(path))
-    scenes = spec.get("scenes")
+    conditions = load_conditions(where, base, spec.get("conditions"))
+    if conditions and ("scenes" in spec or "grid" in spec):
+        fail(f"{where}: conditions: expected either conditions or scenes (with grid), not both")
+    scenes = spec.get("scenes") if not conditions else [c["scene"] for c in conditions]
     if not isinstance(scenes, list) or not scenes or not all(isinstance(s, str) for s in scenes):
         fail(f"{where}: scenes: expected a non-empty list of scene files")
     scenes = [os.path.normpath(os.path.join(base, s)) for s in scenes]
@@ -118,10 +122,39 @@ def load_spec(path):
     frames = spec.get("frames", "")
     if not isinstance(detectors, str) or not isinstance(frames, (str, int)):
         fail(f"{where}: detectors and frames: expected strings (as `mvrp sweep` takes them)")
+    points = spec.get("points", False)
+    if not isinstance(points, bool):
+        fail(f"{where}: points: expected true or false (points.csv in every sweep)")
     return {"name": str(spec.get("name", os.path.splitext(os.path.basename(path))[0])),
             "scenes": scenes, "seeds": seeds, "grid": {str(k): v for k, v in grid.items()},
             "set": {str(k): v for k, v in fixed.items()}, "detectors": detectors,
-            "frames": str(frames)}
+            "frames": str(frames), "conditions": conditions, "points": points}
+
+
+def load_conditions(where, base, conditions):
+    """`conditions:` [{name: N, scene: FILE, set: {KEY: VALUE}}, ...]: each its own condition (a
+    scene with its settings), in place of scenes x grid. [] when absent."""
+    if conditions is None:
+        return []
+    if not isinstance(conditions, list) or not conditions:
+        fail(f"{where}: conditions: expected a non-empty list of {{name, scene, set}} maps")
+    out, names = [], set()
+    for i, c in enumerate(conditions):
+        at = f"{where}: conditions[{i}]"
+        if not isinstance(c, dict) or "scene" not in c or not set(c) <= {"name", "scene", "set"}:
+            fail(f"{at}: expected a map with scene (and name, set)")
+        if not isinstance(c["scene"], str):
+            fail(f"{at}: scene: expected a scene file")
+        settings = c.get("set") or {}
+        if not isinstance(settings, dict):
+            fail(f"{at}: set: expected a map KEY: VALUE")
+        name = str(c.get("name", os.path.splitext(os.path.basename(c["scene"]))[0]))
+        if name in names:
+            fail(f"{at}: name: {name} names two conditions")
+        names.add(name)
+        out.append({"name": name, "scene": c["scene"],
+                    "set": [f"{k}={yaml_value(v)}" for k, v in settings.items()]})
+    return out
 
 
 def make_tasks(spec):
@@ -130,6 +163,15 @@ def make_tasks(spec):
     combos = list(itertools.product(*[spec["grid"][k] for k in keys])) or [()]
     fixed = [f"{k}={yaml_value(v)}" for k, v in spec["set"].items()]
     tasks = []
+    points = "1" if spec.get("points") else "0"
+    for c, scene in zip(spec.get("conditions") or [], spec["scenes"]):
+        for seed in spec["seeds"]:
+            tasks.append({"id": f"{len(tasks):05d}", "condition": c["name"], "scene": scene,
+                          "seed": str(seed), "settings": json.dumps(fixed + c["set"]),
+                          "detectors": spec["detectors"], "frames": spec["frames"],
+                          "points": points})
+    if spec.get("conditions"):
+        return tasks
     for scene in spec["scenes"]:
         for combo in combos:
             varied = [f"{k}={yaml_value(v)}" for k, v in zip(keys, combo)]
@@ -137,7 +179,8 @@ def make_tasks(spec):
             for seed in spec["seeds"]:
                 tasks.append({"id": f"{len(tasks):05d}", "condition": condition, "scene": scene,
                               "seed": str(seed), "settings": json.dumps(fixed + varied),
-                              "detectors": spec["detectors"], "frames": spec["frames"]})
+                              "detectors": spec["detectors"], "frames": spec["frames"],
+                              "points": points})
     return tasks
 
 
@@ -228,6 +271,8 @@ def run_task(d, t, mvrp):
            t["detectors"], "--quiet", "--no-plots", "--force", "--jobs", "1"]  # one core a task
     if t["frames"]:
         cmd += ["--frames", t["frames"]]
+    if t.get("points") == "1":
+        cmd += ["--points-csv"]
     for kv in json.loads(t["settings"]):
         cmd += ["--set", kv]
     child = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)

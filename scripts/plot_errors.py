@@ -11,7 +11,8 @@ PNG; a failure prints one line and exits 1, SIGINT/SIGTERM end it without a trac
 Also the Stanford diagrams of the integrity check (estimator/integrity.h): true position error
 against the position protection level, log-log, one point per frame with a covariance, coloured by
 status, with the alert limit (DIR/scene.json's estimator.alert_limit_m, else 2 m) as lines and the
-count in each region: DIR/stanford_<detector>.png and DIR/stanford.png (every detector).
+count in each region: DIR/stanford_<detector>.png (beside it the NEES of the `ok` frames against
+the chi2(6) density) and DIR/stanford.png (every detector).
 
 And the status timeline DIR/timeline.png: one strip per detector, each frame coloured by its
 status, the frames whose estimate came from acquisition (estimator/acquisition.h) ticked.
@@ -20,6 +21,7 @@ import argparse
 import contextlib
 import csv
 import json
+import math
 import os
 import signal
 import sys
@@ -114,9 +116,32 @@ def read_stanford(path, estimator):
         for row in csv.DictReader(f):
             if row["estimator"] != estimator or not row.get("pl_pos_m"):
                 continue
+            nees = float(row["nees"]) if row.get("nees") else float("nan")
             points.setdefault(row["detector"], []).append(
-                (float(row["pl_pos_m"]), float(row["pos_error_m"]), row["status"]))
+                (float(row["pl_pos_m"]), float(row["pos_error_m"]), row["status"], nees))
     return points
+
+
+def nees_panel(ax, pts):
+    """The NEES of the `ok` frames against the chi2(6) density it has when the covariance is
+    right (log-spaced bins, densities per unit NEES)."""
+    vals = [p[3] for p in pts if p[2] == "ok" and p[3] == p[3] and p[3] > 0]
+    if not vals:
+        ax.text(0.5, 0.5, "no ok frames", ha="center", transform=ax.transAxes)
+        return
+    lo, hi = min(min(vals), 0.1), max(max(vals), 40.0)
+    edges = [lo * (hi / lo) ** (i / 30) for i in range(31)]
+    ax.hist(vals, bins=edges, density=True, color="tab:green", alpha=0.6, label="ok frames")
+    xs = [lo * (hi / lo) ** (i / 200) for i in range(201)]
+    ax.plot(xs, [x * x * math.exp(-x / 2) / 16 for x in xs], color="k", linewidth=1,
+            label="χ²(6)")
+    mean = sum(vals) / len(vals)
+    ax.axvline(mean, color="tab:red", linewidth=1, label=f"mean {mean:.2f} (expected 6)")
+    ax.set_xscale("log")
+    ax.set_xlabel("NEES of the ok frames")
+    ax.set_ylabel("density")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3, which="both")
 
 
 def alert_limit(directory):
@@ -176,11 +201,13 @@ def draw_stanford(directory, path, estimator):
         return
     al = alert_limit(directory)
     for name, pts in points.items():
-        f, ax = plt.subplots(figsize=(6, 5))
+        f, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 5))
         hmi = stanford(ax, pts, al)
         ok = sum(1 for p in pts if p[2] == "ok")
         ax.set_title(f"Stanford diagram: {name} ({estimator}); ok {ok}, HMI {hmi}", fontsize=9)
         ax.legend(fontsize=7, loc="center left")
+        nees_panel(ax2, pts)
+        ax2.set_title(f"NEES: {name} ({estimator})", fontsize=9)
         f.tight_layout()
         save(f, os.path.join(directory, f"stanford_{name}.png"), 100)
     f, ax = plt.subplots(figsize=(8, 6.5))

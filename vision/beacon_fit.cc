@@ -224,7 +224,8 @@ double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
     H->template selfadjointView<Eigen::Lower>().rankUpdate(Jr.transpose());
     *H = H->template selfadjointView<Eigen::Lower>();
     *g = Jr.transpose() * Eigen::Map<const Eigen::VectorXd>(rbuf.data(), rows);
-    if (weighted_rss) *weighted_rss = Eigen::Map<const Eigen::VectorXd>(rbuf.data(), rows).squaredNorm();
+    if (weighted_rss)
+      *weighted_rss = Eigen::Map<const Eigen::VectorXd>(rbuf.data(), rows).squaredNorm();
     if (residuals) *residuals = rows;
   }
   return 0.5 * o.robust_scale * o.robust_scale * cost;
@@ -305,8 +306,8 @@ double LightRms(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o) {
 // the robust-weighted normal matrix, scaled by the larger of the weighted residual variance
 // (sum w r² / (n - NP)) and the frame's noise variance. False when H is singular there.
 template <int NP>
-bool CentreCovariance(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
-                      double noise_dn, double cov[3]) {
+bool CentreCovariance(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o, double noise_dn,
+                      double cov[3], double* excess) {
   Eigen::Matrix<double, NP, NP> H;
   Vec<NP> g;
   double wrss = 0;
@@ -314,6 +315,7 @@ bool CentreCovariance(const Window& w, const Vec<NP>& p, const BeaconFitOptions&
   Evaluate<NP>(w, p, o, &H, &g, &wrss, &rows);
   if (rows <= NP) return false;
   const double s2 = std::max(wrss / (rows - NP), noise_dn * noise_dn);
+  *excess = s2 > 0 ? 1.0 - noise_dn * noise_dn / s2 : 0.0;  // the share beyond the frame's noise
   // Parameters at a bound (R = 0, the blur's floor) leave H nearly singular along them: a tiny
   // ridge keeps the inverse finite without touching the well-determined centre.
   H.diagonal() += 1e-9 * (H.diagonal().array() + 1e-12).matrix();
@@ -350,7 +352,7 @@ BeaconFitResult FitModel(const Window& w, const Start& s, const BeaconFitOptions
     out.status = BeaconFitStatus::kBadLight;
   else if (!(out.rms <= o.max_rms))
     out.status = BeaconFitStatus::kPoorFit;
-  else if (!CentreCovariance<NP>(w, p, o, noise_dn, out.cov))
+  else if (!CentreCovariance<NP>(w, p, o, noise_dn, out.cov, &out.excess))
     out.status = BeaconFitStatus::kNotConverged;
   return out;
 }
@@ -408,6 +410,7 @@ void RefineBeaconFit(const cv::Mat& v, const BeaconFitOptions& options,
       fp.fit_uu = static_cast<float>(fit.cov[0]);
       fp.fit_uv = static_cast<float>(fit.cov[1]);
       fp.fit_vv = static_cast<float>(fit.cov[2]);
+      fp.fit_excess = static_cast<float>(fit.excess);
     } else if (options.drop_rejected)
       continue;
     (*points)[kept++] = fp;

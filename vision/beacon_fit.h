@@ -100,6 +100,9 @@ struct BeaconFitResult {
   // variance (sum w r² / (n - parameters)) and noise_dn². A refined fit whose normal matrix is
   // singular there is not refined (kNotConverged).
   double cov[3] = {0, 0, 0};
+  // The share of cov's scale that the residuals show beyond noise_dn (model error: 0 when the
+  // frame's noise explains the residuals).
+  double excess = 0;
 };
 
 // Fits the model around `start` (image coordinates). v: CV_8UC1. noise_dn: the frame's pixel

@@ -186,10 +186,8 @@ struct ModelKey {
   double ErrorModel::*field;
 };
 const ModelKey kModelKeys[] = {
-    {"model_floor_px", &ErrorModel::floor_px},
-    {"model_size_gain", &ErrorModel::size_gain},
-    {"model_noise_gain", &ErrorModel::noise_gain},
-    {"model_fit_scale", &ErrorModel::fit_scale},
+    {"model_floor_px", &ErrorModel::floor_px},         {"model_size_gain", &ErrorModel::size_gain},
+    {"model_noise_gain", &ErrorModel::noise_gain},     {"model_fit_scale", &ErrorModel::fit_scale},
     {"model_fit_floor_px", &ErrorModel::fit_floor_px},
 };
 

@@ -30,6 +30,7 @@ struct FeaturePoint {
   float cov_uu = 0, cov_uv = 0, cov_vv = 0;
   // The +fit stage's own covariance of a refined point, px² (fit_uu = 0: not refined).
   float fit_uu = 0, fit_uv = 0, fit_vv = 0;
+  float fit_excess = 0;  // the share of the fit's covariance that is model error (beacon_fit.h)
   // What the error model read: the light's apparent radius (px) and contrast (DN) at the point.
   float light_radius_px = 0, light_contrast = 0;
 };

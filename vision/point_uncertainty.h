@@ -11,7 +11,7 @@
 // responses, 1.4826 median|N * V| / 6 (edges, texture and lights are the few large responses the
 // median ignores). Floored at 1/sqrt(12) DN, the 8-bit quantisation.
 //
-// The light at a point (MeasureLight): in the 11x11 window around it, the background (median of the
+// The light at a point (MeasureLight): in the 17x17 window around it, the background (median of the
 // window's perimeter), the peak (largest value within 2 px), contrast = peak - background, the
 // apparent radius r = sqrt(n / pi) of the n pixels at or above background + contrast / 2, and the
 // saturated pixels (>= 255).
@@ -21,10 +21,15 @@
 //   a base detector's point (a corner or a segment-test point on the rim of a light, or a fit
 //   that was rejected):   sigma² = floor² + (size_gain r)² + (noise_gain sigma_n r / contrast)²
 //                         per axis, isotropic (r, contrast from MeasureLight, sigma_n the frame's);
-//   a point the +fit stage refined: C = fit_scale² C_fit + fit_floor² I, with C_fit the fit's own
-//                         covariance (vision/beacon_fit.h: the inverse normal matrix at the
-//                         solution scaled by the larger of the residual variance and sigma_n²)
-//                         and fit_floor the model error the fit's residuals do not show.
+//   a point the +fit stage refined: C = ((1 - x) + fit_scale² x) C_fit + fit_floor² I, with
+//                         C_fit the fit's own covariance (vision/beacon_fit.h: the inverse normal
+//                         matrix at the solution scaled by the larger of the residual variance and
+//                         sigma_n²), x the share of that scale beyond the frame's noise (model
+//                         error, which is correlated over the window and so worth more than white
+//                         noise: fit_scale), and fit_floor the model error the residuals do not
+//                         show;
+//   either, when the light's contrast is under 3 sigma_n (not a light the image shows): at least
+//                         2 px per axis.
 // A detector given `sigma_px` ignores its model: every point gets sigma_px² I (the override).
 // The defaults by name come from the calibration campaign scenes/campaigns/calibration.yaml
 // (scripts/calibrate.py; docs/estimator.md, "Uncertainty").

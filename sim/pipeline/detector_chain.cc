@@ -274,10 +274,9 @@ const ChainFrame& DetectorChain::Estimate(const std::vector<BeaconTruth>& truth)
     f.mvrp.pose = f.initial;
   }
   MaybeAcquire();
-  f.pnp =
-      SolvePnpEstimate(m.scene->intrinsics, m.scene->pitch_deg, m.scene->beacons, f.extracted,
-                       f.mvrp.pairs, f.initial, m.options, f.acquired ? 1 : m.frames_since_trusted,
-                       cov);
+  f.pnp = SolvePnpEstimate(m.scene->intrinsics, m.scene->pitch_deg, m.scene->beacons, f.extracted,
+                           f.mvrp.pairs, f.initial, m.options,
+                           f.acquired ? 1 : m.frames_since_trusted, cov);
   if (UsableAsInitialValue(f.mvrp.status)) {
     m.next_initial = f.mvrp.pose;
     m.has_start = true;

@@ -61,7 +61,7 @@ struct ChainFrame {
   std::vector<Eigen::Matrix2d> point_cov;
   double noise_dn = 0;  // the frame's pixel noise, DN (ImageNoiseDn; 0 without an image)
   std::vector<FeaturePoint> features;  // the detector's points as it gave them (empty: none)
-  Pose initial;                            // the estimate chain's value going in (or acquisition's)
+  Pose initial;                        // the estimate chain's value going in (or acquisition's)
   FrameEstimate mvrp, pnp;
   bool has_estimate = true;  // false: no start and acquisition found nothing (no pose at all)
   bool acquisition_ran = false;

@@ -65,31 +65,65 @@ std::string ReadPointsCsv(const std::string& path, int n_frames,
   points->clear();
   std::vector<std::string> lines;
   if (std::string err = ReadInputLines(path, 256u << 20, &lines); !err.empty()) return err;
-  const char* keys[4] = {"frame", "u", "v", "score"};
+  // The columns: by the header when there is one, else by their count (3, 4 or 6).
+  std::vector<std::string> names;
+  const auto positional = [](size_t n) -> std::vector<std::string> {
+    if (n == 3) return {"frame", "u", "v"};
+    if (n == 4) return {"frame", "u", "v", "score"};
+    if (n == 6) return {"frame", "u", "v", "score", "sigma_u", "sigma_v"};
+    return {};
+  };
+  const char* kShapes =
+      "frame,u,v[,score][,sigma_u,sigma_v] (3, 4 or 6 columns; a header may name 5: "
+      "frame,u,v,sigma_u,sigma_v)";
   for (size_t i = 0; i < lines.size(); ++i) {
     const int ln = static_cast<int>(i) + 1;
     const std::string& line = lines[i];
     if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
     const auto fields = SplitCsv(line);
-    if (fields[0].text == "frame" && points->empty()) continue;  // a header
-    if (fields.size() < 3 || fields.size() > 4)
-      return Located(
-          path, ln, 1,
-          "expected 3 or 4 columns (frame,u,v[,score]), got " + std::to_string(fields.size()));
+    if (fields[0].text == "frame" && points->empty() && names.empty()) {  // a header
+      std::string shape;
+      for (const auto& f : fields) shape += (shape.empty() ? "" : ",") + f.text;
+      for (const char* ok : {"frame,u,v", "frame,u,v,score", "frame,u,v,score,sigma_u,sigma_v",
+                             "frame,u,v,sigma_u,sigma_v"})
+        if (shape == ok)
+          for (const auto& f : fields) names.push_back(f.text);
+      if (names.empty()) return Located(path, ln, 1, std::string("expected the header ") + kShapes);
+      continue;
+    }
+    // With a header, a row may leave out trailing columns (a missing score is 0; points without
+    // both sigmas leave the frame's points without covariances).
+    std::vector<std::string> cols = names.empty() ? positional(fields.size()) : names;
+    if (!names.empty() && fields.size() >= 3 && fields.size() < cols.size())
+      cols.resize(fields.size());
+    if (cols.empty() || cols.size() != fields.size())
+      return Located(path, ln, 1,
+                     "expected " +
+                         (names.empty() ? std::string(kShapes)
+                                        : std::to_string(names.size()) + " columns as the header") +
+                         ", got " + std::to_string(fields.size()));
     long frame = 0;
     if (!ParseWhole(fields[0].text, &frame) || frame >= n_frames)
       return Located(path, ln, fields[0].column,
                      "frame: expected a frame number within 0.." + std::to_string(n_frames - 1) +
                          ", got '" + fields[0].text + "'");
     ExternalPoint p;
-    double v[3] = {0, 0, 0};
-    for (size_t k = 1; k < fields.size(); ++k)
-      if (!ParseDecimal(fields[k].text, &v[k - 1]))
-        return Located(
-            path, ln, fields[k].column,
-            std::string(keys[k]) + ": expected a finite number, got '" + fields[k].text + "'");
-    p.uv = Eigen::Vector2d(v[0], v[1]);
-    p.score = v[2];
+    for (size_t k = 1; k < fields.size(); ++k) {
+      double v = 0;
+      if (!ParseDecimal(fields[k].text, &v))
+        return Located(path, ln, fields[k].column,
+                       cols[k] + ": expected a finite number, got '" + fields[k].text + "'");
+      const bool sigma = cols[k] == "sigma_u" || cols[k] == "sigma_v";
+      if (sigma && !(v > 0 && v <= 1000))
+        return Located(path, ln, fields[k].column,
+                       cols[k] + ": expected a standard deviation in (0, 1000] px, got '" +
+                           fields[k].text + "'");
+      if (cols[k] == "u") p.uv.x() = v;
+      if (cols[k] == "v") p.uv.y() = v;
+      if (cols[k] == "score") p.score = v;
+      if (cols[k] == "sigma_u") p.sigma_u = v;
+      if (cols[k] == "sigma_v") p.sigma_v = v;
+    }
     (*points)[static_cast<int>(frame)].push_back(p);
   }
   return "";
@@ -172,9 +206,16 @@ bool PointsSource::Next(SourceFrame* f, std::string* error) {
   f->crb = CrbUnitSigma(scene_, f->truth_pose, f->truth);
   f->has_points = true;
   f->points.clear();
+  f->point_cov.clear();
   if (auto it = points_.find(f->index); it != points_.end())
     for (const auto& p : it->second)
-      if (p.score >= min_score_) f->points.push_back(p.uv);
+      if (p.score >= min_score_) {
+        f->points.push_back(p.uv);
+        if (p.sigma_u > 0)
+          f->point_cov.push_back(
+              Eigen::Vector2d(p.sigma_u * p.sigma_u, p.sigma_v * p.sigma_v).asDiagonal());
+      }
+  if (f->point_cov.size() != f->points.size()) f->point_cov.clear();  // without sigma columns
   return true;
 }
 

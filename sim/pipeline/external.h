@@ -20,9 +20,14 @@ namespace mvrp {
 struct ExternalPoint {
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();
   double score = 0;  // the detector's own (0 when the column is absent)
+  // Per-axis standard deviations, px (sigma_u, sigma_v columns; 0 when absent: the detector's
+  // sigma_px for every point).
+  double sigma_u = 0, sigma_v = 0;
 };
 
-// Reads a points CSV for a scene of n_frames frames into points[frame]. "" on success, else
+// Reads a points CSV for a scene of n_frames frames into points[frame]: frame,u,v[,score]
+// [,sigma_u,sigma_v] (3, 4 or 6 columns, or as a header names them; frame,u,v,sigma_u,sigma_v
+// with a header). "" on success, else
 // "FILE:LINE:COL: KEY: expected ..., got ..." (frames outside 0..n_frames-1 are errors).
 std::string ReadPointsCsv(const std::string& path, int n_frames,
                           std::map<int, std::vector<ExternalPoint>>* points);

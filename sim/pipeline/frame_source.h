@@ -34,7 +34,7 @@ struct SourceFrame {
   std::string bad;    // "" when usable, else why not (the chains carry their estimate over it)
   cv::Mat v;          // the V channel (§3); empty when the points are given
   bool has_points = false;
-  std::vector<Eigen::Vector2d> points;  // the given points (pixels), when has_points
+  std::vector<Eigen::Vector2d> points;     // the given points (pixels), when has_points
   std::vector<Eigen::Matrix2d> point_cov;  // their covariances (px²), when given; else empty
   bool has_truth = false;
   Pose truth_pose;                 // the tanker in the UAV frame, when has_truth

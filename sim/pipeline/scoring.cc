@@ -52,8 +52,8 @@ void ScoreIntegrity(const FrameEstimate& e, const MvrpOptions& o, FrameRow* r) {
 }  // namespace
 
 const char* PointsCsvHeader() {
-  return "frame,detector,point,u,v,cov_uu,cov_uv,cov_vv,fit_uu,fit_uv,fit_vv,radius_px,"
-         "contrast_dn,noise_dn,beacon,err_u,err_v,paired\n";
+  return "frame,detector,point,u,v,cov_uu,cov_uv,cov_vv,fit_uu,fit_uv,fit_vv,fit_excess,"
+         "radius_px,contrast_dn,noise_dn,beacon,err_u,err_v,paired\n";
 }
 
 namespace {
@@ -74,10 +74,10 @@ void AppendPointsCsv(const SourceFrame& in, const DetectorChain& chain, const Ch
     const Eigen::Matrix2d c = i < cf.point_cov.size() ? cf.point_cov[i] : Eigen::Matrix2d::Zero();
     FeaturePoint fp;
     if (i < cf.features.size()) fp = cf.features[i];
-    AppendFormat(out, "%d,%s,%zu,%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.3f,%.1f,%.3f,%d,",
+    AppendFormat(out, "%d,%s,%zu,%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4f,%.3f,%.1f,%.3f,%d,",
                  in.index, chain.name().c_str(), i, uv.x(), uv.y(), c(0, 0), c(0, 1), c(1, 1),
-                 fp.fit_uu, fp.fit_uv, fp.fit_vv, fp.light_radius_px, fp.light_contrast,
-                 cf.noise_dn, beacon);
+                 fp.fit_uu, fp.fit_uv, fp.fit_vv, fp.fit_excess, fp.light_radius_px,
+                 fp.light_contrast, cf.noise_dn, beacon);
     if (beacon >= 0)
       AppendFormat(out, "%.4f,%.4f", uv.x() - in.truth[beacon].uv.x(),
                    uv.y() - in.truth[beacon].uv.y());

@@ -81,7 +81,6 @@ struct ChainFrame;
 // integrity columns scored against the frame's truth; options: the scene's estimator options (T1
 // is the inlier radius of the measured pixel error; the chain's sigma_px replaces theirs).
 void AppendFrameRows(const SourceFrame& in, const DetectorChain& chain, const ChainFrame& cf,
-                     const MvrpOptions& options, std::vector<FrameRow>* out,
-                     bool points = false);
+                     const MvrpOptions& options, std::vector<FrameRow>* out, bool points = false);
 
 }  // namespace mvrp

@@ -5,9 +5,22 @@
 #include <map>
 #include <sstream>
 
+#include "estimator/integrity.h"
 #include "util/format.h"
 
 namespace mvrp {
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const size_t k = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  if (v.size() % 2) return v[k];
+  const double hi = v[k];
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k)));
+}
+
+}  // namespace
 
 namespace {
 
@@ -79,6 +92,14 @@ void SummaryAccumulator::Add(const FrameRow& r) {
   s.misleading += r.misleading;
   s.excluded += !r.excluded.empty();
   if (ok && r.has_covariance) s.mean_nees_ok += r.nees;
+  if (r.chi2_dof > 0 && r.has_estimate) {
+    ++s.tests;
+    s.alarms += r.alarm;
+  }
+  if (ok && r.has_covariance) {
+    if (r.pos_error_m > 0) g.pl_ratio_pos.push_back(r.pl_pos_m / r.pos_error_m);
+    if (r.att_error_deg > 0) g.pl_ratio_att.push_back(r.pl_att_deg / r.att_error_deg);
+  }
   if (r.has_covariance) {
     s.mean_pl_pos_m += r.pl_pos_m;
     s.mean_pl_att_deg += r.pl_att_deg;
@@ -125,6 +146,13 @@ std::vector<SummaryRow> SummaryAccumulator::Rows() const {
     s.hmi_share = s.ok > 0 ? static_cast<double>(s.hmi) / s.ok : 0.0;
     s.misleading_share = s.ok > 0 ? static_cast<double>(s.misleading) / s.ok : 0.0;
     s.mean_nees_ok /= std::max(1, s.ok);
+    if (s.ok > 0) {
+      s.nees_band_lo = ChiSquareQuantile(0.025, 6 * s.ok) / s.ok;
+      s.nees_band_hi = ChiSquareQuantile(0.975, 6 * s.ok) / s.ok;
+    }
+    s.alarm_rate = s.tests > 0 ? static_cast<double>(s.alarms) / s.tests : 0.0;
+    s.pl_ratio_median_pos = Median(g.pl_ratio_pos);
+    s.pl_ratio_median_att = Median(g.pl_ratio_att);
     s.mean_pl_pos_m /= std::max(1, g.pl_n);
     s.mean_pl_att_deg /= std::max(1, g.pl_n);
     // 2-D distances: E[d^2] = 2 sigma^2 for an isotropic per-axis sigma.
@@ -154,6 +182,8 @@ const PaperRow kPaperRows[] = {{"harris", 93.4, 0.90, {0.01, 0.25, 0.15, 0.15, 0
 
 bool IsPaperScene(const Scene& s) { return s.name == "paper"; }
 
+double FalseAlarm(const Scene& scene) { return EstimatorOptions(scene).monitor.false_alarm; }
+
 }  // namespace
 
 std::string SummaryCsv(const Scene& scene, const std::vector<SummaryRow>& summary) {
@@ -164,7 +194,8 @@ std::string SummaryCsv(const Scene& scene, const std::vector<SummaryRow>& summar
       "misleading,misleading_share,mean_pl_pos_m,mean_pl_att_deg,mean_nees_ok,excluded_frames,"
       "first_ok_frame,frames_to_first_ok,availability_after_first_ok,outages,outages_"
       "unrecovered,reacq_latency_mean,reacq_latency_max,acquired,wrong_locks,acquisition_runs,"
-      "t_acq_median_ms,t_acq_p99_ms\n";
+      "t_acq_median_ms,t_acq_p99_ms,nees_band_lo,nees_band_hi,tests,alarms,alarm_rate,false_"
+      "alarm,pl_ratio_median_pos,pl_ratio_median_att\n";
   for (const auto& s : summary) {
     const auto& e = s.mean_abs_error;
     const auto& c = s.crb_mean_abs;
@@ -185,18 +216,41 @@ std::string SummaryCsv(const Scene& scene, const std::vector<SummaryRow>& summar
                  s.frames_to_first_ok, s.availability_after_first_ok, s.outages,
                  s.outages_unrecovered, s.reacq_latency_mean, s.reacq_latency_max, s.acquired,
                  s.wrong_locks, s.acquisition_runs, s.t_acq_median_ms, s.t_acq_p99_ms);
+    out.back() = ',';
+    AppendFormat(&out, "%.3f,%.3f,%d,%d,%.5f,%g,%.3f,%.3f\n", s.nees_band_lo, s.nees_band_hi,
+                 s.tests, s.alarms, s.alarm_rate, FalseAlarm(scene), s.pl_ratio_median_pos,
+                 s.pl_ratio_median_att);
   }
   if (IsPaperScene(scene))
     for (const auto& p : kPaperRows) {
       AppendFormat(&out,
                    "%s,paper,71,%.4f,,,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,,,,,,,,,,,,,,,,,,,,,,,"
-                   ",,,,,,,,,,,,\n",
+                   ",,,,,,,,,,,,,,,,,,,,\n",
                    p.detector, p.t_fe_ms, p.n_miss, p.e[0], p.e[1], p.e[2], p.e[3], p.e[4], p.e[5]);
     }
   return out;
 }
 
 namespace {
+
+// The consistency section of summary.md (issue 20).
+void AppendConsistencyMarkdown(const std::vector<SummaryRow>& summary, double false_alarm,
+                               std::ostringstream& md) {
+  md << "\n## Consistency (estimator/integrity.h)\n\n"
+        "NEES over the `ok` frames against its expected 6 and the 95 % band of a mean of that many "
+        "chi2(6) values; the residual test's alarms (the test of all the pairs failed, before any "
+        "exclusion) among the frames with a test, against the design rate "
+     << Fmt("%g", false_alarm)
+     << "; the median over the `ok` frames of the protection level over the true error.\n\n"
+        "| detector | estimator | ok | NEES | 95 % band | alarms | rate | PL/error pos | "
+        "PL/error att |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : summary)
+    md << "| " << s.detector << " | " << ToString(s.estimator) << " | " << s.ok << " | "
+       << Fmt("%.2f", s.mean_nees_ok) << " | " << Fmt("%.2f", s.nees_band_lo) << "–"
+       << Fmt("%.2f", s.nees_band_hi) << " | " << s.alarms << " of " << s.tests << " | "
+       << Fmt("%.4f", s.alarm_rate) << " | " << Fmt("%.1f", s.pl_ratio_median_pos) << " | "
+       << Fmt("%.1f", s.pl_ratio_median_att) << " |\n";
+}
 
 // The acquisition section of summary.md.
 void AppendAcquisitionMarkdown(const std::vector<SummaryRow>& summary, std::ostringstream& md) {
@@ -274,6 +328,7 @@ std::string SummaryMarkdown(const Scene& scene, const std::vector<SummaryRow>& s
        << " | " << Fmt("%.3f", s.mean_pl_att_deg) << " | " << Fmt("%.1f", s.mean_nees_ok) << " | "
        << s.excluded << " |\n";
   }
+  AppendConsistencyMarkdown(summary, FalseAlarm(scene), md);
   AppendAcquisitionMarkdown(summary, md);
   md << "\n## Cramér–Rao bound at each detector's measured pixel error\n\n"
         "Mean over frames of sqrt(2/pi)·sigma_i, the expected |e| of an efficient estimator, where "

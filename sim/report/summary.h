@@ -45,6 +45,15 @@ struct SummaryRow {
   int reacq_latency_max = 0;
   int acquired = 0, wrong_locks = 0, acquisition_runs = 0;
   double t_acq_median_ms = 0, t_acq_p99_ms = 0;
+  // Consistency (issue 20): the mean NEES of the `ok` frames against its expected value 6 and the
+  // central 95 % band of a mean of `ok` chi2(6) values (chi2inv_{6n}(0.025, 0.975) / n); the
+  // residual test's alarms (the test of all the pairs failed) among the frames with a test
+  // (dof > 0), against the design rate false_alarm; the median over the `ok` frames of the
+  // protection level over the true error (position and attitude; errors of 0 left out).
+  double nees_band_lo = 0, nees_band_hi = 0;
+  int tests = 0, alarms = 0;
+  double alarm_rate = 0;
+  double pl_ratio_median_pos = 0, pl_ratio_median_att = 0;
 };
 // Rows added one at a time (a streamed run keeps only this); Rows() gives the means so far, in the
 // order the (detector, estimator) pairs first came.
@@ -63,6 +72,7 @@ class SummaryAccumulator {
     bool in_outage = false, waiting = false;  // an outage; its end seen, no ok yet
     int latency = 0, latency_sum = 0, recovered = 0;
     std::vector<double> t_acq;
+    std::vector<double> pl_ratio_pos, pl_ratio_att;  // over the ok frames
   };
   std::vector<SummaryRow> rows_;
   std::vector<Group> groups_;

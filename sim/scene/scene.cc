@@ -925,8 +925,8 @@ void ReadErrorModels(MapReader& root, Scene* s) {
   try {
     file = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw SceneError(Where(s->error_models_file, e.mark) + ": malformed YAML: " +
-                     ShownText(e.msg, 200));
+    throw SceneError(Where(s->error_models_file, e.mark) +
+                     ": malformed YAML: " + ShownText(e.msg, 200));
   }
   MapReader models(s->error_models_file, file, "");
   const auto names = DetectorNames();

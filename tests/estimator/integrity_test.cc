@@ -111,6 +111,101 @@ TEST(Integrity, FaultFreeNoiseRarelyFailsAndStaysWithinTheProtectionLevels) {
   EXPECT_NEAR(chi2_sum / trials, 8.0, 0.5);  // E[chi2(8)] = 8
 }
 
+// The LM re-solve with per-point covariances (whitenings).
+SubsetSolver WeightedSolver(const std::vector<Eigen::Vector2d>& uv, const PointWhitenings& w) {
+  return [uv, w](const std::vector<Match>& subset, Pose* p) {
+    Pose next = *p;
+    if (!SolveLmPose(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, subset, *p, {}, &next,
+                     nullptr, &w))
+      return false;
+    *p = next;
+    return true;
+  };
+}
+
+// Per-point covariances of sigma² I give the sigma_px test and covariance; anisotropic ones give
+// the statistic sum r^T C^-1 r computed here from the residuals.
+TEST(Integrity, WhitenedResidualsAndCovariance) {
+  std::mt19937 rng(5);
+  const auto uv = testing::AddNoise(ProjectBeacons(Contact(), PaperBeacons()), 0.4, &rng);
+  IntegrityOptions o;
+  o.sigma_px = 0.4;
+  Pose est = Contact();
+  ASSERT_TRUE(LmSolver(uv)(AllPairs(7), &est));
+  const IntegrityResult plain =
+      EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, AllPairs(7), est, o);
+  const PointCovariances iso(7, 0.16 * Eigen::Matrix2d::Identity());
+  const PointWhitenings w_iso = WhitenPoints(iso, 1.0);
+  const IntegrityResult same = EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv,
+                                                 AllPairs(7), est, o, &w_iso);
+  EXPECT_NEAR(same.chi2, plain.chi2, 1e-9 * plain.chi2);
+  EXPECT_LT((same.cov - plain.cov).norm(), 1e-9 * plain.cov.norm());
+  EXPECT_NEAR(same.pl_pos_m, plain.pl_pos_m, 1e-9);
+
+  PointCovariances aniso;
+  for (int i = 0; i < 7; ++i) {
+    Eigen::Matrix2d c;
+    c << 0.04 * (i + 1), 0.01 * i, 0.01 * i, 0.09;
+    aniso.push_back(c);
+  }
+  const PointWhitenings w = WhitenPoints(aniso, 1.0);
+  Pose west = Contact();
+  ASSERT_TRUE(WeightedSolver(uv, w)(AllPairs(7), &west));
+  const IntegrityResult r = EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv,
+                                              AllPairs(7), west, o, &w);
+  const auto proj = ProjectBeacons(west, PaperBeacons());
+  double t = 0;
+  for (int i = 0; i < 7; ++i) {
+    const Eigen::Vector2d e = proj[i] - uv[i];
+    t += e.dot(aniso[i].inverse() * e);
+  }
+  EXPECT_NEAR(r.chi2, t, 1e-9 * t);
+  // The weighted solution is the minimum of that statistic: the unweighted one scores higher.
+  const IntegrityResult at_plain =
+      EvaluateIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, AllPairs(7), est, o, &w);
+  EXPECT_LT(r.chi2, at_plain.chi2);
+}
+
+// After exclusion the protection level covers the case that the wrong pair was excluded: over
+// faults of 1.5 to 4 sigma on a random beacon with noise, every exclusion that removed another
+// beacon than the faulty one is either not passed or has its true error within the protection
+// level, and some of those errors exceed the chosen subset's own fault-free level (which alone
+// would have been an HMI).
+TEST(Integrity, AWrongExclusionIsStillBounded) {
+  const double sigma = 1.0;
+  IntegrityOptions o;
+  o.sigma_px = sigma;
+  o.alert_limit_m = 1e9;
+  o.alert_limit_deg = 1e9;
+  o.fault_pl = false;  // the bound after exclusion alone
+  std::mt19937 rng(21);
+  std::uniform_int_distribution<int> which(0, 6);
+  std::uniform_real_distribution<double> size(1.5, 4.0), angle(0, 2 * kPi);
+  int wrong = 0, wrong_beyond_own = 0, wrong_beyond_pl = 0, exclusions = 0;
+  for (int t = 0; t < 3000; ++t) {
+    auto uv = testing::AddNoise(ProjectBeacons(Contact(), PaperBeacons()), sigma, &rng);
+    const int k = which(rng);
+    const double a = angle(rng), m = size(rng) * sigma;
+    uv[k] += m * Eigen::Vector2d(std::cos(a), std::sin(a));
+    std::vector<Match> pairs = AllPairs(7);
+    Pose est = Contact();
+    ASSERT_TRUE(LmSolver(uv)(pairs, &est));
+    const IntegrityResult r = CheckIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, o,
+                                             LmSolver(uv), &pairs, &est);
+    if (r.excluded.empty() || r.verdict != IntegrityVerdict::kPassed) continue;
+    ++exclusions;
+    if (r.excluded[0].beacon == k) continue;
+    ++wrong;
+    const double e = PositionError(est, Contact());
+    wrong_beyond_own += e > r.pl_pos_fault_free_m;
+    wrong_beyond_pl += e > r.pl_pos_m;
+  }
+  EXPECT_GT(exclusions, 100);
+  EXPECT_GT(wrong, 10) << "the case this bound is for must occur";
+  EXPECT_GT(wrong_beyond_own, 0) << "the subset's own level alone would not have held";
+  EXPECT_LE(wrong_beyond_pl, wrong / 100) << "of " << wrong;
+}
+
 // One wrong correspondence: beacon 3's point belongs elsewhere (12 px off). The test fails, the
 // exclusion removes exactly that pair, and the re-solved pose is the truth's.
 TEST(Integrity, WrongCorrespondenceIsDetectedAndExcluded) {
@@ -178,29 +273,38 @@ TEST(Integrity, BiasedPointThroughTheEstimator) {
 
 // A symmetric pair of wrong points: the mirror beacons 4 and 5 both 3 px outward (as a rim
 // detection on both sides would be). Leaving out one pair cannot pass; leaving out the mirror
-// pair recovers the truth.
+// pair recovers the truth. At sigma 0.3 px another mirror pair's subset passes too, 2 m away: the
+// data admit both, so the bound after exclusion (integrity.h) makes the frame unavailable; at 0.1
+// px only the right subset passes and the frame is ok.
 TEST(Integrity, SymmetricPairOfWrongPointsIsExcludedTogether) {
-  IntegrityOptions o;
-  o.sigma_px = 0.3;
-  auto uv = ProjectBeacons(Contact(), PaperBeacons());
-  const double du = uv[4].x() > uv[5].x() ? 3 : -3;
-  uv[4].x() += du;
-  uv[5].x() -= du;
-  std::vector<Match> pairs = AllPairs(7);
-  Pose est = Contact();
-  ASSERT_TRUE(LmSolver(uv)(pairs, &est));
-  const IntegrityResult r = CheckIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, o,
-                                           LmSolver(uv), &pairs, &est);
-  EXPECT_EQ(r.verdict, IntegrityVerdict::kPassed);
-  ASSERT_EQ(r.excluded.size(), 2u);
-  EXPECT_EQ(r.excluded[0].beacon, 4);
-  EXPECT_EQ(r.excluded[1].beacon, 5);
-  EXPECT_EQ(r.subsets_tried, 7 + 3) << "every single, then the three mirror pairs";
-  EXPECT_LT(testing::MaxError(est, Contact()), 1e-6);
+  for (double sigma : {0.3, 0.1}) {
+    IntegrityOptions o;
+    o.sigma_px = sigma;
+    auto uv = ProjectBeacons(Contact(), PaperBeacons());
+    const double du = uv[4].x() > uv[5].x() ? 3 : -3;
+    uv[4].x() += du;
+    uv[5].x() -= du;
+    std::vector<Match> pairs = AllPairs(7);
+    Pose est = Contact();
+    ASSERT_TRUE(LmSolver(uv)(pairs, &est));
+    const IntegrityResult r = CheckIntegrity(PaperCamera(), kPaperPitchDeg, PaperBeacons(), uv, o,
+                                             LmSolver(uv), &pairs, &est);
+    ASSERT_EQ(r.excluded.size(), 2u);
+    EXPECT_EQ(r.excluded[0].beacon, 4);
+    EXPECT_EQ(r.excluded[1].beacon, 5);
+    EXPECT_EQ(r.subsets_tried, 7 + 3) << "every single, then the three mirror pairs";
+    EXPECT_LT(testing::MaxError(est, Contact()), 1e-6);
+    if (sigma == 0.3) {
+      EXPECT_EQ(r.exclusion_candidates, 2);
+      EXPECT_GT(r.pl_pos_m, o.alert_limit_m);
+      EXPECT_EQ(r.verdict, IntegrityVerdict::kUnavailable);
+    } else {
+      EXPECT_EQ(r.exclusion_candidates, 1);
+      EXPECT_EQ(r.verdict, IntegrityVerdict::kPassed);
+    }
+  }
 }
 
-// Three pairs: 2N - 6 = 0, nothing can be checked, never ok, however wrong (the paper's rule
-// calls it ok).
 TEST(Integrity, ThreePairsAreUnchecked) {
   const auto all = ProjectBeacons(Contact(), PaperBeacons());
   std::vector<Eigen::Vector2d> three = {all[0], all[4], all[5]};

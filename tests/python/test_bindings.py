@@ -63,10 +63,14 @@ def test_detect_and_estimate_reproduce_the_sweep_s_first_frame(scene, tmp_path):
     with open(out / "frames.csv") as f:
         rows = {r["estimator"]: r for r in csv.DictReader(f)}
     image, _ = mvrp.render(scene, 0)
-    points = mvrp.detect("harris", mvrp.v_channel(image), scene.detector_options("harris"))
+    points, cov = mvrp.detect("harris", mvrp.v_channel(image), scene.detector_options("harris"),
+                              with_covariance=True)
     assert points.shape == (int(rows["mvrp"]["n_extracted"]), 2)
+    assert cov.shape == (len(points), 2, 2) and (cov[:, 0, 0] > 0).all()
+    with pytest.raises(ValueError, match="covariances"):
+        mvrp.estimate(scene, points, scene.prior(0), covariances=cov[:-1])
     for estimator in ("mvrp", "solvepnp"):
-        r = mvrp.estimate(scene, points, scene.prior(0), estimator=estimator)
+        r = mvrp.estimate(scene, points, scene.prior(0), estimator=estimator, covariances=cov)
         want = rows[estimator]
         assert r["status"] == want["status"]
         assert r["n_matched"] == int(want["n_matched"])

@@ -20,6 +20,7 @@ struct Tolerance {
   double n_miss;
   double e[6];
   double min_share_ok, max_hmi, max_misleading, max_pl_pos_m, max_pl_att_deg;
+  double min_nees, max_nees, max_alarms;  // the consistency of the ok frames (issue 20)
 };
 
 std::map<std::string, Tolerance> ReadTolerances(const std::string& path) {
@@ -40,7 +41,7 @@ std::map<std::string, Tolerance> ReadTolerances(const std::string& path) {
       e = std::stod(cell);
     }
     for (double* v : {&tol.min_share_ok, &tol.max_hmi, &tol.max_misleading, &tol.max_pl_pos_m,
-                      &tol.max_pl_att_deg}) {
+                      &tol.max_pl_att_deg, &tol.min_nees, &tol.max_nees, &tol.max_alarms}) {
       std::getline(ss, cell, ',');
       *v = std::stod(cell);
     }
@@ -54,9 +55,9 @@ TEST(SweepRegression, PaperEvery5thFrameWithinCommittedTolerances) {
   ASSERT_EQ(LoadScene(std::string(MVRP_SOURCE_DIR) + "/scenes/paper.yaml", &scene), "");
   const auto tolerances =
       ReadTolerances(std::string(MVRP_SOURCE_DIR) + "/tests/regression/tolerances.csv");
-  ASSERT_EQ(tolerances.size(), 4u);
+  ASSERT_EQ(tolerances.size(), 5u);
   SweepConfig config;
-  config.detectors = {"harris", "susan", "fast", "oracle"};
+  config.detectors = {"harris", "susan", "fast", "harris+fit", "oracle"};
   ASSERT_EQ(ParseFrameRange("0:70:5", static_cast<int>(scene.trajectory.size()), &config.frames),
             "");
   SweepResult result;
@@ -82,9 +83,17 @@ TEST(SweepRegression, PaperEvery5thFrameWithinCommittedTolerances) {
     EXPECT_LE(s.misleading, it->second.max_misleading) << integrity.str();
     EXPECT_LE(s.mean_pl_pos_m, it->second.max_pl_pos_m) << integrity.str();
     EXPECT_LE(s.mean_pl_att_deg, it->second.max_pl_att_deg) << integrity.str();
+    std::ostringstream consistency;
+    consistency << s.detector << " measured: mean NEES " << s.mean_nees_ok << " of " << s.ok
+                << " ok frames, alarms " << s.alarms << " of " << s.tests;
+    if (s.ok > 0) {
+      EXPECT_GE(s.mean_nees_ok, it->second.min_nees) << consistency.str();
+      EXPECT_LE(s.mean_nees_ok, it->second.max_nees) << consistency.str();
+    }
+    EXPECT_LE(s.alarms, it->second.max_alarms) << consistency.str();
     ++checked;
   }
-  EXPECT_EQ(checked, 4);
+  EXPECT_EQ(checked, 5);
 }
 
 // The textured tanker: near contact (frames 60-70) the hull's panel corners lie a few

@@ -50,11 +50,34 @@ TEST(PointsCsv, ErrorsNameFileLineColumnAndKey) {
   EXPECT_EQ(ReadPointsCsv(b, 5, &pts),
             b + ":1:1: frame: expected a frame number within 0..4, got '9'");
   const std::string c = WriteTemp("bad_cols.csv", "1,2\n");
-  EXPECT_NE(ReadPointsCsv(c, 5, &pts).find(c + ":1:1: expected 3 or 4 columns"), std::string::npos);
+  EXPECT_NE(
+      ReadPointsCsv(c, 5, &pts).find(c + ":1:1: expected frame,u,v[,score][,sigma_u,sigma_v]"),
+      std::string::npos);
+  const std::string e = WriteTemp("bad_sigma.csv", "frame,u,v,sigma_u,sigma_v\n0,1,2,0.5,0\n");
+  EXPECT_EQ(ReadPointsCsv(e, 5, &pts),
+            e + ":2:11: sigma_v: expected a standard deviation in (0, 1000] px, got '0'");
+  const std::string h = WriteTemp("bad_header.csv", "frame,u,v,sigma\n0,1,2,3\n");
+  EXPECT_NE(ReadPointsCsv(h, 5, &pts).find(h + ":1:1: expected the header"), std::string::npos);
   const std::string d = WriteTemp("nan.csv", "1,2,nan\n");
   EXPECT_EQ(ReadPointsCsv(d, 5, &pts), d + ":1:5: v: expected a finite number, got 'nan'");
   EXPECT_NE(ReadPointsCsv("/nonexistent/p.csv", 5, &pts).find("/nonexistent/p.csv: cannot read"),
             std::string::npos);
+}
+
+// Per-point standard deviations by header or by position (6 columns).
+TEST(PointsCsv, SigmaColumns) {
+  std::map<int, std::vector<ExternalPoint>> pts;
+  const std::string a = WriteTemp("sig5.csv", "frame,u,v,sigma_u,sigma_v\n1,10,20,0.5,0.25\n");
+  ASSERT_EQ(ReadPointsCsv(a, 5, &pts), "");
+  ASSERT_EQ(pts[1].size(), 1u);
+  EXPECT_EQ(pts[1][0].uv, Eigen::Vector2d(10, 20));
+  EXPECT_EQ(pts[1][0].sigma_u, 0.5);
+  EXPECT_EQ(pts[1][0].sigma_v, 0.25);
+  EXPECT_EQ(pts[1][0].score, 0);
+  const std::string b = WriteTemp("sig6.csv", "2,10,20,7,0.5,0.25\n");
+  ASSERT_EQ(ReadPointsCsv(b, 5, &pts), "");
+  EXPECT_EQ(pts[2][0].score, 7);
+  EXPECT_EQ(pts[2][0].sigma_v, 0.25);
 }
 
 TEST(VisibilityCsv, NeedsEveryBeaconOfEachFrameAndTheFramesAsked) {
@@ -89,7 +112,7 @@ TEST(EstimateExternal, BuiltInDetectorsPointsGiveTheSweepsRows) {
   ASSERT_TRUE(renderer) << err;
   auto detector = CreateDetector("harris", DetectorParamsFor(scene, "harris"), &err, nullptr);
   ASSERT_TRUE(detector) << err;
-  std::string csv = "frame,u,v,score\n";
+  std::string csv = "frame,u,v,score,sigma_u,sigma_v\n";  // the points' own uncertainty too
   Visibility visible;
   RenderedFrame frame;
   cv::Mat v;
@@ -99,9 +122,11 @@ TEST(EstimateExternal, BuiltInDetectorsPointsGiveTheSweepsRows) {
     renderer->Render(f, scene.trajectory[f], &frame);
     visible[f] = frame.beacon_visible;
     VChannel(frame.rgb, &v);
-    detector->Detect(v, &pts);
+    detector->Extract(v, ImageNoiseDn(v), &pts);
     for (const auto& p : pts) {
-      std::snprintf(line, sizeof line, "%d,%.9g,%.9g,%.9g\n", f, p.pt.x, p.pt.y, p.response);
+      ASSERT_EQ(p.cov_uv, 0.0f) << "harris' model is isotropic: two sigmas say all";
+      std::snprintf(line, sizeof line, "%d,%.9g,%.9g,%.9g,%.17g,%.17g\n", f, p.pt.x, p.pt.y,
+                    p.response, std::sqrt(double(p.cov_uu)), std::sqrt(double(p.cov_vv)));
       csv += line;
     }
   }
