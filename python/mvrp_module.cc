@@ -287,10 +287,11 @@ py::dict Estimate(const PyScene& s,
   // Per-point uncertainty: None, Nx2 per-axis sigmas (px) or Nx2x2 covariances (px²).
   PointCovariances cov;
   if (!covariances.is_none()) {
-    const auto c = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(covariances);
+    const auto c =
+        py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(covariances);
     const bool sigmas = c && c.ndim() == 2 && c.shape(0) == points.shape(0) && c.shape(1) == 2;
-    const bool full = c && c.ndim() == 3 && c.shape(0) == points.shape(0) && c.shape(1) == 2 &&
-                      c.shape(2) == 2;
+    const bool full =
+        c && c.ndim() == 3 && c.shape(0) == points.shape(0) && c.shape(1) == 2 && c.shape(2) == 2;
     if (!sigmas && !full)
       throw py::value_error(
           "covariances: expected None, Nx2 sigmas or Nx2x2 covariances for the N points");

@@ -941,9 +941,11 @@ def plot(out, tasks, order, groups, envelopes):
         for det in dets:
             ys = []
             for v in values:
-                errs = [np.mean([np.sqrt(sum(e ** 2 for e in abs_errors(r)[:3])) for r in rows])
+                errs = [np.mean([np.sqrt(sum(e ** 2 for e in abs_errors(r)[:3])) for r in rows
+                                 if r["x_est"]])  # rows without an estimate have no error
                         for c in order if settings[c].get(key) == v
-                        for rows in groups[c].get((det, "mvrp"), [])]
+                        for rows in groups[c].get((det, "mvrp"), [])
+                        if any(r["x_est"] for r in rows)]
                 ys.append(np.mean(errs) if errs else np.nan)
             ax.plot(range(len(values)), ys, "o-", label=det)
         ax.set_xticks(range(len(values)), values)

@@ -207,7 +207,10 @@ void Detector::Extract(const cv::Mat& v, double noise_dn, std::vector<FeaturePoi
     for (FeaturePoint& p : *out) p.cov_uu = p.cov_vv = s2, p.cov_uv = 0;
     return;
   }
-  AssignCovariances(v, noise_dn, model_, out);
+  // A base detector's points keep at least its former single sigma (point_uncertainty.h); a
+  // +fit stage's rejected fits have their own model.
+  const bool fit_stage = name().size() > 4 && name().compare(name().size() - 4, 4, "+fit") == 0;
+  AssignCovariances(v, noise_dn, model_, out, fit_stage ? 0.0 : DefaultSigmaPx(name()));
 }
 
 // sigma_px and the error model are every detector's: taken out here, the rest goes to the

@@ -120,7 +120,7 @@ ErrorModel DefaultErrorModel(const std::string& name) {
 }
 
 void AssignCovariances(const cv::Mat& v, double noise_dn, const ErrorModel& model,
-                       std::vector<FeaturePoint>* points) {
+                       std::vector<FeaturePoint>* points, double base_floor_px) {
   const double fit_scale2 = model.fit_scale * model.fit_scale;
   const double fit_floor2 = model.fit_floor_px * model.fit_floor_px;
   for (FeaturePoint& p : *points) {
@@ -142,7 +142,7 @@ void AssignCovariances(const cv::Mat& v, double noise_dn, const ErrorModel& mode
         model.noise_gain * noise_dn * std::max(r, 1.0) / std::max(light.contrast, 1.0);
     const double s2 = model.floor_px * model.floor_px +
                       (model.size_gain * r) * (model.size_gain * r) + noise * noise;
-    p.cov_uu = p.cov_vv = static_cast<float>(std::max(s2, weak2));
+    p.cov_uu = p.cov_vv = static_cast<float>(std::max({s2, weak2, base_floor_px * base_floor_px}));
     p.cov_uv = 0;
   }
 }

@@ -28,6 +28,10 @@
 //                         error, which is correlated over the window and so worth more than white
 //                         noise: fit_scale), and fit_floor the model error the residuals do not
 //                         show;
+//                         A base detector's points (not a +fit stage's rejected fits) keep at
+//                         least the name's DefaultSigmaPx (vision/detector.h: the single value
+//                         the integrity was calibrated with before, which covers the rim biases
+//                         of bloomed and saturated lights the model's radius does not see);
 //   either, when the light's contrast is under 3 sigma_n (not a light the image shows): at least
 //                         2 px per axis.
 // A detector given `sigma_px` ignores its model: every point gets sigma_px² I (the override).
@@ -67,7 +71,8 @@ ErrorModel DefaultErrorModel(const std::string& name);
 
 // Fills every point's covariance from the model: refined points (fit_uu > 0) from their fit, the
 // others from MeasureLight on v; noise_dn is the frame's (ImageNoiseDn).
+// base_floor_px: the least per-axis sigma of points that were not refined (0: none).
 void AssignCovariances(const cv::Mat& v, double noise_dn, const ErrorModel& model,
-                       std::vector<FeaturePoint>* points);
+                       std::vector<FeaturePoint>* points, double base_floor_px = 0);
 
 }  // namespace mvrp

@@ -120,10 +120,11 @@ TEST(SweepRegression, TexturedTankerApproachHasNoHmi) {
   const auto [hmi, misleading] = hmi_of(scene);
   EXPECT_EQ(hmi, 0);
   EXPECT_EQ(misleading, 0);
-  // Without them the same frames are HMI: the case this guards.
+  // Without them the same frames are HMI: the case this guards (4 rows with the per-point error
+  // models of issue 20, 10 with the single sigma_px before).
   Scene fault_free = scene;
   fault_free.estimator["fault_pl"] = 0;
-  EXPECT_GT(hmi_of(fault_free).first, 5);
+  EXPECT_GT(hmi_of(fault_free).first, 2);
 }
 
 }  // namespace
