@@ -33,6 +33,9 @@ import sys
 import numpy as np
 from scipy.optimize import minimize
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sweeplib import run_main  # noqa: E402
+
 TOOL = "calibrate.py"
 CHI2_2_999 = 13.815510557964274  # chi2inv_2(0.999)
 BASE_KEYS = ["model_floor_px", "model_size_gain", "model_noise_gain"]
@@ -238,8 +241,4 @@ def main():
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except KeyboardInterrupt:
-        print(f"{TOOL}: interrupted", file=sys.stderr)
-        sys.exit(130)
+    run_main(TOOL, main)

@@ -19,6 +19,9 @@ import sys
 import numpy as np
 from scipy.stats import beta, chi2
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sweeplib import run_main  # noqa: E402
+
 TOOL = "consistency.py"
 
 
@@ -122,8 +125,4 @@ def table(title, accs):
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except KeyboardInterrupt:
-        print(f"{TOOL}: interrupted", file=sys.stderr)
-        sys.exit(130)
+    run_main(TOOL, main)

@@ -80,6 +80,8 @@ mvrp_script_test(scripts.Campaign "python;slow" scripts/campaign_test.py $<TARGE
 mvrp_script_test(scripts.PsfFrames "python;slow" scripts/psf_frames_test.py $<TARGET_FILE:mvrp>)
 # Issue 23: campaign statistics that count what they measured (identical sweeps, n_eff, budget).
 mvrp_script_test(scripts.CampaignStats "python;slow" scripts/campaign_stats_test.py $<TARGET_FILE:mvrp>)
+# Issue 20: scripts/calibrate.py recovers known error models and writes a file scenes take.
+mvrp_script_test(scripts.Calibrate python scripts/calibrate_test.py $<TARGET_FILE:mvrp>)
 # Issue 10's promises through the real command line (signals, --force, disk full, drivers).
 mvrp_script_test(app.CliRobustness "cli;slow" app/cli_robustness_test.py $<TARGET_FILE:mvrp>)
 # Issue 14: labels, external points, compare, recorded frames, each against the sweep.

@@ -114,13 +114,8 @@ const SigmaEntry kDefaultSigmaPx[] = {
 }  // namespace
 
 double DefaultSigmaPx(const std::string& name) {
-  for (std::string n = name;;) {
-    for (const SigmaEntry& e : kDefaultSigmaPx)
-      if (n == e.name) return e.sigma_px;
-    const size_t plus = n.rfind('+');
-    if (plus == std::string::npos || plus == 0) return 1.0;
-    n.resize(plus);
-  }
+  const SigmaEntry* e = FindByName(kDefaultSigmaPx, name);
+  return e ? e->sigma_px : 1.0;
 }
 
 std::vector<std::string> DetectorNames() {

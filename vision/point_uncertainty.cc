@@ -110,13 +110,8 @@ const ModelEntry kDefaultModels[] = {
 }  // namespace
 
 ErrorModel DefaultErrorModel(const std::string& name) {
-  for (std::string n = name;;) {
-    for (const ModelEntry& e : kDefaultModels)
-      if (n == e.name) return e.model;
-    const size_t plus = n.rfind('+');
-    if (plus == std::string::npos || plus == 0) return ErrorModel();
-    n.resize(plus);
-  }
+  const ModelEntry* e = FindByName(kDefaultModels, name);
+  return e ? e->model : ErrorModel();
 }
 
 void AssignCovariances(const cv::Mat& v, double noise_dn, const ErrorModel& model,

@@ -65,6 +65,19 @@ struct ErrorModel {
   double fit_floor_px = 0.02;
 };
 
+// The entry of a per-name table (entries with a `name` member) for a detector name: the name
+// itself, else the name without its last "+stage", and so on; null when none matches.
+template <class Entry, size_t N>
+const Entry* FindByName(const Entry (&table)[N], std::string name) {
+  for (;;) {
+    for (const Entry& e : table)
+      if (name == e.name) return &e;
+    const size_t plus = name.rfind('+');
+    if (plus == std::string::npos || plus == 0) return nullptr;
+    name.resize(plus);
+  }
+}
+
 // The calibrated model of a registered name (a name not in the table falls back as
 // DefaultSigmaPx does: without its last "+stage", then a generic model).
 ErrorModel DefaultErrorModel(const std::string& name);
