@@ -299,6 +299,7 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
   };
   std::vector<Candidate> passing;
   // Re-solves without the pairs at the given indices; keeps the passing subset with the lowest T.
+  bool bound_only = false;  // a subset evaluated only for the bound, never chosen
   auto try_without = [&](std::initializer_list<int> drop) {
     std::vector<Match> subset, removed;
     for (int i = 0; i < n; ++i)
@@ -311,7 +312,7 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
         EvaluateIntegrity(K, pitch_deg, beacons_tanker, extracted, subset, p, options, whitenings);
     if (r.passed && r.has_covariance)
       passing.push_back({p, r.pl_pos_fault_free_m, r.pl_att_fault_free_deg});
-    if (!r.passed || (found && r.chi2 >= best.chi2)) return;
+    if (bound_only || !r.passed || (found && r.chi2 >= best.chi2)) return;
     found = true;
     best = std::move(r);
     best.excluded = std::move(removed);
@@ -319,7 +320,10 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
     best_pose = p;
   };
   for (int i = 0; i < n; ++i) try_without({i});
-  if (!found && n >= 6) {
+  // The mirror pairs: to exclude when no single pair does, and (when one did) so that the bound
+  // after exclusion also counts a mirror-pair fault whose subset passes.
+  bound_only = found;
+  if (n >= 6) {
     for (const auto& [bi, bj] : MirrorPairs(beacons_tanker)) {
       int ii = -1, jj = -1;
       for (int k = 0; k < n; ++k) {

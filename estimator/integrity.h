@@ -29,9 +29,10 @@
 //                probability 1 - false_alarm, but it need not be the one chosen (the lowest T), so
 //                    PL_b = max(PL_b(c, single-fault), max_{k passing} ||X_b(c) - X_b(k)|| +
 //                    PL_b(k))
-//                over every subset k that passed: two subsets that both explain the data but
-//                disagree give a large PL (unavailable), not an ok on the wrong one. The risk is
-//                integrity_risk + false_alarm.
+//                over every subset k that passed (with N >= 6 the mirror-pair subsets are
+//                evaluated for this even when a single exclusion passed): two subsets that both
+//                explain the data but disagree give a large PL (unavailable), not an ok on the
+//                wrong one. The risk is integrity_risk + false_alarm.
 //   per-point covariances (whitenings, imaging_model.h; vision/point_uncertainty.h): with them,
 //                every sum of squares above is of whitened residuals W_i r_i (T ~ chi2(2N - 6) as
 //                before), and P = (sum J_i^T W_i^T W_i J_i)^-1; sigma_px is not used.

@@ -297,13 +297,18 @@ py::dict Estimate(const PyScene& s,
           "covariances: expected None, Nx2 sigmas or Nx2x2 covariances for the N points");
     for (py::ssize_t i = 0; i < points.shape(0); ++i) {
       Eigen::Matrix2d m;
-      if (sigmas)
+      bool ok = true;
+      if (sigmas) {
         m << c.at(i, 0) * c.at(i, 0), 0, 0, c.at(i, 1) * c.at(i, 1);
-      else
+        ok = c.at(i, 0) > 0 && c.at(i, 1) > 0;
+      } else {
         m << c.at(i, 0, 0), c.at(i, 0, 1), c.at(i, 1, 0), c.at(i, 1, 1);
-      if (!m.allFinite() || !(m(0, 0) > 0) || !(m(1, 1) > 0) || !(m.determinant() > 0))
-        throw py::value_error("covariances: point " + std::to_string(i) +
-                              ": expected positive sigmas or a positive definite covariance");
+        ok = std::abs(m(0, 1) - m(1, 0)) <= 1e-9 * (std::abs(m(0, 0)) + std::abs(m(1, 1)));
+      }
+      if (!ok || !m.allFinite() || !(m(0, 0) > 0) || !(m(1, 1) > 0) || !(m.determinant() > 0))
+        throw py::value_error(
+            "covariances: point " + std::to_string(i) +
+            ": expected positive sigmas or a symmetric positive definite covariance");
       cov.push_back(m);
     }
   }

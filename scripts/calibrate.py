@@ -13,7 +13,8 @@ wrong match, not an error of the detector's). Per detector, by maximum likelihoo
   base model (points the +fit stage did not refine, and every point of a base detector)
       sigma² = floor² + (size_gain r)² + (noise_gain sigma_n max(r, 1) / max(contrast, 1))²
   fit model (refined points)   C = ((1 - x) + fit_scale² x) C_fit + fit_floor² I (x: fit_excess)
-  (either at least 2 px per axis where the contrast is under 3 times the frame's noise)
+  (either at least 2 px per axis where the contrast is under 3 times the frame's noise; a base
+  detector's points at least its sigma_px, read from `mvrp scene` with --mvrp, as the binary does)
 then, where more than --tail-share (0.002) of the whitened errors lie beyond chi2_2(0.999) = 13.8
 (errors are heavier-tailed than a Gaussian: merged or clipped lights, a fit caught by an edge),
 every term is scaled up by the factor c that brings that share down to it (the residual test and
@@ -37,6 +38,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from sweeplib import run_main  # noqa: E402
 
 TOOL = "calibrate.py"
+HEADER = ["frame", "detector", "point", "u", "v", "cov_uu", "cov_uv", "cov_vv", "fit_uu", "fit_uv",
+          "fit_vv", "fit_excess", "radius_px", "contrast_dn", "noise_dn", "beacon", "err_u",
+          "err_v", "paired"]
 CHI2_2_999 = 13.815510557964274  # chi2inv_2(0.999)
 BASE_KEYS = ["model_floor_px", "model_size_gain", "model_noise_gain"]
 FIT_KEYS = ["model_fit_scale", "model_fit_floor_px"]
@@ -62,7 +66,7 @@ def point_files(dirs):
     return files
 
 
-def read_points(files, detectors):
+def read_points(files, detectors, floors):
     """{detector: dict of numpy arrays} of the usable points."""
     cols = {k: [] for k in ("e_u", "e_v", "cov_uu", "cov_uv", "cov_vv", "fit_uu", "fit_uv",
                             "fit_vv", "fit_excess", "radius", "contrast", "noise")}
@@ -70,10 +74,12 @@ def read_points(files, detectors):
     for path in files:
         with open(path, newline="") as f:
             reader = csv.DictReader(f)
-            need = {"detector", "beacon", "paired", "err_u", "err_v", "fit_uu", "radius_px"}
+            need = set(HEADER)
             if not reader.fieldnames or not need <= set(reader.fieldnames):
                 fail(f"{path}: expected a points.csv header (mvrp sweep --points-csv)")
             for line, r in enumerate(reader, start=2):
+                if None in r.values() or None in r:
+                    fail(f"{path}:{line}: expected {len(reader.fieldnames)} columns as the header")
                 if r["beacon"] == "-1" or r["paired"] != r["beacon"] or r["cov_uu"] in ("0", ""):
                     continue
                 if detectors and r["detector"] not in detectors:
@@ -90,14 +96,33 @@ def read_points(files, detectors):
                     d["noise"].append(float(r["noise_dn"]))
                 except ValueError:
                     fail(f"{path}:{line}: expected numbers in the point's columns")
-    return {k: {c: np.array(v) for c, v in d.items()} for k, d in sorted(by.items())}
+    out = {k: {c: np.array(v) for c, v in d.items()} for k, d in sorted(by.items())}
+    for name, d in out.items():  # the binary's floor on a base detector's points
+        d["sigma_floor"] = np.full(len(d["e_u"]), floors.get(name, 0.0))
+    return out
+
+
+def sigma_floors(mvrp):
+    """A base detector's points keep at least its DefaultSigmaPx (vision/point_uncertainty.h): the
+    nominal sigma_px `mvrp scene` resolves for every detector; 0 for the +fit stages."""
+    import json
+    import subprocess
+    scene = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scenes",
+                         "paper.yaml")
+    try:
+        r = subprocess.run([mvrp, "scene", scene], capture_output=True, text=True)
+        detectors = json.loads(r.stdout)["detectors"]
+    except (OSError, ValueError, KeyError) as e:
+        fail(f"--mvrp {mvrp}: cannot read the detectors' sigma_px ({e})")
+    return {n: (0.0 if n.endswith("+fit") else float(v["sigma_px"])) for n, v in detectors.items()}
 
 
 def base_var(p, d):
     floor, gain, ngain = p
     r = d["radius"]
     noise = ngain * d["noise"] * np.maximum(r, 1.0) / np.maximum(d["contrast"], 1.0)
-    return np.maximum(floor ** 2 + (gain * r) ** 2 + noise ** 2, weak2(d))
+    return np.maximum(np.maximum(floor ** 2 + (gain * r) ** 2 + noise ** 2, weak2(d)),
+                      d["sigma_floor"] ** 2)
 
 
 WEAK_SNR, WEAK_SIGMA = 3.0, 2.0  # vision/point_uncertainty.cc
@@ -204,6 +229,9 @@ def main():
     ap.add_argument("--out", help="the error_models file to write")
     ap.add_argument("--detectors", default="", help="comma-separated (default: every one found)")
     ap.add_argument("--check", action="store_true", help="statistics of the files' covariances")
+    ap.add_argument("--mvrp", default=os.path.join(os.path.dirname(os.path.dirname(
+        os.path.abspath(__file__))), "build", "app", "mvrp"),
+        help="the binary whose detectors' sigma_px floors the base models (default build/app/mvrp)")
     ap.add_argument("--tail-share", type=float, default=0.002,
                     help="at most this share of whitened errors beyond chi2_2(0.999) (0: no "
                          "inflation)")
@@ -211,7 +239,7 @@ def main():
     if not args.check and not args.out:
         fail("--out FILE is required (or --check)")
     detectors = {x for x in args.detectors.split(",") if x}
-    data = read_points(point_files(args.dirs), detectors)
+    data = read_points(point_files(args.dirs), detectors, sigma_floors(args.mvrp))
     if not data:
         fail("no paired points with truth in the files")
     if not 0 <= args.tail_share < 1:

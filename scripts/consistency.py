@@ -6,7 +6,7 @@
 CAMPAIGN_DIR is a merged campaign (scripts/campaign.py run/merge). Per detector: `ok` frames, HMI
 with the one-sided 95 % Clopper-Pearson bound per `ok` frame and per independent trial (n_eff from
 merged/merged.csv, summed over the conditions: docs/campaigns.md), the mean NEES of the `ok`
-frames against its expected 6 with the 95 % band of a mean of that many chi2(6) values, the
+frames against its expected 6 with the 95 % band of a mean of n_eff independent chi2(6) values, the
 residual test's alarms (summary.csv's alarms of tests) against the design rate, availability
 (`ok` of all frames) and the median PL / true position error of the `ok` frames. With
 --by-condition, one table per condition too. Markdown on stdout.
@@ -107,9 +107,11 @@ def table(title, accs):
         n_eff = int(a.n_eff)
         k_eff = min(n_eff, int(np.ceil(a.hmi * n_eff / a.ok))) if a.ok else 0
         if a.nees:
+            # The band of a mean of n_eff independent chi2(6) values: consecutive frames are
+            # correlated, so the frames themselves would give a band far too narrow.
             m = float(np.mean(a.nees))
-            lo, hi = chi2.ppf(0.025, 6 * len(a.nees)) / len(a.nees), \
-                chi2.ppf(0.975, 6 * len(a.nees)) / len(a.nees)
+            n = max(1, min(len(a.nees), n_eff))
+            lo, hi = chi2.ppf(0.025, 6 * n) / n, chi2.ppf(0.975, 6 * n) / n
             nees = f"{m:.2f} ({lo:.2f}–{hi:.2f})"
             ratio = f"{m / 6:.2f}"
         else:

@@ -19,7 +19,8 @@
 // Error models (ErrorModel), one per detector name, each parameter a detector option (`model_*`
 // keys, vision/detector.h) so that a scene or a calibration file (`error_models:`) sets them:
 //   a base detector's point (a corner or a segment-test point on the rim of a light, or a fit
-//   that was rejected):   sigma² = floor² + (size_gain r)² + (noise_gain sigma_n r / contrast)²
+//   that was rejected):   sigma² = floor² + (size_gain r)² +
+//                                  (noise_gain sigma_n max(r, 1) / max(contrast, 1))²
 //                         per axis, isotropic (r, contrast from MeasureLight, sigma_n the frame's);
 //   a point the +fit stage refined: C = ((1 - x) + fit_scale² x) C_fit + fit_floor² I, with
 //                         C_fit the fit's own covariance (vision/beacon_fit.h: the inverse normal

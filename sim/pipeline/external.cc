@@ -124,6 +124,10 @@ std::string ReadPointsCsv(const std::string& path, int n_frames,
       if (cols[k] == "sigma_u") p.sigma_u = v;
       if (cols[k] == "sigma_v") p.sigma_v = v;
     }
+    if ((p.sigma_u > 0) != (p.sigma_v > 0))
+      return Located(path, ln, 1,
+                     std::string(p.sigma_u > 0 ? "sigma_v" : "sigma_u") + ": missing (" +
+                         (p.sigma_u > 0 ? "sigma_u" : "sigma_v") + " given; a point has both)");
     (*points)[static_cast<int>(frame)].push_back(p);
   }
   return "";

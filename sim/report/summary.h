@@ -46,7 +46,9 @@ struct SummaryRow {
   int acquired = 0, wrong_locks = 0, acquisition_runs = 0;
   double t_acq_median_ms = 0, t_acq_p99_ms = 0;
   // Consistency (issue 20): the mean NEES of the `ok` frames against its expected value 6 and the
-  // central 95 % band of a mean of `ok` chi2(6) values (chi2inv_{6n}(0.025, 0.975) / n); the
+  // central 95 % band of a mean of `ok` independent chi2(6) values (chi2inv_{6n}(0.025, 0.975) / n;
+  // consecutive frames are correlated, so the band is narrower than the sweep supports:
+  // scripts/consistency.py uses the effective sample size); the
   // residual test's alarms (the test of all the pairs failed) among the frames with a test
   // (dof > 0), against the design rate false_alarm; the median over the `ok` frames of the
   // protection level over the true error (position and attitude; errors of 0 left out).

@@ -1206,8 +1206,13 @@ ParamMap DetectorParamsFor(const Scene& scene, const std::string& detector) {
   if (plus != std::string::npos) {
     const auto base = scene.detectors.find(detector.substr(0, plus));
     if (base != scene.detectors.end())
-      for (const auto& [k, v] : base->second)
-        if (k.rfind("model_", 0) != 0) p[k] = v;  // a stage has an error model of its own
+      for (const auto& [k, v] : base->second) {
+        // A stage has an error model of its own; +fit's points carry their fit's covariance,
+        // which the base's sigma_px (its corners' noise) does not override.
+        if (k.rfind("model_", 0) == 0) continue;
+        if (k == "sigma_px" && detector.compare(plus, std::string::npos, "+fit") == 0) continue;
+        p[k] = v;
+      }
   }
   const auto own = scene.detectors.find(detector);
   if (own != scene.detectors.end())

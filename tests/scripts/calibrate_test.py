@@ -3,8 +3,9 @@
 
     /usr/bin/python3 tests/scripts/calibrate_test.py MVRP_EXE
 
-A points.csv drawn from known models (a base detector's sigma² = a² + (b r)², a +fit stage's
-C = k² C_fit + f² I with its model-error share 1) gives those models back within 10 %; the file
+A points.csv drawn from known models (a +fit stage's rejected fits, sigma² = a² + (b r)², and its
+refined points, C = k² C_fit + f² I with its model-error share 1) gives those models back within
+10 %; a base detector's points are floored at its sigma_px as the binary does; the file
 it writes is an `error_models:` file the scene loader takes (`mvrp scene` shows the values);
 `--check` reports a whitened mean square near 1 for the covariances the rows carry; bad input is
 one line and exit 2.
@@ -28,15 +29,15 @@ HEADER = ("frame,detector,point,u,v,cov_uu,cov_uv,cov_vv,fit_uu,fit_uv,fit_vv,fi
 
 
 def synthetic(path, n=4000, seed=3):
-    """Base points of `harris` (a 0.2, b 0.15) and refined points of `harris+fit` (k 1.5, f 0.01)
-    with errors drawn from exactly those models; the covariances the rows carry are the truth."""
+    """Rejected fits (a 0.2, b 0.15) and refined points (k 1.5, f 0.01) of `harris+fit` with errors
+    drawn from exactly those models; the covariances the rows carry are the truth."""
     rng = np.random.default_rng(seed)
     lines = [HEADER]
     for i in range(n):
         r = rng.uniform(1, 4)
         var = 0.2 ** 2 + (0.15 * r) ** 2
         e = rng.normal(0, np.sqrt(var), 2)
-        lines.append(f"{i},harris,0,0,0,{var},0,{var},0,0,0,0,{r},100,1,2,{e[0]},{e[1]},2\n")
+        lines.append(f"{i},harris+fit,0,0,0,{var},0,{var},0,0,0,0,{r},100,1,2,{e[0]},{e[1]},2\n")
         fit = rng.uniform(0.0001, 0.004)
         c = 1.5 ** 2 * fit + 0.01 ** 2
         e = rng.normal(0, np.sqrt(c), 2)
@@ -60,12 +61,12 @@ class Calibrate(unittest.TestCase):
 
     def test_recovers_the_models_and_the_scene_loader_takes_the_file(self):
         out = os.path.join(self.tmp, "models.yaml")
-        r = self.run_tool(self.sweep, "--out", out, "--tail-share", "0")
+        r = self.run_tool(self.sweep, "--out", out, "--tail-share", "0", "--mvrp", MVRP)
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(out) as f:
             m = yaml.safe_load(f)
-        self.assertAlmostEqual(m["harris"]["model_floor_px"], 0.2, delta=0.02)
-        self.assertAlmostEqual(m["harris"]["model_size_gain"], 0.15, delta=0.015)
+        self.assertAlmostEqual(m["harris+fit"]["model_floor_px"], 0.2, delta=0.02)
+        self.assertAlmostEqual(m["harris+fit"]["model_size_gain"], 0.15, delta=0.015)
         self.assertAlmostEqual(m["harris+fit"]["model_fit_scale"], 1.5, delta=0.15)
         self.assertLess(m["harris+fit"]["model_fit_floor_px"], 0.02)
         scene = subprocess.run([MVRP, "scene", os.path.join(ROOT, "scenes", "paper.yaml"), "--set",
@@ -73,15 +74,15 @@ class Calibrate(unittest.TestCase):
         self.assertEqual(scene.returncode, 0, scene.stderr)
         d = json.loads(scene.stdout)["detectors"]
         self.assertAlmostEqual(d["harris+fit"]["model_fit_scale"], m["harris+fit"]["model_fit_scale"])
-        self.assertAlmostEqual(d["harris"]["model_size_gain"], m["harris"]["model_size_gain"])
+        self.assertAlmostEqual(d["harris+fit"]["model_size_gain"],
+                               m["harris+fit"]["model_size_gain"])
 
     def test_check_reports_the_rows_covariances(self):
-        r = self.run_tool(self.sweep, "--check")
+        r = self.run_tool(self.sweep, "--check", "--mvrp", MVRP)
         self.assertEqual(r.returncode, 0, r.stderr)
         rows = {line.split("|")[1].strip(): line.split("|")[4].strip()
                 for line in r.stdout.splitlines() if line.startswith("| harris")}
-        for name in ("harris", "harris+fit"):
-            self.assertAlmostEqual(float(rows[name].split()[0]), 1.0, delta=0.08, msg=name)
+        self.assertAlmostEqual(float(rows["harris+fit"].split()[0]), 1.0, delta=0.08)
 
     def test_bad_input_is_one_line_and_exit_2(self):
         for args, want in (([self.tmp + "/none", "--out", "x"], "expected a sweep directory"),

@@ -56,6 +56,9 @@ TEST(PointsCsv, ErrorsNameFileLineColumnAndKey) {
   const std::string e = WriteTemp("bad_sigma.csv", "frame,u,v,sigma_u,sigma_v\n0,1,2,0.5,0\n");
   EXPECT_EQ(ReadPointsCsv(e, 5, &pts),
             e + ":2:11: sigma_v: expected a standard deviation in (0, 1000] px, got '0'");
+  const std::string one = WriteTemp("one_sigma.csv", "frame,u,v,sigma_u,sigma_v\n0,1,2,0.5\n");
+  EXPECT_EQ(ReadPointsCsv(one, 5, &pts),
+            one + ":2:1: sigma_v: missing (sigma_u given; a point has both)");
   const std::string h = WriteTemp("bad_header.csv", "frame,u,v,sigma\n0,1,2,3\n");
   EXPECT_NE(ReadPointsCsv(h, 5, &pts).find(h + ":1:1: expected the header"), std::string::npos);
   const std::string d = WriteTemp("nan.csv", "1,2,nan\n");
