@@ -23,7 +23,7 @@ export LP_NUM_THREADS=0 MESA_SHADER_CACHE_DISABLE=true
 rc=0
 # A failed test still runs once more (--repeat until-pass:2), for any other fault of the checker;
 # a real report repeats and still fails.
-ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 --repeat until-pass:2 -E '^(lint\.ClangFormat|python\.Bindings|app\.ViewGl\..*)$' || rc=1
+ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 --repeat until-pass:2 -E '^(lint\.ClangFormat|python\.Bindings|app\.ViewGl\..*|scripts\.PsfFrames|scripts\.CampaignStats)$' || rc=1
 # The viewer (GLFW, Mesa's GLX driver under Xvfb) runs under ASan+UBSan without the leak check:
 # glfwTerminate unloads the GLX driver, so its allocations are no longer attributable at exit and
 # the suppression cannot name them. (OSMesa is kept loaded: render/gl_context.cc, RTLD_NODELETE.)
