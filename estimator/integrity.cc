@@ -237,6 +237,14 @@ std::vector<std::pair<int, int>> MirrorPairs(const std::vector<Eigen::Vector3d>&
 
 namespace {
 
+// Raises r's protection levels to the separation of `other` from `pose` plus the given levels.
+void RaiseBySeparation(const Pose& other, const Pose& pose, double pl_pos_m, double pl_att_deg,
+                       IntegrityResult* r) {
+  const Eigen::Matrix<double, 6, 1> d = PoseDifference(other, pose);
+  r->pl_pos_m = std::max(r->pl_pos_m, d.head<3>().norm() + pl_pos_m);
+  r->pl_att_deg = std::max(r->pl_att_deg, d.tail<3>().norm() + pl_att_deg);
+}
+
 // The single-fault protection levels (solution separation, see the header) of a solution whose
 // test passed; they only raise r's protection levels, and with them possibly its verdict.
 void FaultProtectionLevels(const Intrinsics& K, double pitch_deg,
@@ -261,11 +269,42 @@ void FaultProtectionLevels(const Intrinsics& K, double pitch_deg,
       r->pl_pos_m = r->pl_att_deg = kInf;
       break;
     }
-    const Eigen::Matrix<double, 6, 1> d = PoseDifference(p, pose);
-    r->pl_pos_m = std::max(r->pl_pos_m, d.head<3>().norm() + s.pl_pos_fault_free_m);
-    r->pl_att_deg = std::max(r->pl_att_deg, d.tail<3>().norm() + s.pl_att_fault_free_deg);
+    RaiseBySeparation(p, pose, s.pl_pos_fault_free_m, s.pl_att_fault_free_deg, r);
   }
   SetVerdict(options, r);
+}
+
+// A subset that passed the test during exclusion: its solution and fault-free protection levels.
+struct Candidate {
+  Pose pose;
+  double pl_pos_m, pl_att_deg;
+};
+
+// The bound after exclusion (see the header): the fault-free subset is among those that passed
+// (with probability 1 - false_alarm), not necessarily the one chosen, so the output's error is
+// bounded by its separation from each passing subset's solution plus that subset's fault-free
+// protection level.
+void BoundAfterExclusion(const std::vector<Candidate>& passing, const Pose& chosen,
+                         const IntegrityOptions& options, IntegrityResult* r) {
+  r->exclusion_candidates = static_cast<int>(passing.size());
+  for (const Candidate& c : passing) RaiseBySeparation(c.pose, chosen, c.pl_pos_m, c.pl_att_deg, r);
+  SetVerdict(options, r);
+}
+
+// The indices into pairs of each mirror pair of beacons (MirrorPairs) that both have a pair.
+std::vector<std::pair<int, int>> PairedMirrors(const std::vector<Eigen::Vector3d>& beacons_tanker,
+                                               const std::vector<Match>& pairs) {
+  std::vector<std::pair<int, int>> out;
+  const int n = static_cast<int>(pairs.size());
+  for (const auto& [bi, bj] : MirrorPairs(beacons_tanker)) {
+    int ii = -1, jj = -1;
+    for (int k = 0; k < n; ++k) {
+      if (pairs[k].beacon == bi) ii = k;
+      if (pairs[k].beacon == bj) jj = k;
+    }
+    if (ii >= 0 && jj >= 0) out.emplace_back(ii, jj);
+  }
+  return out;
 }
 
 }  // namespace
@@ -291,13 +330,7 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
   IntegrityResult best;
   std::vector<Match> best_pairs;
   Pose best_pose;
-  // Every subset that passed: its solution and fault-free protection levels (the bound after
-  // exclusion, below).
-  struct Candidate {
-    Pose pose;
-    double pl_pos_m, pl_att_deg;
-  };
-  std::vector<Candidate> passing;
+  std::vector<Candidate> passing;  // every subset that passed, for the bound after exclusion
   // Re-solves without the pairs at the given indices; keeps the passing subset with the lowest T.
   bool bound_only = false;  // a subset evaluated only for the bound, never chosen
   auto try_without = [&](std::initializer_list<int> drop) {
@@ -323,16 +356,8 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
   // The mirror pairs: to exclude when no single pair does, and (when one did) so that the bound
   // after exclusion also counts a mirror-pair fault whose subset passes.
   bound_only = found;
-  if (n >= 6) {
-    for (const auto& [bi, bj] : MirrorPairs(beacons_tanker)) {
-      int ii = -1, jj = -1;
-      for (int k = 0; k < n; ++k) {
-        if ((*pairs)[k].beacon == bi) ii = k;
-        if ((*pairs)[k].beacon == bj) jj = k;
-      }
-      if (ii >= 0 && jj >= 0) try_without({ii, jj});
-    }
-  }
+  if (n >= 6)
+    for (const auto& [ii, jj] : PairedMirrors(beacons_tanker, *pairs)) try_without({ii, jj});
   if (!found) {
     first.subsets_tried = tried;
     return first;
@@ -343,16 +368,7 @@ IntegrityResult CheckIntegrity(const Intrinsics& K, double pitch_deg,
   *pose = best_pose;
   FaultProtectionLevels(K, pitch_deg, beacons_tanker, extracted, options, solve, *pairs, *pose,
                         whitenings, &best);
-  // After exclusion: the fault-free subset is among those that passed (with probability 1 -
-  // false_alarm), but not necessarily the one chosen. The output's error is bounded by the
-  // separation from each passing subset's solution plus that subset's fault-free protection level.
-  best.exclusion_candidates = static_cast<int>(passing.size());
-  for (const Candidate& c : passing) {
-    const Eigen::Matrix<double, 6, 1> d = PoseDifference(c.pose, best_pose);
-    best.pl_pos_m = std::max(best.pl_pos_m, d.head<3>().norm() + c.pl_pos_m);
-    best.pl_att_deg = std::max(best.pl_att_deg, d.tail<3>().norm() + c.pl_att_deg);
-  }
-  SetVerdict(options, &best);
+  BoundAfterExclusion(passing, best_pose, options, &best);
   return best;
 }
 

@@ -145,6 +145,21 @@ inline double Erfc(double x, double* exp_mx2) {
 template <int NP>
 using Vec = Eigen::Matrix<double, NP, 1>;
 
+// H = JᵀJ and g = Jᵀr of the rows √w·j and √w·r (and Σ w r², the row count when asked for).
+template <int NP>
+void Assemble(const double* jbuf, const double* rbuf, int rows, Eigen::Matrix<double, NP, NP>* H,
+              Vec<NP>* g, double* weighted_rss, int* residuals) {
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, NP, Eigen::RowMajor>> Jr(jbuf, rows,
+                                                                                        NP);
+  const Eigen::Map<const Eigen::VectorXd> r(rbuf, rows);
+  H->setZero();
+  H->template selfadjointView<Eigen::Lower>().rankUpdate(Jr.transpose());
+  *H = H->template selfadjointView<Eigen::Lower>();
+  *g = Jr.transpose() * r;
+  if (weighted_rss) *weighted_rss = r.squaredNorm();
+  if (residuals) *residuals = rows;
+}
+
 // Robust cost of the residuals and, when H is not null, the weighted normal equations H = Σ w·j·jᵀ
 // and g = Σ w·r·j, w = 1 / (1 + r²/σ²) (Cauchy's loss, iteratively reweighted).
 template <int NP>
@@ -217,17 +232,7 @@ double Evaluate(const Window& w, const Vec<NP>& p, const BeaconFitOptions& o,
       }
     }
   cost += std::log(product);
-  if (H) {
-    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, NP, Eigen::RowMajor>> Jr(
-        jbuf.data(), rows, NP);
-    H->setZero();
-    H->template selfadjointView<Eigen::Lower>().rankUpdate(Jr.transpose());
-    *H = H->template selfadjointView<Eigen::Lower>();
-    *g = Jr.transpose() * Eigen::Map<const Eigen::VectorXd>(rbuf.data(), rows);
-    if (weighted_rss)
-      *weighted_rss = Eigen::Map<const Eigen::VectorXd>(rbuf.data(), rows).squaredNorm();
-    if (residuals) *residuals = rows;
-  }
+  if (H) Assemble<NP>(jbuf.data(), rbuf.data(), rows, H, g, weighted_rss, residuals);
   return 0.5 * o.robust_scale * o.robust_scale * cost;
 }
 

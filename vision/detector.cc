@@ -204,7 +204,7 @@ void Detector::Extract(const cv::Mat& v, double noise_dn, std::vector<FeaturePoi
   }
   // A base detector's points keep at least its former single sigma (point_uncertainty.h); a
   // +fit stage's rejected fits have their own model.
-  const bool fit_stage = name().size() > 4 && name().compare(name().size() - 4, 4, "+fit") == 0;
+  const bool fit_stage = EndsWith(name(), "+fit");
   AssignCovariances(v, noise_dn, model_, out, fit_stage ? 0.0 : DefaultSigmaPx(name()));
 }
 

@@ -209,11 +209,12 @@ const ChainFrame& DetectorChain::Step(const SourceFrame& in) {
     impl_->scores.clear();
     return Estimate(in.truth);
   }
-  Extract(in.v, in.truth);
+  Extract(in.v, in.noise_dn, in.truth);
   return Estimate(in.truth);
 }
 
-void DetectorChain::Extract(const cv::Mat& v, const std::vector<BeaconTruth>& truth) {
+void DetectorChain::Extract(const cv::Mat& v, double noise_dn,
+                            const std::vector<BeaconTruth>& truth) {
   Impl& m = *impl_;
   ChainFrame& f = frame_;
   f.extracted.clear();
@@ -224,7 +225,7 @@ void DetectorChain::Extract(const cv::Mat& v, const std::vector<BeaconTruth>& tr
   m.scores.clear();
   if (m.detector) {
     const auto t0 = Clock::now();
-    f.noise_dn = ImageNoiseDn(v);
+    f.noise_dn = noise_dn >= 0 ? noise_dn : ImageNoiseDn(v);
     m.detector->Extract(v, f.noise_dn, &m.points);
     f.features = m.points;
     for (const auto& p : m.points) {

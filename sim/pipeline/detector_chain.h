@@ -107,7 +107,8 @@ class DetectorChain {
  private:
   struct Impl;
   DetectorChain() = default;
-  void Extract(const cv::Mat& v, const std::vector<BeaconTruth>& truth);
+  // noise_dn: the frame's pixel noise when its source measured it (< 0: measured here).
+  void Extract(const cv::Mat& v, double noise_dn, const std::vector<BeaconTruth>& truth);
   // The acquisition rule above, after the tracked estimate of this frame.
   void MaybeAcquire();
   const ChainFrame& Estimate(const std::vector<BeaconTruth>& truth);

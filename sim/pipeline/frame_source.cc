@@ -1,10 +1,10 @@
 #include "sim/pipeline/frame_source.h"
-
 #include <sstream>
 
 #include "sim/pipeline/scoring.h"
 #include "sim/scene/scene_renderer.h"
 #include "util/output.h"
+#include "vision/point_uncertainty.h"
 #include "vision/v_channel.h"
 
 namespace mvrp {
@@ -60,7 +60,11 @@ bool RenderedSource::Next(SourceFrame* f, std::string* error) {
   renderer_->Render(f->index, f->truth_pose, &rendered_);
   f->rendered = &rendered_;
   f->truth = FrameTruth(scene_, f->truth_pose, &rendered_.beacon_visible);
-  if (options_.v_channel) VChannel(rendered_.rgb, &f->v);
+  f->noise_dn = -1;
+  if (options_.v_channel) {
+    VChannel(rendered_.rgb, &f->v);
+    f->noise_dn = ImageNoiseDn(f->v);
+  }
   f->crb = options_.crb ? CrbUnitSigma(scene_, f->truth_pose, f->truth)
                         : Eigen::Matrix<double, 6, 1>::Zero();
   return true;

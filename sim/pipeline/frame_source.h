@@ -33,6 +33,9 @@ struct SourceFrame {
   std::string name;   // the image's file name, "VIDEO#N", or "" for rendered frames
   std::string bad;    // "" when usable, else why not (the chains carry their estimate over it)
   cv::Mat v;          // the V channel (§3); empty when the points are given
+  // Its pixel noise, DN (vision/point_uncertainty.h ImageNoiseDn), measured once for every chain;
+  // < 0: not measured (a chain then measures it).
+  double noise_dn = -1;
   bool has_points = false;
   std::vector<Eigen::Vector2d> points;     // the given points (pixels), when has_points
   std::vector<Eigen::Matrix2d> point_cov;  // their covariances (px²), when given; else empty

@@ -1,5 +1,7 @@
 #include "sim/pipeline/recorded.h"
+
 #include "util/format.h"
+#include "vision/point_uncertainty.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -229,7 +231,11 @@ bool RecordedSource::Next(SourceFrame* f, std::string* error) {
   } else {
     f->truth.assign(scene_.beacons.size(), BeaconTruth());
   }
-  if (f->bad.empty()) VChannel(rgb_, &f->v);
+  f->noise_dn = -1;
+  if (f->bad.empty()) {
+    VChannel(rgb_, &f->v);
+    f->noise_dn = ImageNoiseDn(f->v);
+  }
   return true;
 }
 
