@@ -15,8 +15,13 @@ int RunCompareCommand(const CompareCommandOptions& o) {
   if (!tolerances_path.empty()) err = ReadTolerancesCsv(tolerances_path, &tolerances);
   if (err.empty()) err = ReadSummaryCsv(base, &b);
   if (err.empty()) err = ReadSummaryCsv(now, &n);
+  if (err.empty()) err = CheckComparable(b, base, tolerances);
   if (!err.empty()) return ReportBadInput("compare", err);
   const CompareResult result = Compare(b, n, tolerances);
+  if (result.rows.empty())
+    return ReportBadInput("compare", base +
+                                         "/summary.csv: no metric was compared (every "
+                                         "tolerance is off or names a column BASE lacks)");
   std::cout << CompareMarkdown(result, base, now);
   return result.worse > 0 ? kExitFailure : 0;
 }

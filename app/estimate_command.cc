@@ -1,6 +1,7 @@
 // `mvrp estimate`: an external detector's points through the MVRP estimator and solvePnP, written
 // as a sweep directory (the same frames.csv, summary, plots and TUM files as `mvrp sweep`).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -10,6 +11,7 @@
 #include "sim/pipeline/sweep.h"
 #include "sim/report/sweep_dir.h"
 #include "sim/scene/scene.h"
+#include "util/format.h"
 #include "util/output.h"
 
 namespace mvrp {
@@ -27,10 +29,16 @@ std::string ReadEstimateInputs(const EstimateCommandOptions& o, const Scene& sce
     if (std::string e = ParseFrameRange(o.frames.text, n, frames); !e.empty()) return e;
   *frames = FramesOrAll(scene, *frames);
   if (o.output.out.empty()) return "--out DIR is required";
-  if (std::string e = ReadPointsCsv(o.points, n, points); !e.empty()) return e;
+  if (o.has_min_score && !std::isfinite(o.min_score))
+    return "--min-score: expected a finite number, got " + Format("%g", o.min_score);
+  bool has_score = false;
+  if (std::string e = ReadPointsCsv(o.points, n, points, &has_score); !e.empty()) return e;
+  if (o.has_min_score && !has_score)
+    return "--min-score: " + o.points +
+           " has no score column (frame,u,v,score...): there is nothing to compare with";
   if (o.visibility.empty()) return "";
   if (std::string e =
-          ReadVisibilityCsv(o.visibility, static_cast<int>(scene.beacons.size()), visible);
+          ReadVisibilityCsv(o.visibility, static_cast<int>(scene.beacons.size()), n, visible);
       !e.empty())
     return e;
   return CheckVisibilityCovers(o.visibility, *visible, *frames);

@@ -5,6 +5,9 @@
 #include <malloc.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -182,6 +185,21 @@ const std::vector<Command>& Commands() {
   return kCommands;
 }
 
+// What the commands printed must have reached standard output (a full disk, a closed pipe): a
+// report that was cut short is a failure, not exit 0. `status` when it got there.
+int CheckStandardOutput(const char* command, int status) {
+  // The write that failed set errno (ENOSPC, EPIPE ...); nothing since clears the stream's error.
+  const int earlier = std::ferror(stdout) ? errno : 0;
+  std::cout.flush();
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  if (flushed && !std::cout.bad() && !std::ferror(stdout)) return status;
+  const int err = errno ? errno : earlier;
+  std::cerr << "mvrp " << command << ": cannot write to standard output ("
+            << (err ? std::strerror(err) : "write error") << ")\n";
+  return status ? status : kExitFailure;
+}
+
 // "scene, truth, ..., view".
 std::string CommandList() {
   std::string list;
@@ -224,7 +242,8 @@ int Run(int argc, char** argv) {
   }
   for (const auto& [sub, command] : parsed)
     if (*sub && command->run)
-      return command->run(sub, options.get(), JoinedCommandLine(argc, argv));
+      return CheckStandardOutput(command->name,
+                                 command->run(sub, options.get(), JoinedCommandLine(argc, argv)));
   return kExitBadInput;
 }
 

@@ -68,7 +68,9 @@ std::string ReadRunInputs(const RunCommandOptions& o, Scene* scene, RecordedConf
     if (o.truth.empty())
       return "--visibility needs --truth (it says which beacons the truth poses can see)";
     const int n_beacons = static_cast<int>(scene->beacons.size());
-    if (std::string e = ReadVisibilityCsv(o.visibility, n_beacons, &config->visible); !e.empty())
+    if (std::string e = ReadVisibilityCsv(o.visibility, n_beacons,
+                                          static_cast<int>(config->truth.size()), &config->visible);
+        !e.empty())
       return e;
   }
   if (!o.prior.empty()) {
@@ -84,7 +86,8 @@ std::string ReadRunInputs(const RunCommandOptions& o, Scene* scene, RecordedConf
     prior->reset();
   }
   std::string err;
-  *reader = ImageReader::Open(o.input, &err);
+  *reader = ImageReader::Open(o.input, config->calibration.intrinsics.width,
+                              config->calibration.intrinsics.height, &err);
   if (!err.empty()) return err;
   const int count = (*reader)->Count();
   if (!config->truth.empty() && count > static_cast<int>(config->truth.size()))

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "util/image_header.h"
 #include "util/input_file.h"
 
 namespace mvrp {
@@ -50,40 +51,12 @@ bool FileExistsStat(const std::string& path, void*) {
 // alpha, RGB or RGBA) into 8-bit RGBA, at most kMaxTextureSide per side.
 constexpr int kMaxTextureSide = 16384;
 constexpr std::uint64_t kMaxTexels = std::uint64_t{1} << 26;  // 64 Mtexels: 256 MiB as RGBA8
-
-// The size a PNG or JPEG header declares, read before decoding so that a small file cannot make
-// the decoder allocate gigabytes; false when the bytes are neither (or the header is cut short).
-bool DeclaredSize(const unsigned char* b, size_t n, std::uint64_t* w, std::uint64_t* h) {
-  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  const auto be32 = [&](size_t i) {
-    return std::uint64_t(b[i]) << 24 | std::uint64_t(b[i + 1]) << 16 | b[i + 2] << 8 | b[i + 3];
-  };
-  if (n >= 24 && std::memcmp(b, kPng, 8) == 0 && std::memcmp(b + 12, "IHDR", 4) == 0) {
-    *w = be32(16);
-    *h = be32(20);
-    return true;
-  }
-  if (n < 4 || b[0] != 0xff || b[1] != 0xd8) return false;
-  size_t i = 2;  // JPEG: walk the marker segments to the first start-of-frame
-  while (i + 4 <= n) {
-    if (b[i] != 0xff) return false;
-    const unsigned char m = b[i + 1];
-    if (m == 0xff) {  // fill byte
-      ++i;
-      continue;
-    }
-    const size_t len = size_t(b[i + 2]) << 8 | b[i + 3];
-    if (len < 2) return false;
-    if (m >= 0xc0 && m <= 0xcf && m != 0xc4 && m != 0xc8 && m != 0xcc) {
-      if (i + 9 > n) return false;
-      *h = size_t(b[i + 5]) << 8 | b[i + 6];
-      *w = size_t(b[i + 7]) << 8 | b[i + 8];
-      return true;
-    }
-    i += 2 + len;
-  }
-  return false;
-}
+// What the image loader gets from tinygltf as `user`: the model (to check embedded images'
+// views) and the texels still allowed.
+struct DecodeContext {
+  const tinygltf::Model* model = nullptr;
+  std::uint64_t texels_left = kMaxGltfTotalTexels, max_texels = kMaxGltfTotalTexels;
+};
 
 // How an image is named in errors: its index, and its uri when short and not a data uri.
 std::string ImageName(const tinygltf::Image& image, int index) {
@@ -110,7 +83,7 @@ bool ViewInBuffer(const tinygltf::Image& image, const unsigned char* bytes, int 
 // The size the header declares, *w x *h, within the limits; false and *err otherwise.
 bool CheckDeclaredSize(const unsigned char* bytes, int size, const std::string& what,
                        std::string* err, std::uint64_t* w, std::uint64_t* h) {
-  if (!bytes || size <= 0 || !DeclaredSize(bytes, size_t(size), w, h)) {
+  if (!bytes || size <= 0 || !DeclaredImageSize(bytes, size_t(size), w, h)) {
     if (err) *err += what + ": expected a PNG or JPEG image";
     return false;
   }
@@ -181,12 +154,21 @@ bool ToRgba(const cv::Mat& m, const std::string& what, std::string* err, cv::Mat
 bool DecodeImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
                  const unsigned char* bytes, int size, void* user) {
   const std::string what = ImageName(*image, index);
-  if (image->bufferView >= 0 && !ViewInBuffer(*image, bytes, size, user)) {
+  auto* ctx = static_cast<DecodeContext*>(user);
+  if (image->bufferView >= 0 && !ViewInBuffer(*image, bytes, size, ctx->model)) {
     if (err) *err += what + ": its buffer view lies outside its buffer";
     return false;
   }
   std::uint64_t w = 0, h = 0;
   if (!CheckDeclaredSize(bytes, size, what, err, &w, &h)) return false;
+  if (w * h > ctx->texels_left) {
+    if (err)
+      *err += what + ": " + std::to_string(w) + "x" + std::to_string(h) +
+              " texels, more than the file's images may still have (" +
+              std::to_string(ctx->max_texels) + " texels for all of them together)";
+    return false;
+  }
+  ctx->texels_left -= w * h;
   cv::Mat m;
   if (!DecodeTo8Bit(bytes, size, w, h, what, err, &m)) return false;
   cv::Mat rgba;
@@ -362,6 +344,9 @@ struct Loader {
   void Unsupported(const std::string& what) {
     if (reported.insert(what).second) tables->unsupported.push_back(what);
   }
+  void Warn(const std::string& what) {
+    if (reported.insert(what).second) tables->warnings.push_back(what);
+  }
 
   // glTF axes -> tanker frame.
   static Eigen::Matrix4d Axes() {
@@ -424,8 +409,21 @@ struct Loader {
       MeshTexture out;
       if (t.source < 0 || t.source >= static_cast<int>(model.images.size()) ||
           tables->images[t.source].rgba.empty()) {
-        Unsupported("texture " + std::to_string(i) +
-                    " without a decoded PNG or JPEG image (drawn as if absent)");
+        const bool has_image = t.source >= 0 && t.source < static_cast<int>(model.images.size());
+        std::string why = "without an image";
+        if (has_image) {
+          const auto& im = model.images[t.source];
+          why = "of " + ImageName(im, t.source);
+          if (!im.uri.empty() && im.uri.rfind("data:", 0) != 0) {
+            std::error_code ec;
+            const fs::path file = fs::path(path).parent_path() / im.uri;
+            why += fs::exists(file, ec) ? ", which could not be decoded"
+                                        : ", whose file " + file.string() + " does not exist";
+          } else {
+            why += ", which could not be decoded";
+          }
+        }
+        Unsupported("texture " + std::to_string(i) + " " + why + " (drawn as if absent)");
       } else {
         out.image = t.source;
       }
@@ -585,7 +583,15 @@ struct Loader {
       return;
     std::array<float, 3> base = default_color;
     int material = -1;
-    if (p.material >= 0 && p.material < static_cast<int>(model.materials.size())) {
+    if (p.material < -1 || p.material >= static_cast<int>(model.materials.size())) {
+      error =
+          path + ": " + Name(mesh_index, prim, -1, "") + ": material " +
+          std::to_string(p.material) + ": expected " +
+          (model.materials.empty() ? std::string("none (the file has no materials)")
+                                   : "an index below " + std::to_string(model.materials.size()));
+      return;
+    }
+    if (p.material >= 0) {
       material = p.material;
       const auto& f = model.materials[p.material].pbrMetallicRoughness.baseColorFactor;
       if (f.size() >= 3) base = {float(f[0]), float(f[1]), float(f[2])};
@@ -595,7 +601,10 @@ struct Loader {
     const auto base_vertex = static_cast<std::uint32_t>(mesh->vertex_count());
     std::vector<Eigen::Vector3f> world_pos;
     if (!WorldPositions(d, to_tanker, mesh_index, prim, &world_pos)) return;
-    if (!d.has_normals) FaceNormals(&d);
+    if (!d.has_normals)
+      FaceNormals(&d);
+    else
+      RepairZeroNormals(&d, mesh_index, prim);
     Vertices(d, world_pos, to_tanker, flip, base);
     Triangles(d.idx, base_vertex, flip, material, node);
   }
@@ -692,6 +701,22 @@ struct Loader {
 
   // Vertex normals, in the glTF frame, as the sums of the unnormalised normals of the triangles
   // around each vertex.
+  // NORMALs of zero length (which the shader would turn into NaN: a black surface, and black
+  // pixels over what lies behind it) get the faces' normals, with a warning.
+  void RepairZeroNormals(PrimitiveData* d, int mesh_index, int prim) {
+    size_t zero = 0;
+    for (const auto& n : d->nrm) zero += n.squaredNorm() == 0.0f;
+    if (!zero) return;
+    PrimitiveData faces;
+    faces.pos = d->pos;
+    faces.idx = d->idx;
+    FaceNormals(&faces);
+    for (size_t i = 0; i < d->nrm.size(); ++i)
+      if (d->nrm[i].squaredNorm() == 0.0f) d->nrm[i] = faces.nrm[i];
+    Warn(Name(mesh_index, prim, -1, "") + " NORMAL: " + std::to_string(zero) + " of " +
+         std::to_string(d->nrm.size()) + " normals have zero length (the faces' normals used)");
+  }
+
   static void FaceNormals(PrimitiveData* d) {
     const auto& pos = d->pos;
     const auto& idx = d->idx;
@@ -765,7 +790,7 @@ struct Loader {
 
 std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
                          const std::array<float, 3>& default_color,
-                         std::map<std::string, MeshData>* parts) {
+                         std::map<std::string, MeshData>* parts, std::uint64_t max_total_texels) {
   if (std::string e = CheckInputFile(path, kMaxGltfBytes); !e.empty())
     return path + ": cannot open glTF file (" + e + ")";
   tinygltf::TinyGLTF gltf;
@@ -773,7 +798,10 @@ std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
   gltf.SetFsCallbacks({&FileExistsStat, &tinygltf::ExpandFilePath, &ReadWholeFileBounded,
                        &tinygltf::WriteWholeFile, &budget});
   tinygltf::Model model;
-  gltf.SetImageLoader(&DecodeImage, &model);
+  DecodeContext decode;
+  decode.model = &model;
+  decode.texels_left = decode.max_texels = max_total_texels;
+  gltf.SetImageLoader(&DecodeImage, &decode);
   std::string err, warn;
   const bool binary = std::filesystem::path(path).extension() == ".glb";
   bool ok = false;

@@ -11,9 +11,13 @@
 // (MeshData::nodes, each run of triangles names its node). What the file uses and the renderer
 // does not draw is listed in MeshData::unsupported, each thing once; an extension the file
 // requires and the renderer lacks is an error. The file and every buffer and image it names must
-// be regular files, together at most kMaxGltfBytes. Non-finite positions, normals or attributes,
-// and positions beyond ±1e5 m after the node transforms, are errors naming the mesh, primitive and
-// accessor.
+// be regular files, together at most kMaxGltfBytes; each image at most 16384 texels a side and
+// 2^26 in all, and all of them together at most 2^27 texels (checked from their headers before they
+// are decoded). Non-finite positions, normals or attributes, positions beyond ±1e5 m after the node
+// transforms, and a primitive's material index outside the file's materials, are errors naming
+// the mesh, primitive and accessor. NORMALs of zero length get the faces' normals, and a texture
+// whose image is missing (its file named) or undecodable is drawn as if absent, each with a
+// warning (MeshData::warnings, MeshData::unsupported).
 //
 // `parts` (optional): the nodes named by its keys (and their descendants, unless named too) go
 // into (*parts)[name] instead of `mesh`, each with its node transforms applied, so that the caller
@@ -31,10 +35,15 @@
 namespace mvrp {
 
 constexpr std::uintmax_t kMaxGltfBytes = std::uintmax_t{1} << 30;  // 1 GiB
+// All of a file's images together (decoded RGBA8, then uploaded with mipmaps): 128 Mtexels, 512 MiB
+// of texels, about 1.4 GB with the decoder's and GL's copies.
+constexpr std::uint64_t kMaxGltfTotalTexels = std::uint64_t{1} << 27;
 
-// "" on success, else a one-line error naming the file and what is wrong.
+// "" on success, else a one-line error naming the file and what is wrong. `max_total_texels` bounds
+// all images together (the default but for tests).
 std::string LoadGltfMesh(const std::string& path, MeshData* mesh,
                          const std::array<float, 3>& default_color = {0.62f, 0.64f, 0.66f},
-                         std::map<std::string, MeshData>* parts = nullptr);
+                         std::map<std::string, MeshData>* parts = nullptr,
+                         std::uint64_t max_total_texels = kMaxGltfTotalTexels);
 
 }  // namespace mvrp

@@ -84,6 +84,9 @@ struct MeshData {
   // What the file uses that the renderer does not draw, one line each, named (e.g. "extension
   // KHR_materials_clearcoat (ignored)"); the caller reports them once.
   std::vector<std::string> unsupported;
+  // What the loader repaired or could not use, drawn anyway (e.g. "mesh 0 primitive 0 NORMAL: 12
+  // normals of zero length (the faces' normals used)"); reported once like the above.
+  std::vector<std::string> warnings;
 
   std::size_t vertex_count() const { return positions.size() / 3; }
   std::size_t triangle_count() const { return indices.size() / 3; }

@@ -41,9 +41,13 @@ std::string TempName(const fs::path& target) {
 
 // Only the marker makes a directory an mvrp result (or the directory is empty): a file that an
 // mvrp result also holds (truth.csv) says nothing about what else is in there.
+// The marker must be a regular file itself, not a symbolic link to one (which anybody could plant
+// in a foreign directory). A directory reached through a symbolic link is judged by its contents.
 bool IsResultDir(const fs::path& d) {
   std::error_code ec;
-  return fs::is_empty(d, ec) || fs::is_regular_file(d / kResultMarker, ec);
+  if (fs::is_empty(d, ec) && !ec) return true;
+  const auto st = fs::symlink_status(d / kResultMarker, ec);
+  return !ec && st.type() == fs::file_type::regular;
 }
 
 // "" when every directory of the tree at `d` lets its entries be removed, else the first that
@@ -166,8 +170,11 @@ std::string WriteFileAtomic(const std::string& path, const std::string& data) {
     return path + ": cannot write (directory " + dir.string() + " does not exist)";
   const std::string tmp = TempName(target);
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return path + ": cannot write (permission denied or invalid path)";
+    if (!out)
+      return path + ": cannot write (" +
+             (errno ? std::strerror(errno) : "permission denied or invalid path") + ")";
     out.write(data.data(), static_cast<std::streamsize>(data.size()));
     out.flush();
     if (!out) {
@@ -187,7 +194,7 @@ StreamFile::StreamFile(std::string path) : path_(std::move(path)) {
   const fs::path target = fs::path(path_).lexically_normal();
   tmp_ = TempName(target);
   file_ = std::fopen(tmp_.c_str(), "wb");
-  if (!file_) error_ = path_ + ": cannot write (permission denied or invalid path)";
+  if (!file_) error_ = path_ + ": cannot write (" + std::strerror(errno) + ")";
 }
 
 StreamFile::~StreamFile() {
@@ -349,14 +356,36 @@ std::string StagedDir::Commit() {
   }
   if (!force_ && !fs::is_empty(final_, ec))
     return final_ + ": appeared while writing; not replaced";
+  // --force was checked when the run started; the directory may have been replaced since (by
+  // another program, by hand): check again now, and once more after the exchange.
+  const std::string foreign = final_ + ": changed while this run worked and is no longer an mvrp " +
+                              "result (no " + kResultMarker + " file); not replaced, nothing " +
+                              "written (remove it yourself to write there)";
+  if (!fs::is_directory(final_, ec) || !IsResultDir(final_)) return foreign;
   // Replace: one atomic exchange, after which the staging name holds the old result.
   std::string old = staging_;
-  if (!Exchange(staging_, final_)) {
+  if (Exchange(staging_, final_)) {
+    if (!IsResultDir(staging_)) {  // swapped in between the check and the exchange: undo
+      if (!Exchange(staging_, final_))
+        return final_ + ": changed while this run worked; the directory that was there is now " +
+               staging_ + " (move it back yourself)";
+      return foreign;
+    }
+  } else {
     // No exchange on this file system: set the old one aside under a name the next run restores.
     old = stem_ + ".old-" + std::to_string(::getpid());
     fs::remove_all(old, ec);
     fs::rename(final_, old, ec);
     if (ec) return final_ + ": cannot replace (" + ec.message() + ")";
+    if (!IsResultDir(old)) {
+      std::error_code restore;
+      fs::rename(old, final_, restore);
+      return restore ? final_ +
+                           ": changed while this run worked; the directory that was there is "
+                           "now " +
+                           old + " (move it back yourself)"
+                     : foreign;
+    }
     fs::rename(staging_, final_, ec);
     if (ec) {
       std::error_code restore;

@@ -2,7 +2,9 @@
 // temporary name beside the target and renamed; whole output directories are filled under a
 // staging name (".NAME.partial-PID") and renamed into place when everything is written. Every
 // result directory holds a marker file (kResultMarker); --force replaces only a directory that
-// is empty or holds the marker, so it never deletes anything mvrp did not write.
+// is empty or holds the marker (a regular file, not a symbolic link), so it never deletes anything
+// mvrp did not write. The marker is checked when the run starts and again when it commits (a
+// directory replaced meanwhile by a foreign one is left alone and the run fails).
 //
 // Replacing (--force) swaps the new directory and the old one in one atomic rename
 // (renameat2 RENAME_EXCHANGE), so at every moment DIR is either the old or the new result. Where

@@ -23,6 +23,10 @@ bool IsUtf8(const std::string& s);
 // optional fraction and exponent (1, -2.5, .5, 3e-2). No hex, inf, nan, or surrounding spaces.
 bool ParseDecimal(const std::string& text, double* value);
 
+// A CSV field as RFC 4180 writes it: the text itself, or, when it holds a comma, a double quote,
+// CR or LF, the text in double quotes with each double quote doubled.
+std::string CsvField(const std::string& text);
+
 // The text with its line breaks replaced by spaces (errors are one line).
 std::string OneLine(std::string text);
 

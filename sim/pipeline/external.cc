@@ -61,10 +61,9 @@ std::string Located(const std::string& path, int line, int col, const std::strin
 }  // namespace
 
 std::string ReadPointsCsv(const std::string& path, int n_frames,
-                          std::map<int, std::vector<ExternalPoint>>* points) {
+                          std::map<int, std::vector<ExternalPoint>>* points, bool* has_score) {
   points->clear();
-  std::vector<std::string> lines;
-  if (std::string err = ReadInputLines(path, 256u << 20, &lines); !err.empty()) return err;
+  if (has_score) *has_score = false;
   // The columns: by the header when there is one, else by their count (3, 4 or 6).
   std::vector<std::string> names;
   const auto positional = [](size_t n) -> std::vector<std::string> {
@@ -76,10 +75,10 @@ std::string ReadPointsCsv(const std::string& path, int n_frames,
   const char* kShapes =
       "frame,u,v[,score][,sigma_u,sigma_v] (3, 4 or 6 columns; a header may name 5: "
       "frame,u,v,sigma_u,sigma_v)";
-  for (size_t i = 0; i < lines.size(); ++i) {
-    const int ln = static_cast<int>(i) + 1;
-    const std::string& line = lines[i];
-    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+  long total = 0;
+  return ForEachInputLine(path, kMaxCsvFileBytes, [&](int ln, std::string_view view) {
+    if (IsBlankLine(view) || view[0] == '#') return std::string();
+    const std::string line(view);
     const auto fields = SplitCsv(line);
     if (fields[0].text == "frame" && points->empty() && names.empty()) {  // a header
       std::string shape;
@@ -88,8 +87,11 @@ std::string ReadPointsCsv(const std::string& path, int n_frames,
                              "frame,u,v,sigma_u,sigma_v"})
         if (shape == ok)
           for (const auto& f : fields) names.push_back(f.text);
-      if (names.empty()) return Located(path, ln, 1, std::string("expected the header ") + kShapes);
-      continue;
+      if (names.empty())
+        return Located(
+            path, ln, 1,
+            std::string("expected the header ") + kShapes + ", got '" + ShownText(line) + "'");
+      return std::string();
     }
     // With a header, a row may leave out trailing columns (a missing score is 0; points without
     // both sigmas leave the frame's points without covariances).
@@ -106,13 +108,14 @@ std::string ReadPointsCsv(const std::string& path, int n_frames,
     if (!ParseWhole(fields[0].text, &frame) || frame >= n_frames)
       return Located(path, ln, fields[0].column,
                      "frame: expected a frame number within 0.." + std::to_string(n_frames - 1) +
-                         ", got '" + fields[0].text + "'");
+                         ", got '" + ShownText(fields[0].text) + "'");
     ExternalPoint p;
     for (size_t k = 1; k < fields.size(); ++k) {
       double v = 0;
       if (!ParseDecimal(fields[k].text, &v))
-        return Located(path, ln, fields[k].column,
-                       cols[k] + ": expected a finite number, got '" + fields[k].text + "'");
+        return Located(
+            path, ln, fields[k].column,
+            cols[k] + ": expected a finite number, got '" + ShownText(fields[k].text) + "'");
       const bool sigma = cols[k] == "sigma_u" || cols[k] == "sigma_v";
       if (sigma && !(v > 0 && v <= 1000))
         return Located(path, ln, fields[k].column,
@@ -123,50 +126,86 @@ std::string ReadPointsCsv(const std::string& path, int n_frames,
       if (cols[k] == "score") p.score = v;
       if (cols[k] == "sigma_u") p.sigma_u = v;
       if (cols[k] == "sigma_v") p.sigma_v = v;
+      if (cols[k] == "score" && has_score) *has_score = true;
     }
     if ((p.sigma_u > 0) != (p.sigma_v > 0))
       return Located(path, ln, 1,
                      std::string(p.sigma_u > 0 ? "sigma_v" : "sigma_u") + ": missing (" +
                          (p.sigma_u > 0 ? "sigma_u" : "sigma_v") + " given; a point has both)");
-    (*points)[static_cast<int>(frame)].push_back(p);
-  }
-  return "";
+    auto& frame_points = (*points)[static_cast<int>(frame)];
+    if (frame_points.size() >= static_cast<size_t>(kMaxExternalPointsPerFrame))
+      return Located(path, ln, 1,
+                     "frame " + std::to_string(frame) + ": more than " +
+                         std::to_string(kMaxExternalPointsPerFrame) +
+                         " points (the most a frame "
+                         "may have)");
+    if (++total > kMaxExternalPoints)
+      return Located(path, ln, 1,
+                     "more than " + std::to_string(kMaxExternalPoints) +
+                         " points (the most a points file may hold)");
+    frame_points.push_back(p);
+    return std::string();
+  });
 }
 
-std::string ReadVisibilityCsv(const std::string& path, int n_beacons, Visibility* visible) {
+std::string ReadVisibilityCsv(const std::string& path, int n_beacons, int n_frames,
+                              Visibility* visible) {
   visible->clear();
-  std::map<int, int> count;
-  std::vector<std::string> lines;
-  if (std::string err = ReadInputLines(path, 256u << 20, &lines); !err.empty()) return err;
-  if (lines.empty() || lines[0].rfind("frame,beacon,u,v,depth,visible", 0) != 0)
-    return Located(path, 1, 1,
-                   "expected the header frame,beacon,u,v,depth,visible (a truth.csv of "
-                   "`mvrp render --all`)");
-  for (size_t i = 1; i < lines.size(); ++i) {
-    const int ln = static_cast<int>(i) + 1;
-    if (lines[i].empty()) continue;
-    const auto f = SplitCsv(lines[i]);
+  std::map<int, std::vector<int>> row_of;  // frame -> the line of each beacon's row (0: none)
+  const std::string header = "frame,beacon,u,v,depth,visible";
+  bool seen_header = false;
+  std::string err = ForEachInputLine(path, kMaxCsvFileBytes, [&](int ln, std::string_view view) {
+    if (!seen_header) {
+      if (view.substr(0, header.size()) != header)
+        return Located(path, ln, 1,
+                       "expected the header frame,beacon,u,v,depth,visible (a truth.csv of "
+                       "`mvrp render --all`), got '" +
+                           ShownText(std::string(view)) + "'");
+      seen_header = true;
+      return std::string();
+    }
+    if (IsBlankLine(view)) return std::string();
+    const auto f = SplitCsv(std::string(view));
     if (f.size() != 6)
       return Located(path, ln, 1, "expected 6 columns, got " + std::to_string(f.size()));
     long frame = 0, beacon = 0;
-    if (!ParseWhole(f[0].text, &frame))
+    if (!ParseWhole(f[0].text, &frame) || frame >= n_frames)
       return Located(path, ln, f[0].column,
-                     "frame: expected a frame number, got '" + f[0].text + "'");
+                     "frame: expected a frame number within 0.." + std::to_string(n_frames - 1) +
+                         ", got '" + ShownText(f[0].text) + "'");
     if (!ParseWhole(f[1].text, &beacon) || beacon >= n_beacons)
       return Located(path, ln, f[1].column,
                      "beacon: expected a beacon of the scene (0.." + std::to_string(n_beacons - 1) +
-                         "), got '" + f[1].text + "'");
+                         "), got '" + ShownText(f[1].text) + "'");
     if (f[5].text != "0" && f[5].text != "1")
-      return Located(path, ln, f[5].column, "visible: expected 0 or 1, got '" + f[5].text + "'");
+      return Located(path, ln, f[5].column,
+                     "visible: expected 0 or 1, got '" + ShownText(f[5].text) + "'");
     auto& v = (*visible)[static_cast<int>(frame)];
-    if (v.empty()) v.assign(n_beacons, false);
+    auto& rows = row_of[static_cast<int>(frame)];
+    if (v.empty()) {
+      v.assign(n_beacons, false);
+      rows.assign(n_beacons, 0);
+    }
+    if (rows[beacon])
+      return Located(path, ln, f[1].column,
+                     "beacon: frame " + std::to_string(frame) + " has a row for beacon " +
+                         std::to_string(beacon) + " already (line " + std::to_string(rows[beacon]) +
+                         "); expected one row per frame and beacon");
+    rows[beacon] = ln;
     v[beacon] = f[5].text == "1";
-    ++count[static_cast<int>(frame)];
-  }
-  for (const auto& [frame, n] : count)
-    if (n != n_beacons)
-      return path + ": frame " + std::to_string(frame) + ": expected " + std::to_string(n_beacons) +
-             " beacons (the scene's), got " + std::to_string(n);
+    return std::string();
+  });
+  if (!err.empty()) return err;
+  if (!seen_header)
+    return Located(path, 1, 1,
+                   "expected the header frame,beacon,u,v,depth,visible (a truth.csv of "
+                   "`mvrp render --all`), got an empty file");
+  for (const auto& [frame, rows] : row_of)
+    for (int b = 0; b < n_beacons; ++b)
+      if (!rows[b])
+        return path + ": frame " + std::to_string(frame) + ": no row for beacon " +
+               std::to_string(b) + " (expected one row for each of the scene's " +
+               std::to_string(n_beacons) + " beacons)";
   return "";
 }
 
@@ -179,10 +218,14 @@ std::string CheckVisibilityCovers(const std::string& path, const Visibility& vis
 
 std::string CheckDetectorName(const std::string& name) {
   if (name.empty()) return "expected a detector name, got ''";
+  if (name.size() > kMaxDetectorNameBytes)
+    return "expected a name of at most " + std::to_string(kMaxDetectorNameBytes) +
+           " characters (it names files), got " + std::to_string(name.size()) + " ('" +
+           ShownText(name) + "')";
   for (char c : name)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '+' &&
         c != '.')
-      return "expected letters, digits, '-', '_', '+' or '.', got '" + name + "'";
+      return "expected letters, digits, '-', '_', '+' or '.', got '" + ShownText(name) + "'";
   return "";
 }
 

@@ -29,13 +29,23 @@ struct ExternalPoint {
 // [,sigma_u,sigma_v] (3, 4 or 6 columns, or as a header names them; frame,u,v,sigma_u,sigma_v
 // with a header). "" on success, else
 // "FILE:LINE:COL: KEY: expected ..., got ..." (frames outside 0..n_frames-1 are errors).
+// Lines may end in LF, CRLF or CR; a UTF-8 byte-order mark is skipped. At most
+// kMaxExternalPointsPerFrame points a frame and kMaxExternalPoints in all. *has_score (when given)
+// says whether any row had a score column.
 std::string ReadPointsCsv(const std::string& path, int n_frames,
-                          std::map<int, std::vector<ExternalPoint>>* points);
+                          std::map<int, std::vector<ExternalPoint>>* points,
+                          bool* has_score = nullptr);
+constexpr int kMaxExternalPointsPerFrame = 100000;
+constexpr long kMaxExternalPoints = 4L << 20;  // 4,194,304 rows: about 170 MB held
+// The longest detector name `mvrp estimate --detector` takes (it names the TUM files).
+constexpr size_t kMaxDetectorNameBytes = 100;
 
 // Reads the `visible` column of a truth.csv that `mvrp render --all` wrote: visible[frame][beacon]
-// for each frame it lists, every one with all n_beacons beacons. "" or a located error.
+// for each frame it lists (frames 0..n_frames-1), every one with exactly one row for each of the
+// n_beacons beacons. "" or a located error.
 using Visibility = std::map<int, std::vector<bool>>;
-std::string ReadVisibilityCsv(const std::string& path, int n_beacons, Visibility* visible);
+std::string ReadVisibilityCsv(const std::string& path, int n_beacons, int n_frames,
+                              Visibility* visible);
 // "" when `visible` lists every frame of `frames`, else "PATH: no rows for frame N".
 std::string CheckVisibilityCovers(const std::string& path, const Visibility& visible,
                                   const std::vector<int>& frames);

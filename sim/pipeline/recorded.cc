@@ -1,6 +1,9 @@
 #include "sim/pipeline/recorded.h"
 
 #include "util/format.h"
+#include "util/image_header.h"
+#include "util/input_file.h"
+#include "util/text.h"
 #include "vision/point_uncertainty.h"
 
 #include <yaml-cpp/yaml.h>
@@ -15,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -44,21 +48,42 @@ bool ParseNumber(const std::string& s, double* v) {
 
 class FolderReader : public ImageReader {
  public:
-  explicit FolderReader(std::vector<fs::path> paths) : paths_(std::move(paths)) {}
+  FolderReader(std::vector<fs::path> paths, int width, int height)
+      : paths_(std::move(paths)), width_(width), height_(height) {}
   bool Next(cv::Mat* rgb, std::string* name, std::string* bad) override {
     if (next_ >= paths_.size()) return false;
     const fs::path& p = paths_[next_++];
     *name = p.filename().string();
     bad->clear();
+    rgb->release();
+    // Read whole under a bound (a FIFO or a device among the images is refused, not waited on),
+    // and the size its header declares checked before it is decoded: a small file that declares
+    // 20000 x 20000 pixels never reaches the decoder.
+    if (std::string e = ReadBoundedFile(p.string(), kMaxFrameFileBytes, &bytes_); !e.empty()) {
+      *bad = "cannot read the image (" + e + ")";
+      return true;
+    }
+    std::uint64_t w = 0, h = 0;
+    if (!DeclaredImageSize(reinterpret_cast<const unsigned char*>(bytes_.data()), bytes_.size(), &w,
+                           &h)) {
+      *bad = "cannot read the image (not a PNG or JPEG file, or its header is cut short)";
+      return true;
+    }
+    if (w != static_cast<std::uint64_t>(width_) || h != static_cast<std::uint64_t>(height_)) {
+      *bad = std::to_string(w) + "x" + std::to_string(h) + " pixels, expected " +
+             std::to_string(width_) + "x" + std::to_string(height_) +
+             " (the calibration's; not decoded)";
+      return true;
+    }
     cv::Mat bgr;
     try {
-      bgr = cv::imread(p.string(), cv::IMREAD_COLOR);
+      bgr = cv::imdecode(cv::Mat(1, static_cast<int>(bytes_.size()), CV_8UC1, bytes_.data()),
+                         cv::IMREAD_COLOR);
     } catch (const cv::Exception&) {
       bgr.release();
     }
     if (bgr.empty()) {
-      *bad = "cannot read the image (missing, empty or not a PNG/JPEG)";
-      rgb->release();
+      *bad = "cannot read the image (a damaged PNG or JPEG file)";
       return true;
     }
     cv::cvtColor(bgr, *rgb, cv::COLOR_BGR2RGB);
@@ -68,16 +93,38 @@ class FolderReader : public ImageReader {
 
  private:
   std::vector<fs::path> paths_;
+  int width_, height_;
   size_t next_ = 0;
+  std::string bytes_;
 };
 
 class VideoReader : public ImageReader {
  public:
-  VideoReader(std::string name, cv::VideoCapture cap)
-      : name_(std::move(name)), cap_(std::move(cap)) {}
+  VideoReader(std::string path, cv::VideoCapture cap)
+      : path_(std::move(path)),
+        name_(fs::path(path_).filename().string()),
+        cap_(std::move(cap)),
+        declared_(static_cast<long>(cap_.get(cv::CAP_PROP_FRAME_COUNT))) {}
   bool Next(cv::Mat* rgb, std::string* name, std::string* bad) override {
     cv::Mat bgr;
-    if (!cap_.read(bgr) || bgr.empty()) return false;
+    bool ok = false;
+    try {
+      ok = cap_.read(bgr) && !bgr.empty();
+    } catch (const cv::Exception&) {
+      ok = false;
+    }
+    if (!ok) {
+      // A container that declares more frames than could be decoded is damaged or cut short:
+      // say so once (the frames that were read are still the run's).
+      if (!warned_ && declared_ > 0 && index_ < declared_) {
+        warned_ = true;
+        std::fprintf(stderr,
+                     "mvrp run: warning: %s: %d frames decoded, but the video declares %ld (a "
+                     "truncated or damaged file?)\n",
+                     path_.c_str(), index_, declared_);
+      }
+      return false;
+    }
     *name = name_ + "#" + std::to_string(index_++);
     bad->clear();
     if (bgr.channels() == 1)
@@ -89,23 +136,22 @@ class VideoReader : public ImageReader {
   int Count() const override { return -1; }
 
  private:
-  std::string name_;
+  std::string path_, name_;
   cv::VideoCapture cap_;
+  long declared_ = 0;
   int index_ = 0;
+  bool warned_ = false;
 };
 
 }  // namespace
 
 std::string ReadTruthPoses(const std::string& path, std::vector<Pose>* poses) {
   poses->clear();
-  std::ifstream in(path);
-  if (!in) return path + ": cannot read (" + std::strerror(errno) + ")";
   const bool tum = fs::path(path).extension() == ".tum";
-  std::string line;
-  for (int ln = 1; std::getline(in, line); ++ln) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::string err = ForEachInputLine(path, kMaxCsvFileBytes, [&](int ln, std::string_view view) {
+    const std::string line(view);
     const size_t a = line.find_first_not_of(" \t");
-    if (a == std::string::npos || line[a] == '#') continue;
+    if (a == std::string::npos || line[a] == '#') return std::string();
     std::vector<std::pair<std::string, int>> f;  // field, column
     if (tum) {
       std::istringstream ss(line);
@@ -124,7 +170,8 @@ std::string ReadTruthPoses(const std::string& path, std::vector<Pose>* poses) {
     }
     double v[8];
     const size_t want = tum ? 8 : 6;
-    if (!tum && poses->empty() && !f.empty() && !ParseNumber(f[0].first, v)) continue;  // header
+    if (!tum && poses->empty() && !f.empty() && !ParseNumber(f[0].first, v))
+      return std::string();  // a header
     if (f.size() != want)
       return Located(
           path, ln, 1,
@@ -136,12 +183,27 @@ std::string ReadTruthPoses(const std::string& path, std::vector<Pose>* poses) {
       if (!ParseNumber(f[i].first, &v[i]))
         return Located(path, ln, f[i].second,
                        std::string(tum ? tum_keys[i] : csv_keys[i]) +
-                           ": expected a finite number, got '" + f[i].first + "'");
+                           ": expected a finite number, got '" + ShownText(f[i].first) + "'");
+    if (poses->size() >= static_cast<size_t>(kMaxTruthPoses))
+      return Located(path, ln, 1,
+                     "more than " + std::to_string(kMaxTruthPoses) +
+                         " poses (the most a truth "
+                         "file may hold)");
+    for (size_t i = tum ? 1 : 0; i < (tum ? 4u : 6u); ++i) {
+      const bool angle = !tum && i >= 3;
+      const double lim = angle ? kMaxAngleDeg : kMaxTranslationM;
+      if (!(std::fabs(v[i]) <= lim))
+        return Located(
+            path, ln, f[i].second,
+            std::string(tum ? tum_keys[i] : csv_keys[i]) + ": expected " +
+                (angle ? "an angle within ±360 degrees" : "a translation within ±10000 m") +
+                ", got '" + ShownText(f[i].first) + "'");
+    }
     if (!tum) {
       Eigen::Matrix<double, 6, 1> x;
       for (int i = 0; i < 6; ++i) x[i] = v[i];
       poses->push_back(Pose::FromVector(x));
-      continue;
+      return std::string();
     }
     Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (std::fabs(q.norm() - 1) > 1e-3)
@@ -152,12 +214,15 @@ std::string ReadTruthPoses(const std::string& path, std::vector<Pose>* poses) {
     uav_from_tanker.block<3, 3>(0, 0) = q.normalized().toRotationMatrix();
     uav_from_tanker.block<3, 1>(0, 3) = Eigen::Vector3d(v[1], v[2], v[3]);
     poses->push_back(PoseFromUavFromTanker(uav_from_tanker));
-  }
+    return std::string();
+  });
+  if (!err.empty()) return err;
   if (poses->empty()) return path + ": expected at least one pose";
   return "";
 }
 
-std::unique_ptr<ImageReader> ImageReader::Open(const std::string& path, std::string* error) {
+std::unique_ptr<ImageReader> ImageReader::Open(const std::string& path, int width, int height,
+                                               std::string* error) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     std::vector<fs::path> paths;
@@ -166,6 +231,11 @@ std::unique_ptr<ImageReader> ImageReader::Open(const std::string& path, std::str
       std::transform(ext.begin(), ext.end(), ext.begin(),
                      [](unsigned char c) { return std::tolower(c); });
       if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") paths.push_back(e.path());
+      if (paths.size() > static_cast<size_t>(kMaxRecordedFrames)) {
+        *error = path + ": more than " + std::to_string(kMaxRecordedFrames) +
+                 " images (the most one run takes)";
+        return nullptr;
+      }
     }
     if (ec) {
       *error = path + ": cannot list (" + ec.message() + ")";
@@ -177,10 +247,11 @@ std::unique_ptr<ImageReader> ImageReader::Open(const std::string& path, std::str
     }
     std::sort(paths.begin(), paths.end(),
               [](const fs::path& a, const fs::path& b) { return a.filename() < b.filename(); });
-    return std::make_unique<FolderReader>(std::move(paths));
+    return std::make_unique<FolderReader>(std::move(paths), width, height);
   }
-  if (!fs::is_regular_file(path, ec)) {
-    *error = path + ": expected a folder of images or a video file (it does not exist)";
+  if (std::string e = CheckInputFile(path, std::numeric_limits<std::uintmax_t>::max());
+      !e.empty()) {
+    *error = path + ": expected a folder of images or a video file (" + e + ")";
     return nullptr;
   }
   cv::VideoCapture cap;
@@ -192,7 +263,16 @@ std::unique_ptr<ImageReader> ImageReader::Open(const std::string& path, std::str
     *error = path + ": expected a video file OpenCV can read";
     return nullptr;
   }
-  return std::make_unique<VideoReader>(fs::path(path).filename().string(), std::move(cap));
+  // The frame size the container declares, checked before any frame is decoded.
+  const int w = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_WIDTH));
+  const int h = static_cast<int>(cap.get(cv::CAP_PROP_FRAME_HEIGHT));
+  if (w > 0 && h > 0 && (w != width || h != height)) {
+    *error = path + ": its frames are " + std::to_string(w) + "x" + std::to_string(h) +
+             " pixels, expected " + std::to_string(width) + "x" + std::to_string(height) +
+             " (the calibration's)";
+    return nullptr;
+  }
+  return std::make_unique<VideoReader>(path, std::move(cap));
 }
 
 RecordedSource::RecordedSource(const Scene& scene, ImageReader* reader,

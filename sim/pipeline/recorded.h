@@ -18,6 +18,7 @@
 // the UAV-from-tanker rotation), one per frame in frame order.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -30,14 +31,24 @@
 
 namespace mvrp {
 
-// "" or a located error.
+// "" or a located error. Lines may end in LF, CRLF or CR; translations within ±10 km and angles
+// within ±360 degrees, as a scene's poses; at most kMaxTruthPoses poses.
+constexpr int kMaxTruthPoses = 1 << 20;
+constexpr std::uintmax_t kMaxFrameFileBytes = 256u << 20;  // one image of --images
+constexpr int kMaxRecordedFrames = 1 << 20;                // images in one --images folder
 std::string ReadTruthPoses(const std::string& path, std::vector<Pose>* poses);
 
 // Images from a folder (*.png, *.jpg, *.jpeg, by name) or a video file (OpenCV).
 class ImageReader {
  public:
-  // nullptr and *error when the path is neither a folder with images nor a video OpenCV can open.
-  static std::unique_ptr<ImageReader> Open(const std::string& path, std::string* error);
+  // nullptr and *error when the path is neither a folder with images nor a video OpenCV can open,
+  // or a video whose declared frame size is not width x height (the calibration's). A folder's
+  // image is read whole (at most kMaxFrameFileBytes, regular files only) and its header's size
+  // checked against width x height before it is decoded; one that fails is a bad frame (a FIFO
+  // among the images is not waited on). A video that ends before the frame count its container
+  // declares warns once on stderr.
+  static std::unique_ptr<ImageReader> Open(const std::string& path, int width, int height,
+                                           std::string* error);
   virtual ~ImageReader() = default;
   // The next frame as RGB (CV_8UC3): true with *name; *rgb empty and *bad the reason when the
   // frame cannot be read (the run reports it and goes on). False at the end.

@@ -98,61 +98,80 @@ std::vector<Tolerance> DefaultTolerances() {
 }
 
 std::string ReadTolerancesCsv(const std::string& path, std::vector<Tolerance>* out) {
-  std::vector<std::string> lines;
-  if (std::string e = ReadInputLines(path, 256u << 20, &lines); !e.empty()) return e;
-  if (lines.empty() || lines[0].rfind("detector,estimator,metric,abs,rel", 0) != 0)
-    return Located(path, 1, 1, "expected the header detector,estimator,metric,abs,rel[,better]");
-  for (size_t i = 1; i < lines.size(); ++i) {
-    const int ln = static_cast<int>(i) + 1;
-    if (lines[i].empty() || lines[i][0] == '#') continue;
-    const auto f = Split(lines[i]);
+  bool seen_header = false;
+  const char* kHeader = "detector,estimator,metric,abs,rel";
+  std::string err = ForEachInputLine(path, kMaxCsvFileBytes, [&](int ln, std::string_view view) {
+    const std::string line(view);
+    if (!seen_header) {
+      if (line.rfind(kHeader, 0) != 0)
+        return Located(path, ln, 1,
+                       "expected the header detector,estimator,metric,abs,rel[,better], got '" +
+                           ShownText(line) + "'");
+      seen_header = true;
+      return std::string();
+    }
+    if (IsBlankLine(view) || line[0] == '#') return std::string();
+    const auto f = Split(line);
     if (f.size() < 5 || f.size() > 6)
       return Located(path, ln, 1, "expected 5 or 6 columns, got " + std::to_string(f.size()));
     Tolerance t;
     t.detector = f[0];
     t.estimator = f[1];
     t.metric = f[2];
+    t.where = path + ":" + std::to_string(ln);
+    t.column = Column(f, 2);
     if (t.detector.empty() || t.estimator.empty() || t.metric.empty())
       return Located(path, ln, 1, "detector, estimator, metric: expected a name or *, got ''");
     if (f[3] == "off") {
       t.off = true;
     } else if (!ParseDecimal(f[3], &t.abs) || t.abs < 0) {
       return Located(path, ln, Column(f, 3),
-                     "abs: expected a non-negative number or off, got '" + f[3] + "'");
+                     "abs: expected a non-negative number or off, got '" + ShownText(f[3]) + "'");
     }
     if (!t.off && (!ParseDecimal(f[4], &t.rel) || t.rel < 0))
       return Located(path, ln, Column(f, 4),
-                     "rel: expected a non-negative number, got '" + f[4] + "'");
+                     "rel: expected a non-negative number, got '" + ShownText(f[4]) + "'");
     if (f.size() == 6) {
       if (f[5] != "lower" && f[5] != "higher")
         return Located(path, ln, Column(f, 5),
-                       "better: expected lower or higher, got '" + f[5] + "'");
+                       "better: expected lower or higher, got '" + ShownText(f[5]) + "'");
       t.higher_is_better = f[5] == "higher";
     }
     out->push_back(t);
-  }
-  return "";
+    return std::string();
+  });
+  if (err.empty() && !seen_header)
+    return Located(path, 1, 1,
+                   "expected the header detector,estimator,metric,abs,rel[,better], got an empty "
+                   "file");
+  return err;
 }
 
 std::string ReadSummaryCsv(const std::string& dir, SummaryTable* out) {
   const std::string path = dir + "/summary.csv";
   *out = SummaryTable();
-  std::vector<std::string> lines;
-  if (std::string e = ReadInputLines(path, 256u << 20, &lines); !e.empty())
-    return e + " (expected a sweep directory)";
-  if (lines.empty() || lines[0].rfind("detector,estimator,", 0) != 0)
-    return Located(path, 1, 1, "expected a summary.csv header starting detector,estimator,");
-  out->columns = Split(lines[0]);
-  for (size_t i = 1; i < lines.size(); ++i) {
-    const int ln = static_cast<int>(i) + 1;
-    if (lines[i].empty()) continue;
-    const auto f = Split(lines[i]);
+  bool seen_header = false;
+  std::string err = ForEachInputLine(path, kMaxCsvFileBytes, [&](int ln, std::string_view view) {
+    const std::string line(view);
+    if (!seen_header) {
+      if (line.rfind("detector,estimator,", 0) != 0)
+        return Located(path, ln, 1, "expected a summary.csv header starting detector,estimator,");
+      out->columns = Split(line);
+      seen_header = true;
+      return std::string();
+    }
+    if (line.empty()) return std::string();
+    const auto f = Split(line);
     if (f.size() != out->columns.size())
       return Located(path, ln, 1,
                      "expected " + std::to_string(out->columns.size()) + " columns, got " +
                          std::to_string(f.size()));
-    if (f[1] == "paper") continue;  // the paper's reference rows
+    if (f[1] == "paper") return std::string();  // the paper's reference rows
     const auto key = std::make_pair(f[0], f[1]);
+    if (out->values.count(key))
+      return Located(
+          path, ln, 1,
+          "a second row for detector " + ShownText(f[0]) + ", estimator " + ShownText(f[1]));
     auto& values = out->values[key];
     out->keys.push_back(key);
     for (size_t k = 2; k < f.size(); ++k) {
@@ -160,9 +179,35 @@ std::string ReadSummaryCsv(const std::string& dir, SummaryTable* out) {
       if (f[k].empty()) continue;
       if (!ParseDecimal(f[k], &v))
         return Located(path, ln, Column(f, k),
-                       out->columns[k] + ": expected a number, got '" + f[k] + "'");
+                       out->columns[k] + ": expected a number, got '" + ShownText(f[k]) + "'");
       values[out->columns[k]] = v;
     }
+    return std::string();
+  });
+  if (!err.empty())
+    return err.rfind(path + ": cannot read", 0) == 0 ? err + " (expected a sweep directory)" : err;
+  if (!seen_header)
+    return Located(path, 1, 1, "expected a summary.csv header starting detector,estimator,");
+  return "";
+}
+
+std::string CheckComparable(const SummaryTable& base, const std::string& base_dir,
+                            const std::vector<Tolerance>& tolerances) {
+  const std::string summary = base_dir + "/summary.csv";
+  if (base.keys.empty())
+    return summary + ": no detector rows (only a header): there is nothing to compare";
+  for (const auto& t : tolerances) {
+    if (t.where.empty()) continue;  // the defaults gate whatever BASE has
+    const std::string at = t.where + ":";
+    if (std::find(base.columns.begin() + 2, base.columns.end(), t.metric) == base.columns.end())
+      return at + std::to_string(t.column) + ": metric: '" + ShownText(t.metric) +
+             "' is not a column of " + summary + " (a gate must name what it compares)";
+    bool any = false;
+    for (const auto& key : base.keys)
+      any = any || (Matches(t.detector, key.first) && Matches(t.estimator, key.second));
+    if (!any)
+      return at + "1: detector, estimator: " + ShownText(t.detector) + ", " +
+             ShownText(t.estimator) + " match no row of " + summary;
   }
   return "";
 }

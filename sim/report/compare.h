@@ -8,7 +8,8 @@
 // adds rows after them (`*` matches any detector or estimator; the last matching row wins; abs
 // `off` stops comparing that metric), so any column of summary.csv can be gated, the integrity
 // columns included. A detector and estimator in BASE but not in NEW, or a gated column that BASE
-// has and NEW lacks, is worse. The paper's reference rows are not compared.
+// has and NEW lacks, is worse. The paper's reference rows are not compared. A comparison of
+// nothing is bad input (CheckComparable, and no compared metric at all), not a pass.
 #pragma once
 
 #include <map>
@@ -23,6 +24,8 @@ struct Tolerance {
   double abs = 0, rel = 0;
   bool higher_is_better = false;
   bool off = false;
+  std::string where;  // "FILE:LINE" of a tolerances CSV row ("" for the defaults)
+  int column = 1;     // the metric's column in that row
 };
 std::vector<Tolerance> DefaultTolerances();
 // Reads a tolerances CSV (header detector,estimator,metric,abs,rel[,better]); "" or a located
@@ -37,6 +40,12 @@ struct SummaryTable {
 };
 // Reads DIR/summary.csv; "" or a located error.
 std::string ReadSummaryCsv(const std::string& dir, SummaryTable* out);
+
+// "" when BASE can be compared under the tolerances, else why not (a CI gate must not pass
+// vacuously): BASE has no detector rows, or a tolerances CSV row names a metric that is not a
+// column of BASE's summary.csv, or a detector/estimator that matches none of its rows.
+std::string CheckComparable(const SummaryTable& base, const std::string& base_dir,
+                            const std::vector<Tolerance>& tolerances);
 
 struct CompareRow {
   std::string detector, estimator, metric;

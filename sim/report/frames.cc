@@ -1,4 +1,5 @@
 #include "sim/report/frames.h"
+#include "util/text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -129,8 +130,8 @@ void AppendInputsCsvRow(int frame, const std::string& name, const std::string& b
                         std::string* out) {
   std::string reason = bad;
   std::replace(reason.begin(), reason.end(), ',', ';');
-  *out +=
-      std::to_string(frame) + "," + name + "," + (bad.empty() ? "1" : "0") + "," + reason + "\n";
+  *out += std::to_string(frame) + "," + CsvField(name) + "," + (bad.empty() ? "1" : "0") + "," +
+          CsvField(reason) + "\n";
 }
 
 }  // namespace mvrp

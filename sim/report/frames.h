@@ -35,7 +35,8 @@ class CsvColumnFilter {
 const std::vector<std::string>& TruthColumns();
 std::string EstimatesCsv(const std::vector<FrameRow>& rows);
 
-// inputs.csv of `mvrp run`: frame,image,read (1, or 0 and the reason; commas become ';').
+// inputs.csv of `mvrp run`: frame,image,read (1, or 0 and the reason; commas in it become ';').
+// The image name is quoted as RFC 4180 asks when it holds a comma, quote, CR or LF.
 const char* InputsCsvHeader();
 void AppendInputsCsvRow(int frame, const std::string& name, const std::string& bad,
                         std::string* out);

@@ -44,8 +44,25 @@ std::string FrameLabelJson(const Scene& scene, int frame, const std::string& ima
   return o;
 }
 
+namespace {
+
+// OpenCV's order: k1, k2, p1, p2, k3 (the lens the frames were rendered through).
+std::vector<double> DistortionCoefficients(const Intrinsics& k) {
+  const Distortion& d = k.distortion;
+  return {d.k1, d.k2, d.p1, d.p2, d.k3};
+}
+
+std::string JsonList(const std::vector<double>& v) {
+  std::string o = "[";
+  for (size_t i = 0; i < v.size(); ++i) o += (i ? ", " : "") + Num("%.17g", v[i]);
+  return o + "]";
+}
+
+}  // namespace
+
 std::string CameraJson(const Scene& scene) {
   const Intrinsics& k = scene.intrinsics;
+  const std::string dist = JsonList(DistortionCoefficients(k));
   const std::string matrix = "[[" + Num("%.17g", k.fx) + ", 0, " + Num("%.17g", k.cx) + "], [0, " +
                              Num("%.17g", k.fy) + ", " + Num("%.17g", k.cy) + "], [0, 0, 1]]";
   std::string o =
@@ -53,13 +70,13 @@ std::string CameraJson(const Scene& scene) {
       ",\n  \"height\": " + std::to_string(k.height) + ",\n  \"fx\": " + Num("%.17g", k.fx) +
       ",\n  \"fy\": " + Num("%.17g", k.fy) + ",\n  \"cx\": " + Num("%.17g", k.cx) +
       ",\n  \"cy\": " + Num("%.17g", k.cy) + ",\n  \"camera_matrix\": " + matrix +
-      ",\n  \"distortion_coefficients\": [0, 0, 0, 0, 0]" +
+      ",\n  \"distortion_coefficients\": " + dist +
       ",\n  \"pitch_deg\": " + Num("%.6f", scene.pitch_deg) + ",\n  \"beacons_tanker\": [";
   for (size_t b = 0; b < scene.beacons.size(); ++b)
     o += std::string(b ? ", " : "") + "[" + Num("%.6f", scene.beacons[b].x()) + ", " +
          Num("%.6f", scene.beacons[b].y()) + ", " + Num("%.6f", scene.beacons[b].z()) + "]";
   o += "],\n  \"Nu\": " + std::to_string(k.width) + ",\n  \"Nv\": " + std::to_string(k.height) +
-       ",\n  \"cameraMatrix\": " + matrix + ",\n  \"distCoeffs\": [0, 0, 0, 0, 0]\n}\n";
+       ",\n  \"cameraMatrix\": " + matrix + ",\n  \"distCoeffs\": " + dist + "\n}\n";
   return o;
 }
 
@@ -68,7 +85,7 @@ std::string CameraOpenCvYaml(const Scene& scene) {
   cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
   fs << "image_width" << k.width << "image_height" << k.height;
   fs << "camera_matrix" << (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
-  fs << "distortion_coefficients" << cv::Mat::zeros(1, 5, CV_64F);
+  fs << "distortion_coefficients" << cv::Mat(DistortionCoefficients(k), true).reshape(1, 1);
   return fs.releaseAndGetString();
 }
 

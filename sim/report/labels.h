@@ -8,7 +8,8 @@
 //    deg "q_camera_from_tanker": [w, x, y, z], "t_camera_from_tanker": [x, y, z],   camera frame, m
 //    "beacons": [{"id": 0, "u":…, "v":…, "depth":…, "in_view": true, "visible": true}, …]}
 // camera.json: image size, K (fx, fy, cx, cy and the 3x3 matrix), the distortion coefficients
-// (zeros: the renderer draws a pinhole image), the pitch and the beacon layout; SPEED's key names
+// (OpenCV's k1, k2, p1, p2, k3: the scene's lens, through which the frames were rendered; zeros for
+// a pinhole camera), the pitch and the beacon layout; SPEED's key names
 // (Nu, Nv, cameraMatrix, distCoeffs) are given beside the harness's; camera.yaml: the same as an
 // OpenCV FileStorage calibration.
 //

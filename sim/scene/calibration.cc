@@ -1,5 +1,6 @@
 #include "sim/scene/calibration.h"
 #include "util/format.h"
+#include "util/input_file.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -54,7 +55,7 @@ std::string ReadOpenCvCalibration(const std::string& path, const std::string& te
   };
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ))
+    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY))
       return Located(path, 1, 1, "expected an OpenCV FileStorage YAML file (cannot open it)");
   } catch (const cv::Exception& e) {
     std::string msg = e.what();
@@ -71,12 +72,12 @@ std::string ReadOpenCvCalibration(const std::string& path, const std::string& te
     size[i] = static_cast<int>(n);
   }
   cv::Mat k, d;
-  try {
-    fs["camera_matrix"] >> k;
-    fs["distortion_coefficients"] >> d;
-  } catch (const cv::Exception&) {
-    return fail("camera_matrix", "expected an opencv-matrix");
-  }
+  for (const auto& [key, m] : {std::pair{"camera_matrix", &k}, {"distortion_coefficients", &d}})
+    try {
+      fs[key] >> *m;
+    } catch (const cv::Exception&) {
+      return fail(key, "expected an opencv-matrix of finite numbers");
+    }
   if (k.empty() || k.total() != 9 || k.channels() != 1)
     return fail("camera_matrix", "expected a 3x3 opencv-matrix (required)");
   k.convertTo(k, CV_64F);
@@ -95,10 +96,10 @@ std::string ReadOpenCvCalibration(const std::string& path, const std::string& te
   return "";
 }
 
-std::string ReadRosCalibration(const std::string& path, Calibration* out) {
+std::string ReadRosCalibration(const std::string& path, const std::string& text, Calibration* out) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     return Located(path, e.mark.line + 1, e.mark.column + 1, "malformed YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
@@ -175,13 +176,104 @@ bool Calibration::HasDistortion() const {
 
 std::string ReadCalibration(const std::string& path, Calibration* out) {
   *out = Calibration();
-  std::ifstream in(path);
-  if (!in) return path + ": cannot read (" + std::strerror(errno) + ")";
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  if (text.rfind("%YAML:", 0) == 0) return ReadOpenCvCalibration(path, text, out);
-  return ReadRosCalibration(path, out);
+  std::string text;
+  if (std::string e = ReadBoundedFile(path, kMaxCalibrationBytes, &text); !e.empty())
+    return path + ": cannot read the calibration file (" + e + ")";
+  const bool opencv = text.rfind("%YAML:", 0) == 0;
+  std::string e =
+      opencv ? ReadOpenCvCalibration(path, text, out) : ReadRosCalibration(path, text, out);
+  if (e.empty()) e = CheckCalibration(*out);
+  if (!e.empty() && e.rfind(path, 0) != 0) {
+    // CheckCalibration's "KEY: ...", located at the key.
+    const std::string key = e.substr(0, e.find(':'));
+    const auto [l, c] = KeyPosition(text, key);
+    e = Located(path, l, c, e);
+  }
+  if (!e.empty()) *out = Calibration();
+  return e;
+}
+
+std::string CheckCalibration(const Calibration& c) {
+  const Intrinsics& k = c.intrinsics;
+  const auto num = [](double v) { return Format("%.10g", v); };
+  for (const auto& [key, v] : {std::pair{"image_width", k.width}, {"image_height", k.height}})
+    if (v < 1 || v > kMaxImageSide)
+      return std::string(key) + ": expected a positive whole number of at most " +
+             std::to_string(kMaxImageSide) + " pixels, got " + std::to_string(v);
+  const std::string focal =
+      "a focal length in [" + num(kMinFocalPx) + ", " + num(kMaxFocalPx) + "] pixels";
+  for (const auto& [name, v] : {std::pair{"fx", k.fx}, {"fy", k.fy}})
+    if (!(v >= kMinFocalPx && v <= kMaxFocalPx))
+      return std::string("camera_matrix: ") + name + ": expected " + focal + ", got " + num(v);
+  if (!(k.cx >= -k.width && k.cx <= 2.0 * k.width))
+    return "camera_matrix: cx: expected a principal point in [-width, 2 width] = [" +
+           num(-k.width) + ", " + num(2.0 * k.width) + "] pixels, got " + num(k.cx);
+  if (!(k.cy >= -k.height && k.cy <= 2.0 * k.height))
+    return "camera_matrix: cy: expected a principal point in [-height, 2 height] = [" +
+           num(-k.height) + ", " + num(2.0 * k.height) + "] pixels, got " + num(k.cy);
+  for (size_t i = 0; i < c.distortion.size(); ++i)
+    if (!(std::fabs(c.distortion[i]) <= kMaxDistortionCoefficient))
+      return "distortion_coefficients: coefficient " + std::to_string(i + 1) +
+             ": expected a finite number within ±" + num(kMaxDistortionCoefficient) + ", got " +
+             num(c.distortion[i]);
+  return CheckLensDoesNotFold(c);
+}
+
+std::string CheckLensDoesNotFold(const Calibration& c) {
+  if (!c.HasDistortion()) return "";
+  const Intrinsics& k = c.intrinsics;
+  // How far the image reaches from the principal point (its farthest corner), normalised.
+  double reach = 0;
+  for (double u : {-0.5, k.width - 0.5})
+    for (double v : {-0.5, k.height - 0.5})
+      reach = std::max(reach, std::hypot((u - k.cx) / k.fx, (v - k.cy) / k.fy));
+  const double need = 1.2 * reach;  // 20 % beyond, as CheckDistortion
+  // Along rays from the principal point, the distorted point must move away from it until it is
+  // `need` away; a lens whose map turns back first folds over inside the image.
+  constexpr int kRays = 32, kSteps = 4000;
+  const double r_max = 20.0 * std::max(need, 1e-3);  // undistorted radius: about 87 degrees
+  std::vector<cv::Point3d> rays;
+  rays.reserve(static_cast<size_t>(kRays) * kSteps);
+  for (int a = 0; a < kRays; ++a) {
+    const double th = 2 * M_PI * (a + 0.5) / kRays;
+    for (int i = 1; i <= kSteps; ++i) {
+      // Finer steps near the centre, where the image is: r grows quadratically in i.
+      const double t = static_cast<double>(i) / kSteps, r = r_max * t * t;
+      rays.emplace_back(r * std::cos(th), r * std::sin(th), 1.0);
+    }
+  }
+  std::vector<cv::Point2d> image;
+  const cv::Mat identity = cv::Mat::eye(3, 3, CV_64F);
+  try {
+    cv::projectPoints(rays, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), identity, c.distortion, image);
+  } catch (const cv::Exception&) {
+    return "distortion_coefficients: expected coefficients OpenCV can project with";
+  }
+  for (int a = 0; a < kRays; ++a) {
+    double prev = 0;
+    bool reached = false;
+    for (int i = 0; i < kSteps && !reached; ++i) {
+      const cv::Point2d& p = image[static_cast<size_t>(a) * kSteps + i];
+      const double d = std::hypot(p.x, p.y);
+      if (!std::isfinite(d) || d <= prev) {
+        const double th = 2 * M_PI * (a + 0.5) / kRays;
+        return Format(
+            "distortion_coefficients: expected a lens whose image grows outward across the image, "
+            "but toward %.0f degrees its distorted radius stops growing at %.0f px from the "
+            "principal point, inside the %.0f px the image reaches (the lens folds over)",
+            th * 180 / M_PI, prev * k.fx, reach * k.fx);
+      }
+      prev = d;
+      reached = d >= need;
+    }
+    if (!reached)
+      return Format(
+          "distortion_coefficients: expected a lens that covers the image, but toward %.0f "
+          "degrees even a ray 87 degrees off axis lands %.0f px from the principal point, inside "
+          "the %.0f px the image reaches",
+          (2 * M_PI * (a + 0.5) / kRays) * 180 / M_PI, prev * k.fx, reach * k.fx);
+  }
+  return "";
 }
 
 void UndistortToPinhole(const Calibration& c, std::vector<Eigen::Vector2d>* points) {
@@ -199,8 +291,6 @@ void UndistortToPinhole(const Calibration& c, std::vector<Eigen::Vector2d>* poin
 }
 
 std::string LoadCameraCalibration(const std::string& path, Intrinsics* K) {
-  if (std::string e = CheckInputFile(path, 1u << 20); !e.empty())
-    return path + ": cannot read the calibration file (" + e + ")";
   Calibration c;
   if (std::string e = ReadCalibration(path, &c); !e.empty()) return e;
   for (size_t i = 5; i < c.distortion.size(); ++i)

@@ -46,13 +46,10 @@ std::string Shown(const YAML::Node& n) {
 }
 
 // Physical ranges of the scene's numbers (README "Scene files").
-constexpr double kMaxTranslationM = 1e4;  // pose translations: within ±10 km
-constexpr double kMaxAngleDeg = 360;      // pose angles
-constexpr double kMaxBeaconM = 1000;      // beacon coordinates
+constexpr double kMaxBeaconM = 1000;  // beacon coordinates
 constexpr double kMinBeaconSeparationM = 1e-3;
 constexpr int kMaxBeacons = 1000;
 constexpr double kMaxPriorSigmaM = 1000, kMaxPriorSigmaDeg = 180;
-constexpr double kMinFocalPx = 1, kMaxFocalPx = 1e6;
 constexpr double kMaxColor = 1000;  // linear radiance components
 
 std::string Num(double v) {
@@ -424,32 +421,11 @@ void AppendSegment(const Segment& seg, Scene* s) {
   }
 }
 
-// Reads a regular file of at most `max_bytes` (bounded even if it grows while being read).
+// Reads a regular file of at most `max_bytes` (util/input_file.h).
 bool ReadBounded(const std::string& path, std::uintmax_t max_bytes, std::string* out,
                  std::string* why) {
-  if (std::string e = CheckInputFile(path, max_bytes); !e.empty()) {
-    *why = e;
-    return false;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *why = std::strerror(errno);
-    return false;
-  }
-  out->clear();
-  char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    out->append(buf, static_cast<size_t>(in.gcount()));
-    if (out->size() > max_bytes) {
-      *why = "it grew past the " + Mib(max_bytes) + " limit while being read";
-      return false;
-    }
-  }
-  if (in.bad()) {
-    *why = "read error";
-    return false;
-  }
-  return true;
+  *why = ReadBoundedFile(path, max_bytes, out);
+  return why->empty();
 }
 
 std::string Trim(const std::string& s) {

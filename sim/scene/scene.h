@@ -44,8 +44,11 @@ constexpr int kMaxImageSide = 16384;                      // llvmpipe's GL_MAX_R
 // width * height * max(1, msaa_samples): the renderer keeps 20 bytes per sample (RGBA32F colour
 // and a 32-bit depth), so this is about 1.3 GB of GL buffers.
 constexpr long long kMaxImageSamples = 1LL << 26;
-constexpr int kDefaultMaxFrames = 100000;  // trajectory.max_frames
-constexpr int kMaxMaxFrames = 10000000;    // the most that trajectory.max_frames may allow
+constexpr double kMaxTranslationM = 1e4;              // pose translations: within ±10 km
+constexpr double kMaxAngleDeg = 360;                  // pose angles
+constexpr double kMinFocalPx = 1, kMaxFocalPx = 1e6;  // camera.fx, fy (and a calibration's)
+constexpr int kDefaultMaxFrames = 100000;             // trajectory.max_frames
+constexpr int kMaxMaxFrames = 10000000;  // the most that trajectory.max_frames may allow
 
 struct Scene {
   std::string path;  // the file it was read from ("" for built-in)

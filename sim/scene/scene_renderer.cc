@@ -79,6 +79,7 @@ void ReportNotDrawn(const Scene& scene, const MeshData& mesh) {
   static std::set<std::string> said;
   std::vector<std::string> lines;
   for (const std::string& u : mesh.unsupported) lines.push_back("not drawn: " + u);
+  for (const std::string& w : mesh.warnings) lines.push_back(w);
   if (scene.render.shading == Shading::kLambert) {
     bool maps = false;
     for (const MeshMaterial& m : mesh.materials)

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <sys/stat.h>
 
 #include <array>
@@ -155,6 +157,85 @@ TEST_F(GeometryGltf, SpecialFilesAreNamedAsSuch) {
   fs::remove(dir_ / "tri.bin");
   ASSERT_EQ(::mkfifo((dir_ / "tri.bin").c_str(), 0600), 0);
   EXPECT_NE(Load(gltf).find("it is not a regular file (a FIFO)"), std::string::npos) << Load(gltf);
+}
+
+// Issue 21 item 3: NORMALs of zero length would be NaN in the shader (a black surface, black
+// pixels over the beacons behind it); they get the faces' normals, with a warning naming them.
+TEST_F(GeometryGltf, ZeroLengthNormalsGetTheFacesNormals) {
+  MeshData given, zero;
+  ASSERT_EQ(LoadGltfMesh(Triangle({0, 0, 0, 1, 0, 0, 0, 1, 0}), &given), "");
+  EXPECT_TRUE(given.warnings.empty());
+  ASSERT_EQ(LoadGltfMesh(Triangle({0, 0, 0, 1, 0, 0, 0, 1, 0}, R"({"mesh": 0})",
+                                  {0, 0, 1, 0, 0, 0, 0, 0, 0}),
+                         &zero),
+            "");
+  ASSERT_EQ(zero.normals.size(), 9u);
+  // The face's normal is the given +Z (counter-clockwise triangle), in the tanker frame.
+  for (size_t i = 0; i < 9; ++i) EXPECT_NEAR(zero.normals[i], given.normals[i], 1e-6) << i;
+  ASSERT_EQ(zero.warnings.size(), 1u);
+  EXPECT_EQ(zero.warnings[0],
+            "mesh 0 primitive 0 NORMAL: 2 of 3 normals have zero length (the faces' normals used)");
+}
+
+// Issue 21 item 16: a material index outside the file's materials is an error, not a silent
+// default material.
+TEST_F(GeometryGltf, AMaterialIndexOutsideTheMaterialsIsAnError) {
+  std::string gltf = Triangle({0, 0, 0, 1, 0, 0, 0, 1, 0});
+  std::ifstream in(gltf);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = R"("NORMAL": 1})";
+  text.replace(text.find(key), key.size(), R"("NORMAL": 1}, "material": 99)");
+  text.replace(text.rfind('}'), 1, R"(, "materials": [{"name": "paint"}]})");
+  const std::string e = Load(Write("mat99.gltf", text));
+  EXPECT_NE(e.find("mat99.gltf: mesh 0 primitive 0: material 99: expected an index below 1"),
+            std::string::npos)
+      << e;
+}
+
+// A PNG of w x h grey pixels.
+std::string Png(int w, int h) {
+  std::vector<uchar> buf;
+  cv::imencode(".png", cv::Mat(h, w, CV_8UC1, cv::Scalar(128)), buf);
+  return std::string(buf.begin(), buf.end());
+}
+
+// Issue 21 items 13 and 16: all of a file's images together are bounded (checked from their headers
+// before decoding), and a texture whose image file is missing warns with the file's name.
+TEST_F(GeometryGltf, TexturesAreBoundedTogetherAndMissingOnesNamed) {
+  const std::string tri = Triangle({0, 0, 0, 1, 0, 0, 0, 1, 0});
+  std::ifstream in(tri);
+  const std::string base((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto with_images = [&](const std::string& name, const std::vector<std::string>& uris) {
+    std::string text = base;
+    std::string images = R"(, "images": [)", textures = R"(, "textures": [)";
+    for (size_t i = 0; i < uris.size(); ++i) {
+      images += (i ? ", " : "") + std::string(R"({"uri": ")") + uris[i] + "\"}";
+      textures += (i ? ", " : "") + std::string(R"({"source": )") + std::to_string(i) + "}";
+    }
+    text.replace(text.rfind('}'), 1, images + "]" + textures + "]}");
+    return Write(name, text);
+  };
+  Write("a.png", Png(64, 64));
+  Write("b.png", Png(64, 64));
+  Write("c.png", Png(64, 64));
+  MeshData m;
+  const std::string three = with_images("three.gltf", {"a.png", "b.png", "c.png"});
+  EXPECT_EQ(LoadGltfMesh(three, &m, {0.5f, 0.5f, 0.5f}, nullptr, 3 * 64 * 64), "");
+  EXPECT_EQ(m.images.size(), 3u);
+  const std::string e = LoadGltfMesh(three, &m, {0.5f, 0.5f, 0.5f}, nullptr, 2 * 64 * 64);
+  EXPECT_NE(e.find("image 2 ('c.png'): 64x64 texels, more than the file's images may still have "
+                   "(8192 texels for all of them together)"),
+            std::string::npos)
+      << e;
+  const std::string missing = with_images("missing.gltf", {"a.png", "gone.png"});
+  MeshData n;
+  ASSERT_EQ(LoadGltfMesh(missing, &n), "");
+  std::string said;
+  for (const auto& u : n.unsupported) said += u + "\n";
+  EXPECT_NE(said.find("texture 1 of image 1 ('gone.png'), whose file " +
+                      (dir_ / "gone.png").string() + " does not exist (drawn as if absent)"),
+            std::string::npos)
+      << said;
 }
 
 }  // namespace

@@ -211,5 +211,46 @@ TEST_F(Output, AFileInTheWayIsAnError) {
   EXPECT_NE(s.error().find("exists and is not a directory"), std::string::npos) << s.error();
 }
 
+// Issue 21 item 1: --force is checked again at commit. A result directory replaced while the run
+// works by a foreign one (no marker) is left as it is, and the run fails; nothing is written.
+TEST_F(Output, ADirectoryReplacedWhileWritingIsNotDeleted) {
+  const fs::path out = dir_ / "res";
+  {
+    StagedDir first(out.string(), false);
+    ASSERT_EQ(first.error(), "");
+    std::ofstream(first.Path("a.txt")) << "old result";
+    ASSERT_EQ(first.Commit(), "");
+  }
+  StagedDir again(out.string(), true);
+  ASSERT_EQ(again.error(), "");
+  std::ofstream(again.Path("a.txt")) << "new result";
+  // Meanwhile somebody moves the result away and puts their own work in its place.
+  fs::rename(out, dir_ / "moved");
+  fs::create_directories(out);
+  std::ofstream(out / "thesis.tex") << "precious";
+  const std::string e = again.Commit();
+  EXPECT_NE(e.find("is no longer an mvrp result"), std::string::npos) << e;
+  EXPECT_EQ(Read(out / "thesis.tex"), "precious");
+  EXPECT_EQ(Entries(out), std::vector<std::string>{"thesis.tex"});
+  EXPECT_EQ(Read(dir_ / "moved" / "a.txt"), "old result");
+}
+
+// A marker that is a symbolic link (to a real marker elsewhere) does not make a directory an
+// mvrp result.
+TEST_F(Output, ASymlinkedMarkerIsNoMarker) {
+  const fs::path real = dir_ / "real";
+  {
+    StagedDir r(real.string(), false);
+    ASSERT_EQ(r.Commit(), "");
+  }
+  const fs::path foreign = dir_ / "foreign";
+  fs::create_directories(foreign);
+  std::ofstream(foreign / "data.bin") << "x";
+  fs::create_symlink(real / kResultMarker, foreign / kResultMarker);
+  StagedDir s(foreign.string(), true);
+  EXPECT_NE(s.error().find("is not an mvrp result"), std::string::npos) << s.error();
+  EXPECT_TRUE(fs::exists(foreign / "data.bin"));
+}
+
 }  // namespace
 }  // namespace mvrp

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -86,13 +87,15 @@ TEST(PointsCsv, SigmaColumns) {
 TEST(VisibilityCsv, NeedsEveryBeaconOfEachFrameAndTheFramesAsked) {
   Visibility vis;
   const std::string a = WriteTemp("vis.csv", "frame,beacon,u,v,depth,visible\n0,0,1,2,3,1\n");
-  EXPECT_EQ(ReadVisibilityCsv(a, 7, &vis),
-            a + ": frame 0: expected 7 beacons (the scene's), got 1");
+  EXPECT_EQ(ReadVisibilityCsv(a, 7, 100, &vis),
+            a + ": frame 0: no row for beacon 1 (expected one row for each of the scene's 7 "
+                "beacons)");
   const std::string b = WriteTemp("vis2.csv", "frame,beacon,u,v,depth,in_view\n");
-  EXPECT_NE(ReadVisibilityCsv(b, 7, &vis).find(b + ":1:1: expected the header"), std::string::npos);
+  EXPECT_NE(ReadVisibilityCsv(b, 7, 100, &vis).find(b + ":1:1: expected the header"),
+            std::string::npos);
   const std::string c =
       WriteTemp("vis3.csv", "frame,beacon,u,v,depth,visible\n3,0,1,2,3,0\n3,1,1,2,3,1\n");
-  ASSERT_EQ(ReadVisibilityCsv(c, 2, &vis), "");
+  ASSERT_EQ(ReadVisibilityCsv(c, 2, 100, &vis), "");
   EXPECT_EQ(vis.at(3), (std::vector<bool>{false, true}));
   EXPECT_EQ(CheckVisibilityCovers(c, vis, {3}), "");
   EXPECT_EQ(CheckVisibilityCovers(c, vis, {3, 4}), c + ": no rows for frame 4");
@@ -149,6 +152,72 @@ TEST(EstimateExternal, BuiltInDetectorsPointsGiveTheSweepsRows) {
   // And a different name only renames the rows.
   ASSERT_EQ(estimate("my-blob", &given), "");
   for (const auto& r : given.rows) EXPECT_EQ(r.detector, "my-blob");
+}
+
+}  // namespace
+}  // namespace mvrp
+
+namespace mvrp {
+namespace {
+
+// Issue 21 item 9: CR-only line ends (old Mac, some exporters) and a UTF-8 byte-order mark
+// (spreadsheets) are the same points as LF; whether a score column exists is reported (so that
+// --min-score can refuse a file without one).
+TEST(PointsCsv, LineEndsAndByteOrderMarksReadTheSame) {
+  const std::string rows = "frame,u,v,score\n0,1.5,2,3\n1,4,5,6\n1,7,8,9\n";
+  std::string cr = rows, crlf;
+  std::replace(cr.begin(), cr.end(), '\n', '\r');
+  for (char c : rows) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  std::map<int, std::vector<ExternalPoint>> lf_pts, cr_pts, bom_pts, crlf_pts;
+  bool score = false;
+  ASSERT_EQ(ReadPointsCsv(WriteTemp("lf.csv", rows), 5, &lf_pts, &score), "");
+  EXPECT_TRUE(score);
+  ASSERT_EQ(ReadPointsCsv(WriteTemp("cr.csv", cr), 5, &cr_pts), "");
+  ASSERT_EQ(ReadPointsCsv(WriteTemp("crlf.csv", crlf), 5, &crlf_pts), "");
+  ASSERT_EQ(ReadPointsCsv(WriteTemp("bom.csv", "\xEF\xBB\xBF" + rows), 5, &bom_pts), "");
+  for (const auto* p : {&cr_pts, &crlf_pts, &bom_pts}) {
+    ASSERT_EQ(p->size(), 2u);
+    ASSERT_EQ(p->at(1).size(), 2u);
+    EXPECT_EQ(p->at(1)[1].uv, Eigen::Vector2d(7, 8));
+    EXPECT_EQ(p->at(0)[0].score, 3);
+  }
+  std::map<int, std::vector<ExternalPoint>> three;
+  ASSERT_EQ(ReadPointsCsv(WriteTemp("three.csv", "0,1,2\n1,3,4\n"), 5, &three, &score), "");
+  EXPECT_FALSE(score);
+  // An error in a CR-only file names its line.
+  const std::string bad = WriteTemp("bad_cr.csv", "0,1,2\r1,x,4\r");
+  EXPECT_EQ(ReadPointsCsv(bad, 5, &three), bad + ":2:3: u: expected a finite number, got 'x'");
+}
+
+// Issue 21 item 12: 50 MiB of blank lines are skipped without holding a line each.
+TEST(PointsCsv, MegabytesOfBlankLinesAreSkipped) {
+  const std::string p = WriteTemp("blank.csv", std::string(50u << 20, '\n') + "0,1,2\n");
+  std::map<int, std::vector<ExternalPoint>> pts;
+  ASSERT_EQ(ReadPointsCsv(p, 5, &pts), "");
+  ASSERT_EQ(pts.at(0).size(), 1u);
+  fs::remove(p);
+}
+
+// Issue 21 item 9: a visibility file with one beacon's row twice and another's missing has the
+// right number of rows per frame, but is refused, naming the duplicate.
+TEST(VisibilityCsv, ADuplicatedRowIsNotAMissingOne) {
+  Visibility vis;
+  const std::string p = WriteTemp(
+      "vis_dup.csv", "frame,beacon,u,v,depth,visible\n0,0,1,2,3,1\n0,0,1,2,3,1\n0,2,1,2,3,0\n");
+  EXPECT_EQ(ReadVisibilityCsv(p, 3, 10, &vis),
+            p + ":3:3: beacon: frame 0 has a row for beacon 0 already (line 2); expected one row "
+                "per frame and beacon");
+  const std::string q =
+      WriteTemp("vis_far.csv", "frame,beacon,u,v,depth,visible\n999999,0,1,2,3,1\n");
+  EXPECT_EQ(ReadVisibilityCsv(q, 1, 10, &vis),
+            q + ":2:1: frame: expected a frame number within 0..9, got '999999'");
+}
+
+// Issue 21 item 16: a 300-byte detector name is refused up front (it would name the TUM files).
+TEST(DetectorName, LongNamesAreRefusedWithTheirLength) {
+  EXPECT_EQ(CheckDetectorName(std::string(100, 'a')), "");
+  EXPECT_NE(CheckDetectorName(std::string(300, 'a')).find("at most 100 characters"),
+            std::string::npos);
 }
 
 }  // namespace

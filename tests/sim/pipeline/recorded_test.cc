@@ -5,6 +5,7 @@
 #include "sim/report/summary.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -143,7 +144,7 @@ TEST(ImageReader, FolderSkipsUnreadableImagesByName) {
   std::ofstream(dir / "b.jpg") << "not a jpeg";
   std::ofstream(dir / "notes.txt") << "ignored";
   std::string err;
-  auto src = ImageReader::Open(dir.string(), &err);
+  auto src = ImageReader::Open(dir.string(), 6, 4, &err);
   ASSERT_TRUE(src) << err;
   EXPECT_EQ(src->Count(), 2);
   cv::Mat rgb;
@@ -156,8 +157,53 @@ TEST(ImageReader, FolderSkipsUnreadableImagesByName) {
   EXPECT_EQ(name, "b.jpg");
   EXPECT_NE(bad, "");
   EXPECT_FALSE(src->Next(&rgb, &name, &bad));
-  EXPECT_FALSE(ImageReader::Open((dir / "none").string(), &err));
-  EXPECT_NE(err.find("does not exist"), std::string::npos);
+  EXPECT_FALSE(ImageReader::Open((dir / "none").string(), 6, 4, &err));
+  EXPECT_NE(err.find("no such file"), std::string::npos) << err;
+}
+
+// Issue 21 items 11 and 13: a FIFO among the images is a bad frame, not a hang; a small PNG that
+// declares 20000 x 20000 pixels is refused from its header, never decoded (2.4 GB otherwise).
+TEST(ImageReader, FifosAndHugeDeclaredSizesAreBadFramesUnread) {
+  const fs::path dir = fs::temp_directory_path() / "mvrp_recorded_special";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  ASSERT_EQ(::mkfifo((dir / "a_fifo.png").c_str(), 0600), 0);
+  // A valid PNG header (signature, IHDR 20000 x 20000 RGB) with nothing after it.
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string("\0\0\0\x0d", 4) + "IHDR" +
+         std::string("\0\0\x4e\x20\0\0\x4e\x20\x08\x02\0\0\0", 13) + std::string(4, '\0');
+  std::ofstream(dir / "b_huge.png", std::ios::binary) << png;
+  cv::imwrite((dir / "c_ok.png").string(), cv::Mat(4, 6, CV_8UC3, cv::Scalar(1, 2, 3)));
+  std::string err;
+  auto src = ImageReader::Open(dir.string(), 6, 4, &err);
+  ASSERT_TRUE(src) << err;
+  cv::Mat rgb;
+  std::string name, bad;
+  ASSERT_TRUE(src->Next(&rgb, &name, &bad));
+  EXPECT_EQ(bad, "cannot read the image (it is not a regular file (a FIFO))");
+  ASSERT_TRUE(src->Next(&rgb, &name, &bad));
+  EXPECT_EQ(bad, "20000x20000 pixels, expected 6x4 (the calibration's; not decoded)");
+  EXPECT_TRUE(rgb.empty());
+  ASSERT_TRUE(src->Next(&rgb, &name, &bad));
+  EXPECT_EQ(bad, "");
+  EXPECT_EQ(rgb.size(), cv::Size(6, 4));
+  EXPECT_FALSE(ImageReader::Open((dir / "a_fifo.png").string(), 6, 4, &err));
+  EXPECT_NE(err.find("not a regular file (a FIFO)"), std::string::npos) << err;
+  fs::remove_all(dir);
+}
+
+// Issue 21 item 11: truth through the bounded reader (a FIFO or /dev/zero is refused unread), with
+// a scene's pose ranges.
+TEST(TruthPoses, SpecialFilesAndAbsurdPosesAreRefused) {
+  std::vector<Pose> poses;
+  EXPECT_EQ(ReadTruthPoses("/dev/zero", &poses),
+            "/dev/zero: cannot read (it is not a regular file (a character device))");
+  const std::string far = WriteTemp("far.csv", "0,80,1e300,0,0,0\n");
+  EXPECT_EQ(ReadTruthPoses(far, &poses),
+            far + ":1:6: z: expected a translation within ±10000 m, got '1e300'");
+  const std::string cr = WriteTemp("cr.csv", "x,y,z,psi,theta,phi\r0,80,60,0,0,0\r0,79,59,0,0,0\r");
+  ASSERT_EQ(ReadTruthPoses(cr, &poses), "");
+  EXPECT_EQ(poses.size(), 2u);
 }
 
 }  // namespace

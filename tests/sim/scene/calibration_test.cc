@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <sys/stat.h>
+
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -98,6 +101,101 @@ TEST_F(CameraCalibration, BadFilesAreOneLineNamingTheKey) {
             std::string::npos);
   EXPECT_NE(LoadCameraCalibration((dir_ / "none.yaml").string(), &k).find("none.yaml"),
             std::string::npos);
+}
+
+// Issue 21 item 7: `mvrp run --calibration` (ReadCalibration) and `camera.calibration` in a scene
+// (LoadCameraCalibration) refuse the same cameras, each with one line naming the key: non-finite
+// or absurd numbers, a camera outside the scene's camera ranges, and lenses that fold over.
+TEST_F(CameraCalibration, OneCheckForTheRunAndTheScene) {
+  const auto opencv = [&](const std::string& name, double fx, double cx,
+                          const std::vector<double>& d) {
+    const std::string p = (dir_ / name).string();
+    cv::FileStorage fs(p, cv::FileStorage::WRITE);
+    fs << "image_width" << 512 << "image_height" << 384;
+    fs << "camera_matrix" << (cv::Mat_<double>(3, 3) << fx, 0, cx, 0, 491.8, 192, 0, 0, 1);
+    fs << "distortion_coefficients" << cv::Mat(d, true).reshape(1, 1);
+    return p;
+  };
+  struct Case {
+    std::string name;
+    double fx, cx;
+    std::vector<double> d;
+    std::string expect;
+  };
+  const std::vector<Case> cases = {
+      {"inf_fx.yaml", INFINITY, 256, {0, 0, 0, 0, 0}, "camera_matrix: fx: expected a focal length"},
+      {"big_fx.yaml", 1e300, 256, {0, 0, 0, 0, 0}, "camera_matrix: fx: expected a focal length"},
+      {"tiny_fx.yaml", 1e-300, 256, {0, 0, 0, 0, 0}, "camera_matrix: fx: expected a focal length"},
+      {"far_cx.yaml",
+       491.8,
+       5000,
+       {0, 0, 0, 0, 0},
+       "camera_matrix: cx: expected a principal point"},
+      {"big_k.yaml", 491.8, 256, {1e300, 0, 0, 0, 0}, "coefficient 1: expected a finite number"},
+      {"inf_k.yaml", 491.8, 256, {0, INFINITY, 0, 0, 0}, "coefficient 2: expected a finite number"},
+      // k1 = -0.8 with the paper's 55-degree lens: r (1 - 0.8 r^2) turns back at r = 0.645, 211 px
+      // from the centre, inside the 320 px to the corners.
+      {"fold_08.yaml", 491.8, 256, {-0.8, 0, 0, 0, 0}, "folds over"},
+      {"fold_2.yaml", 491.8, 256, {-2, 0, 0, 0, 0}, "folds over"},
+      // The rational model (8 coefficients), which only `mvrp run` takes, is checked too.
+      {"fold_rational.yaml", 491.8, 256, {0, 0, 0, 0, 0, 2.5, 0, 0}, "folds over"},
+  };
+  for (const Case& c : cases) {
+    const std::string p = opencv(c.name, c.fx, c.cx, c.d);
+    Calibration cal;
+    const std::string run = ReadCalibration(p, &cal);
+    EXPECT_NE(run.find(c.expect), std::string::npos) << c.name << ": " << run;
+    EXPECT_EQ(run.rfind(p + ":", 0), 0u) << run;
+    EXPECT_EQ(run.find('\n'), std::string::npos) << run;
+    Intrinsics k;
+    const std::string scene = LoadCameraCalibration(p, &k);
+    EXPECT_NE(scene.find(c.expect), std::string::npos) << c.name << ": " << scene;
+  }
+  // The shipped wide-angle lens (k1 = -0.3, k2 = 0.1) and a plain pinhole pass both.
+  Calibration cal;
+  EXPECT_EQ(ReadCalibration(std::string(MVRP_SOURCE_DIR) + "/scenes/cameras/wide_angle_opencv.yaml",
+                            &cal),
+            "");
+  EXPECT_EQ(ReadCalibration(opencv("pinhole.yaml", 491.8, 256, {0, 0, 0, 0, 0}), &cal), "");
+}
+
+// The fold check against an independent computation: for a purely radial lens, r (1 + k1 r^2)
+// grows while 1 + 3 k1 r^2 > 0, i.e. up to r* = 1/sqrt(-3 k1); the image needs 1.2 x its corner
+// radius. Lenses just inside and just outside that bound are told apart.
+TEST(LensFold, AgreesWithTheRadialMapsTurningPoint) {
+  Calibration c;
+  c.intrinsics.width = 512;
+  c.intrinsics.height = 384;
+  c.intrinsics.fx = c.intrinsics.fy = 491.8;
+  c.intrinsics.cx = 256;
+  c.intrinsics.cy = 192;
+  const double corner = std::hypot(256.5 / 491.8, 192.5 / 491.8);
+  // The distorted radius at the turning point must reach 1.2 x corner: r*(1 + k1 r*^2) = 2/3 r*.
+  // So the largest k1 magnitude that passes solves (2/3) / sqrt(-3 k1) = 1.2 corner.
+  const double k_edge = -std::pow(2.0 / 3.0 / (1.2 * corner), 2) / 3.0;
+  c.distortion = {k_edge * 0.97, 0, 0, 0, 0};
+  EXPECT_EQ(CheckLensDoesNotFold(c), "");
+  c.distortion = {k_edge * 1.03, 0, 0, 0, 0};
+  EXPECT_NE(CheckLensDoesNotFold(c).find("folds over"), std::string::npos);
+}
+
+// Issue 21 item 11: the calibration is read through the one bounded reader: a FIFO, a device, a
+// directory or a huge sparse file is refused before it is read (no hang, no gigabytes).
+TEST_F(CameraCalibration, SpecialAndHugeFilesAreRefusedUnread) {
+  Calibration cal;
+  const std::string fifo = (dir_ / "fifo.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(ReadCalibration(fifo, &cal),
+            fifo + ": cannot read the calibration file (it is not a regular file (a FIFO))");
+  EXPECT_EQ(ReadCalibration("/dev/zero", &cal),
+            "/dev/zero: cannot read the calibration file (it is not a regular file (a character "
+            "device))");
+  EXPECT_EQ(ReadCalibration(dir_.string(), &cal),
+            dir_.string() + ": cannot read the calibration file (it is a directory)");
+  const std::string sparse = (dir_ / "sparse.yaml").string();
+  { std::ofstream(sparse).close(); }
+  fs::resize_file(sparse, std::uintmax_t{1} << 30);
+  EXPECT_NE(ReadCalibration(sparse, &cal).find("more than the 1 MiB limit"), std::string::npos);
 }
 
 TEST(CalibrationScene, TheWideAngleSceneReadsItsLensFromAnOpenCvFile) {
