@@ -31,6 +31,7 @@
 #include <opencv2/core.hpp>
 
 #include "estimator/mvrp.h"
+#include "render/gl_context.h"
 #include "sim/pipeline/detector_chain.h"
 #include "sim/pipeline/frame_source.h"
 #include "sim/pipeline/sweep.h"
@@ -52,6 +53,18 @@ struct PyScene {
   Scene scene;
   std::unique_ptr<SceneRenderer> renderer;
   std::unique_ptr<RenderedSource> source;  // declared after the renderer: destroyed before it
+
+  PyScene() = default;
+  PyScene(const PyScene&) = delete;
+  PyScene& operator=(const PyScene&) = delete;
+  // In a process forked after the renderer started, its GL context cannot be destroyed (that
+  // waits for threads the fork did not copy): it is left to the process's exit.
+  ~PyScene() {
+    if (!OsMesaForkError().empty()) {
+      source.release();
+      renderer.release();
+    }
+  }
 
   SceneRenderer* Renderer() {
     if (!renderer) {
@@ -170,6 +183,7 @@ std::vector<BeaconTruth> TruthFrom(const py::dict& t) {
 
 // The next frame of `source` into *f, or false at its end; RuntimeError when it cannot go on.
 bool NextFrame(RenderedSource* source, SourceFrame* f) {
+  if (std::string e = OsMesaForkError(); !e.empty()) throw std::runtime_error(e);
   std::string err;
   if (source->Next(f, &err)) return true;
   if (!err.empty()) throw std::runtime_error(err);

@@ -2,11 +2,14 @@
 
 #include <GL/osmesa.h>
 #include <dlfcn.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
 
 namespace mvrp {
@@ -82,6 +85,21 @@ std::string CheckOsMesaEnvironment() {
   return "";
 }
 
+namespace {
+// The process that started OSMesa (0: none yet).
+std::atomic<pid_t> g_osmesa_pid{0};
+}  // namespace
+
+std::string OsMesaForkError() {
+  const pid_t started = g_osmesa_pid.load();
+  if (started == 0 || started == ::getpid()) return "";
+  return "the renderer cannot draw in this process (" + std::to_string(::getpid()) +
+         "): it was forked from process " + std::to_string(started) +
+         " after that one started OSMesa, whose worker threads do not survive fork(); render in "
+         "processes started with multiprocessing's 'spawn' or 'forkserver' method "
+         "(multiprocessing.get_context('spawn')), or fork before the first render";
+}
+
 struct OsMesaContext::Impl {
   using CreateAttribsFn = OSMesaContext (*)(const int*, OSMesaContext);
   using MakeCurrentFn = GLboolean (*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei);
@@ -98,12 +116,19 @@ struct OsMesaContext::Impl {
   std::vector<unsigned char> pixel = std::vector<unsigned char>(16, 0);
 
   ~Impl() {
+    // In a forked child the context's threads are gone: destroying it would wait for them. The
+    // child's copy is left to the process's exit.
+    if (!OsMesaForkError().empty()) return;
     if (ctx && destroy) destroy(ctx);
     if (lib) dlclose(lib);
   }
 };
 
 std::unique_ptr<OsMesaContext> OsMesaContext::Create(std::string* error) {
+  if (std::string e = OsMesaForkError(); !e.empty()) {
+    *error = e;
+    return nullptr;
+  }
   if (std::string e = CheckOsMesaEnvironment(); !e.empty()) {
     *error = "OSMesa: " + e;
     return nullptr;
@@ -147,6 +172,8 @@ std::unique_ptr<OsMesaContext> OsMesaContext::Create(std::string* error) {
                          OSMESA_CONTEXT_MINOR_VERSION,
                          3,
                          0};
+  pid_t none = 0;
+  g_osmesa_pid.compare_exchange_strong(none, ::getpid());
   impl->ctx = create(attribs, nullptr);
   if (!impl->ctx) {
     *error = "OSMesa could not create a GL 3.3 core context";

@@ -43,6 +43,13 @@ class GlContext {
 // the variable, its value and what is allowed. OsMesaContext::Create calls it first.
 std::string CheckOsMesaEnvironment();
 
+// "" unless this process was forked from one that had already started OSMesa (created a context):
+// llvmpipe's worker threads do not survive fork(), so any GL call in the child (on the parent's
+// context or on a new one) would wait for them forever. Then a one-line error that says so and
+// what to do instead (Python's multiprocessing: the 'spawn' or 'forkserver' start method).
+// OsMesaContext::Create refuses with it, and the Python bindings check it before drawing.
+std::string OsMesaForkError();
+
 class OsMesaContext final : public GlContext {
  public:
   // Creates a GL 3.3+ core context and makes it current. nullptr and *error on failure (including

@@ -173,3 +173,28 @@ def test_frames_own_their_buffers_and_report_bad_frames(scene):
         mvrp.Chain(scene, "harris", [0, 80, 60])
     with pytest.raises(ValueError, match="v or image"):
         mvrp.Chain(scene, "harris").step({"frame": 0})
+
+
+def _render_in_child(scene_path, frame, fresh):
+    s = mvrp.load_scene(scene_path) if fresh else _FORK_SCENE[0]
+    return mvrp.render(s, frame)[0].shape
+
+
+_FORK_SCENE = []
+
+
+@pytest.mark.parametrize("fresh", [False, True])
+def test_a_forked_child_is_refused_not_hung(fresh):
+    """Issue 21 item 17: after mvrp.render, a child made by fork() cannot draw (llvmpipe's threads
+    are not copied): rendering there raises a clear RuntimeError within seconds instead of hanging,
+    both with the parent's scene and with a scene loaded in the child; a 'spawn' pool renders."""
+    import multiprocessing as mp
+    s = mvrp.load_scene(SCENE)
+    mvrp.render(s, 0)
+    _FORK_SCENE[:] = [s]
+    with mp.get_context("fork").Pool(1) as pool:
+        r = pool.apply_async(_render_in_child, (SCENE, 1, fresh))
+        with pytest.raises(RuntimeError, match="forked from process .* 'spawn'"):
+            r.get(timeout=60)
+    with mp.get_context("spawn").Pool(1) as pool:
+        assert pool.apply_async(_render_in_child, (SCENE, 1, True)).get(timeout=120) == (384, 512, 3)
