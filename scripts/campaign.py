@@ -30,8 +30,16 @@ what was measured: sweeps of a condition that gave the same frames.csv count onc
 and misleading bounds are given per `ok` frame, per independent trial (the effective sample size
 of the correlated frames) and per sweep (docs/campaigns.md). `plan --target-risk R` says how many
 independent trials, and from a merged DIR how many sweeps, a zero-event bound at R needs.
+
+Every input is checked before anything is written: the campaign file (a regular file of at most
+MAX_FILE_BYTES, its YAML within MAX_YAML_NODES and MAX_YAML_DEPTH, at most MAX_TASKS tasks counted
+before any is made, seeds within what `mvrp sweep --seed` takes) and the options; a refusal is one
+line naming the file and key, exit status 2 (docs/campaigns.md "Limits"). A condition is named by
+its scene's file name, or where two scene files share one by the shortest end of the path that
+tells them apart (scene_names).
 """
 import argparse
+import collections
 import contextlib
 import csv
 import io
@@ -40,6 +48,7 @@ import json
 import math
 import os
 import shutil
+import stat
 import subprocess
 import sys
 import time
@@ -54,11 +63,46 @@ SPEC_KEYS = {"scenes", "seeds", "grid", "set", "detectors", "frames", "name", "c
              "points"}
 AXES = ["x", "y", "z", "psi", "theta", "phi"]
 TASK_FIELDS = ["id", "condition", "scene", "seed", "settings", "detectors", "frames", "points"]
+# The limits of a campaign (docs/campaigns.md "Limits"). Beyond them a campaign file is refused
+# with one line before anything is planned, so that no file can hang planning or take unbounded
+# time or memory.
+MAX_FILE_BYTES = 256 << 10  # the campaign file (PyYAML reads dense YAML at about 100 KB/s)
+MAX_YAML_NODES = 200_000  # its lists, maps and values, an alias counted at every use
+MAX_YAML_DEPTH = 32  # lists and maps within each other
+MAX_TASKS = 100_000  # sweeps in one campaign (ids 00000 to 99999)
+MAX_SEED = 10 ** 18 - 1  # the largest `mvrp sweep --seed` takes (18 digits)
+MAX_SETTINGS_BYTES = 32 << 10  # one task's settings (JSON): its `--set`s, a field of tasks.csv
+MAX_TASKS_CSV_BYTES = 128 << 20  # DIR/tasks.csv
 
 
-def fail(message, status=2):
-    print(f"{TOOL}: {message}", file=sys.stderr)
+def one_line(text):
+    """text with every character that would end, break or hide a line escaped (\\n, \\x00, ...)."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+def fail(message, status=2, tool=TOOL):
+    print(f"{tool}: {one_line(message)}", file=sys.stderr)
     sys.exit(status)
+
+
+def show(v, limit=80):
+    """A value of the campaign file as a message shows it (strings without quotes), shortened."""
+    s = v if isinstance(v, str) else "true" if v is True else "false" if v is False else \
+        "null" if v is None else repr(v)
+    return s if len(s) <= limit else s[:limit] + "..."
+
+
+def describe(v):
+    """show(v) and what it is: "1e9 (a string)"."""
+    kind = ("a boolean" if isinstance(v, bool) else "an integer" if isinstance(v, int) else
+            "a number with a fraction or an exponent" if isinstance(v, float) else
+            "a string" if isinstance(v, str) else "a list" if isinstance(v, list) else
+            "a map" if isinstance(v, dict) else "null" if v is None else type(v).__name__)
+    return f"{show(v)} ({kind})"
+
+
+def is_int(v):
+    return isinstance(v, int) and not isinstance(v, bool)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -71,23 +115,200 @@ def yaml_value(v):
     return yaml.safe_dump(v, default_flow_style=True, width=1 << 20).strip().removesuffix("\n...")
 
 
-def load_spec(path):
-    import yaml
-    where = path
+def file_kind(mode):
+    return ("a directory" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode) else
+            "a character device" if stat.S_ISCHR(mode) else
+            "a block device" if stat.S_ISBLK(mode) else
+            "a socket" if stat.S_ISSOCK(mode) else "not a file")
+
+
+def read_campaign(where):
+    """The campaign file's bytes. It must be a regular file of at most MAX_FILE_BYTES, checked
+    before it is opened, so a FIFO, a device or a directory is refused, never read (and the open
+    does not block)."""
+    def refuse(mode):
+        fail(f"{where}: {file_kind(mode)}, not a regular file: expected a campaign file (YAML)")
+
+    def too_big(size=None):
+        fail(f"{where}: {f'{size} bytes, ' if size else ''}more than the {MAX_FILE_BYTES} bytes "
+             f"({MAX_FILE_BYTES >> 10} KiB) a campaign file may have")
     try:
-        with open(path) as f:
-            spec = yaml.safe_load(f)
+        st = os.stat(where)
+        if not stat.S_ISREG(st.st_mode):
+            refuse(st.st_mode)
+        if st.st_size > MAX_FILE_BYTES:
+            too_big(st.st_size)
+        fd = os.open(where, os.O_RDONLY | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC)
+        with os.fdopen(fd, "rb") as f:
+            mode = os.fstat(f.fileno()).st_mode
+            if not stat.S_ISREG(mode):  # replaced since the stat
+                refuse(mode)
+            data = f.read(MAX_FILE_BYTES + 1)
     except OSError as e:
-        fail(f"{where}: cannot read the campaign file ({e.strerror})")
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
+        fail(f"{where}: cannot read the campaign file ({e.strerror or e})")
+    except ValueError as e:  # a NUL in the path
+        fail(f"{where}: cannot read the campaign file ({e})")
+    if len(data) > MAX_FILE_BYTES:  # grew since the stat
+        too_big()
+    return data
+
+
+def check_yaml_size(where, root):
+    """Refuses a composed YAML document (its node graph, where an alias is the node it names)
+    that would expand to more than MAX_YAML_NODES nodes, nests deeper than MAX_YAML_DEPTH, or
+    holds an alias within the node it names: sizes are counted per node once (memoised), so an
+    exponential "billion laughs" of nested aliases is refused before anything is built."""
+    import yaml
+    memo, active = {}, set()
+
+    def deep():
+        fail(f"{where}: nested too deeply (more than {MAX_YAML_DEPTH} levels of lists and maps)")
+
+    def walk(node, depth):
+        if depth > MAX_YAML_DEPTH:
+            deep()
+        key = id(node)
+        if key in memo:
+            size, height = memo[key]
+            if depth + height > MAX_YAML_DEPTH:
+                deep()
+            return size, height
+        if key in active:
+            fail(f"{where}: an alias within the list or map it names (a recursive value)")
+        if isinstance(node, yaml.ScalarNode):
+            memo[key] = (1, 0)
+            return 1, 0
+        active.add(key)
+        children = node.value if isinstance(node, yaml.SequenceNode) else \
+            [n for kv in node.value for n in kv]
+        size, height = 1, 0
+        for c in children:
+            s, h = walk(c, depth + 1)
+            size, height = size + s, max(height, h + 1)
+            if size > MAX_YAML_NODES:
+                fail(f"{where}: more than {MAX_YAML_NODES} values (aliases counted at every "
+                     "use), more than a campaign file may hold")
+        active.discard(key)
+        memo[key] = (size, height)
+        return size, height
+    walk(root, 1)
+
+
+PLAIN = (str, int, float, bool, type(None))
+
+
+def check_plain(where, data):
+    """Refuses values other than strings, numbers, booleans, null, lists and maps (YAML's
+    timestamps, !!binary, !!set, !!omap, !!pairs): settings are passed on as YAML text and the
+    campaign as JSON."""
+    stack = [(data, "")]
+    while stack:
+        v, at = stack.pop()
+        if isinstance(v, list):
+            stack += [(x, f"{at}[{i}]") for i, x in enumerate(v)]
+            continue
+        if isinstance(v, dict):
+            stack += [(k, at or "the document") for k in v if not isinstance(k, PLAIN)]
+            stack += [(x, f"{at}.{k}" if at else str(k)) for k, x in v.items()]
+            continue
+        if not isinstance(v, PLAIN):
+            kind = {"date": "a timestamp", "datetime": "a timestamp", "bytes": "binary data",
+                    "set": "a set", "tuple": "an ordered map or pairs"}.get(type(v).__name__,
+                                                                          type(v).__name__)
+            fail(f"{where}: {at or 'the document'}: {kind} ({show(str(v))}): expected strings, "
+                 "numbers, true/false, null, lists and maps")
+
+
+def first_repeat(items):
+    """The first item that appears twice, or None."""
+    seen = set()
+    for x in items:
+        if x in seen:
+            return x
+        seen.add(x)
+    return None
+
+
+def parse_yaml(where, data):
+    """The campaign file's YAML (safe), within the limits above; one line for any error."""
+    import yaml
+    try:
+        loader = yaml.SafeLoader(data)
+        try:
+            node = loader.get_single_node()
+            if node is None:
+                return None
+            check_yaml_size(where, node)
+            spec = loader.construct_document(node)
+        finally:
+            loader.dispose()
+    except yaml.reader.ReaderError as e:
+        fail(f"{where}: byte {e.position}: {str(e).splitlines()[0]} (expected UTF-8 text)")
+    except yaml.MarkedYAMLError as e:
+        mark = e.problem_mark or e.context_mark
         pos = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
-        fail(f"{where}{pos}: malformed YAML: {getattr(e, 'problem', e)}")
+        fail(f"{where}{pos}: malformed YAML: {e.problem or e.context}")
+    except yaml.YAMLError as e:
+        fail(f"{where}: malformed YAML: {e}")
+    except RecursionError:
+        fail(f"{where}: nested too deeply (more than {MAX_YAML_DEPTH} levels of lists and maps)")
+    except (ValueError, TypeError, OverflowError) as e:  # 2020-13-45; an int of 5000 digits
+        text = str(e) if "integer string conversion" not in str(e) else \
+            f"an integer of more than {sys.get_int_max_str_digits()} digits"
+        fail(f"{where}: malformed YAML: {text}")
+    except MemoryError:
+        raise
+    except Exception as e:  # PyYAML's own slips: `!!int ""` is an IndexError
+        fail(f"{where}: malformed YAML: a value that cannot be read ({type(e).__name__}: {e})")
+    check_plain(where, spec)
+    return spec
+
+
+def name_of(at, v, default):
+    """A condition's or campaign's name: a string (or a number)."""
+    if v is None and default is not None:
+        return default
+    if isinstance(v, (str, int, float)) and not isinstance(v, bool):
+        return str(v)
+    fail(f"{at}: name: expected a string, got {describe(v)}")
+
+
+def settings_map(at, m):
+    """grid, set, conditions[i].set: a map from setting names (strings) to values."""
+    if not m:  # absent, null or empty
+        return {}
+    if not isinstance(m, dict):
+        fail(f"{at}: expected a map KEY: VALUE, got {describe(m)}")
+    for k in m:
+        if not isinstance(k, str):
+            fail(f"{at}: {show(k)}: expected a setting name (a string such as estimator.t1_px)")
+    return m
+
+
+def check_task_count(where, units, unit, grid, n_seeds, tool=TOOL):
+    """Refuses a campaign of more than MAX_TASKS tasks, counted (units x the grid's lists x
+    seeds) before any of them is made."""
+    n = units * math.prod(len(v) for v in grid.values()) * n_seeds
+    if n <= MAX_TASKS:
+        return
+
+    def plural(k, word):
+        return f"{k} {word}{'s' * (k != 1)}"
+    parts = [plural(units, unit)] + [f"{plural(len(v), 'value')} of {show(k)}"
+                                     for k, v in grid.items()] + [plural(n_seeds, "seed")]
+    fail(f"{where}: {n} tasks ({' x '.join(parts)}), more than the {MAX_TASKS} a campaign may "
+         "hold", tool=tool)
+
+
+def load_spec(path):
+    where = path
+    spec = parse_yaml(where, read_campaign(where))
     if not isinstance(spec, dict):
         fail(f"{where}: expected a map with scenes, seeds, ...")
     for k in spec:
         if k not in SPEC_KEYS:
-            fail(f"{where}: {k}: unknown key (expected one of {', '.join(sorted(SPEC_KEYS))})")
+            fail(f"{where}: {show(k)}: unknown key (expected one of "
+                 f"{', '.join(sorted(SPEC_KEYS))})")
     base = os.path.dirname(os.path.abspath(path))
     conditions = load_conditions(where, base, spec.get("conditions"))
     if conditions and ("scenes" in spec or "grid" in spec):
@@ -96,39 +317,58 @@ def load_spec(path):
     if not isinstance(scenes, list) or not scenes or not all(isinstance(s, str) for s in scenes):
         fail(f"{where}: scenes: expected a non-empty list of scene files")
     scenes = [os.path.normpath(os.path.join(base, s)) for s in scenes]
-    for s in scenes:
-        if not os.path.isfile(s):
-            fail(f"{where}: scenes: {s}: no such regular file")
+    twice = None if conditions else first_repeat(scenes)
+    if twice is not None:
+        fail(f"{where}: scenes: {show(twice, 300)}: appears twice")
     seeds = spec.get("seeds", [1])
     if isinstance(seeds, dict):
-        if set(seeds) != {"from", "count"} or not all(isinstance(seeds[k], int) for k in seeds) \
-                or seeds["count"] < 1 or seeds["from"] < 0:
+        if set(seeds) != {"from", "count"}:
             fail(f"{where}: seeds: expected a list of seeds or {{from: N, count: M}} (M >= 1)")
-        seeds = list(range(seeds["from"], seeds["from"] + seeds["count"]))
-    if not isinstance(seeds, list) or not seeds or \
-            not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds):
-        fail(f"{where}: seeds: expected a non-empty list of non-negative integers")
-    if len(set(seeds)) != len(seeds):
-        fail(f"{where}: seeds: a seed appears twice")
-    grid = spec.get("grid") or {}
-    fixed = spec.get("set") or {}
-    for key, m in (("grid", grid), ("set", fixed)):
-        if not isinstance(m, dict):
-            fail(f"{where}: {key}: expected a map KEY: VALUE")
+        for k in ("from", "count"):
+            if not is_int(seeds[k]):
+                fail(f"{where}: seeds: {k}: expected an integer, got {describe(seeds[k])}")
+        first, count = seeds["from"], seeds["count"]
+        if count < 1 or first < 0:
+            fail(f"{where}: seeds: expected {{from: N, count: M}} with N >= 0 and M >= 1")
+        if first + count - 1 > MAX_SEED:
+            fail(f"{where}: seeds: from {first}, count {count}: the last seed is beyond "
+                 f"{MAX_SEED}, the largest `mvrp sweep --seed` takes")
+        n_seeds = count
+    elif isinstance(seeds, list) and seeds:
+        for s in seeds:
+            if not is_int(s) or not 0 <= s <= MAX_SEED:
+                fail(f"{where}: seeds: {describe(s)}: expected integers from 0 to {MAX_SEED} "
+                     "(what `mvrp sweep --seed` takes)")
+        if len(set(seeds)) != len(seeds):
+            fail(f"{where}: seeds: a seed appears twice")
+        n_seeds = len(seeds)
+    else:
+        fail(f"{where}: seeds: expected a non-empty list of non-negative integers or "
+             "{from: N, count: M}")
+    grid = settings_map(f"{where}: grid", spec.get("grid"))
+    fixed = settings_map(f"{where}: set", spec.get("set"))
     for k, vs in grid.items():
         if not isinstance(vs, list) or not vs:
-            fail(f"{where}: grid.{k}: expected a non-empty list of values")
+            fail(f"{where}: grid.{show(k)}: expected a non-empty list of values")
+    check_task_count(where, len(conditions or scenes), "condition" if conditions else "scene",
+                     grid, n_seeds)
+    for s in scenes:
+        if not os.path.isfile(s):
+            fail(f"{where}: scenes: {show(s, 300)}: no such regular file")
+    if isinstance(seeds, dict):
+        seeds = list(range(seeds["from"], seeds["from"] + seeds["count"]))
     detectors = spec.get("detectors", "harris,susan,fast")
     frames = spec.get("frames", "")
-    if not isinstance(detectors, str) or not isinstance(frames, (str, int)):
+    if not isinstance(detectors, str) or not isinstance(frames, (str, int)) or \
+            isinstance(frames, bool):
         fail(f"{where}: detectors and frames: expected strings (as `mvrp sweep` takes them)")
     points = spec.get("points", False)
     if not isinstance(points, bool):
         fail(f"{where}: points: expected true or false (points.csv in every sweep)")
-    return {"name": str(spec.get("name", os.path.splitext(os.path.basename(path))[0])),
-            "scenes": scenes, "seeds": seeds, "grid": {str(k): v for k, v in grid.items()},
-            "set": {str(k): v for k, v in fixed.items()}, "detectors": detectors,
-            "frames": str(frames), "conditions": conditions, "points": points}
+    return {"name": name_of(where, spec.get("name"), os.path.splitext(os.path.basename(path))[0]),
+            "scenes": scenes, "seeds": seeds, "grid": grid, "set": fixed,
+            "detectors": detectors, "frames": str(frames), "conditions": conditions,
+            "points": points}
 
 
 def load_conditions(where, base, conditions):
@@ -145,42 +385,94 @@ def load_conditions(where, base, conditions):
             fail(f"{at}: expected a map with scene (and name, set)")
         if not isinstance(c["scene"], str):
             fail(f"{at}: scene: expected a scene file")
-        settings = c.get("set") or {}
-        if not isinstance(settings, dict):
-            fail(f"{at}: set: expected a map KEY: VALUE")
-        name = str(c.get("name", os.path.splitext(os.path.basename(c["scene"]))[0]))
+        settings = settings_map(f"{at}: set", c.get("set"))
+        name = name_of(at, c.get("name"), os.path.splitext(os.path.basename(c["scene"]))[0])
         if name in names:
-            fail(f"{at}: name: {name} names two conditions")
+            fail(f"{at}: name: {show(name)} names two conditions")
         names.add(name)
         out.append({"name": name, "scene": c["scene"],
                     "set": [f"{k}={yaml_value(v)}" for k, v in settings.items()]})
     return out
 
 
-def make_tasks(spec):
-    """One task per scene x grid combination x seed, in that order (ids 00000, 00001, ...)."""
+def scene_names(scenes):
+    """The condition name of each scene (distinct paths): its file name without the extension
+    or, where two scenes share that, the shortest end of its path that tells it from each of the
+    others ('a/paper' and 'b/paper'; 'paper.yaml' and 'paper.yml' as the last resort)."""
+    def stem(s):
+        return os.path.splitext(os.path.basename(s))[0]
+
+    def ends(s, k, ext):
+        parts = (s if ext else os.path.splitext(s)[0]).split("/")
+        return "/".join(parts[-k:])
+    groups = {}
+    for s in dict.fromkeys(scenes):
+        groups.setdefault(stem(s), []).append(s)
+    names = {}
+    for st, group in groups.items():
+        if len(group) == 1:
+            names[group[0]] = st
+            continue
+        left = set(group)
+        for ext in (False, True):
+            for k in range(1, max(s.count("/") for s in group) + 2):
+                if not left:
+                    break
+                counts = collections.Counter(ends(s, k, ext) for s in group)
+                for s in [s for s in group if s in left and counts[ends(s, k, ext)] == 1]:
+                    names[s] = ends(s, k, ext)
+                    left.discard(s)
+    return [names[s] for s in scenes]
+
+
+def make_tasks(spec, where=None, tool=TOOL):
+    """One task per scene x grid combination x seed, in that order (ids 00000, 00001, ...), or per
+    condition x seed. Within the limits above, counted before anything is made."""
+    where = where or str(spec.get("name", "campaign"))
+    conditions = spec.get("conditions") or []
+    check_task_count(where, len(conditions or spec["scenes"]),
+                     "condition" if conditions else "scene", spec["grid"], len(spec["seeds"]),
+                     tool)
     keys = list(spec["grid"])
-    combos = list(itertools.product(*[spec["grid"][k] for k in keys])) or [()]
     fixed = [f"{k}={yaml_value(v)}" for k, v in spec["set"].items()]
+    varied = []  # per key, its `KEY=VALUE`s
+    for k in keys:
+        texts = [f"{k}={yaml_value(v)}" for v in spec["grid"][k]]
+        twice = first_repeat(texts)
+        if twice is not None:
+            fail(f"{where}: grid.{show(k)}: {show(twice[len(k) + 1:])}: appears twice", tool=tool)
+        varied.append(texts)
     tasks = []
     points = "1" if spec.get("points") else "0"
-    for c, scene in zip(spec.get("conditions") or [], spec["scenes"]):
-        for seed in spec["seeds"]:
-            tasks.append({"id": f"{len(tasks):05d}", "condition": c["name"], "scene": scene,
-                          "seed": str(seed), "settings": json.dumps(fixed + c["set"]),
-                          "detectors": spec["detectors"], "frames": spec["frames"],
-                          "points": points})
-    if spec.get("conditions"):
+    seeds = [str(s) for s in spec["seeds"]]
+    seeds_len = sum(len(s) for s in seeds)
+    row = len(spec["detectors"]) + len(spec["frames"]) + 40  # and the id, quotes, commas
+    names, size = set(), 0
+
+    def add(condition, scene, settings):
+        nonlocal size
+        if condition in names:
+            fail(f"{where}: {show(condition)}: names two conditions", tool=tool)
+        names.add(condition)
+        settings = json.dumps(settings)
+        if len(settings) > MAX_SETTINGS_BYTES:
+            fail(f"{where}: {show(condition)}: {len(settings)} bytes of settings, more than the "
+                 f"{MAX_SETTINGS_BYTES} of one task", tool=tool)
+        size += len(seeds) * (len(condition) + len(scene) + len(settings) + row) + seeds_len
+        if size > MAX_TASKS_CSV_BYTES:
+            fail(f"{where}: more than {MAX_TASKS_CSV_BYTES >> 20} MiB of tasks.csv, more than a "
+                 "campaign may hold", tool=tool)
+        for seed in seeds:
+            tasks.append({"id": f"{len(tasks):05d}", "condition": condition, "scene": scene,
+                          "seed": seed, "settings": settings, "detectors": spec["detectors"],
+                          "frames": spec["frames"], "points": points})
+    for c, scene in zip(conditions, spec["scenes"]):
+        add(c["name"], scene, fixed + c["set"])
+    if conditions:
         return tasks
-    for scene in spec["scenes"]:
-        for combo in combos:
-            varied = [f"{k}={yaml_value(v)}" for k, v in zip(keys, combo)]
-            condition = " ".join([os.path.splitext(os.path.basename(scene))[0]] + varied)
-            for seed in spec["seeds"]:
-                tasks.append({"id": f"{len(tasks):05d}", "condition": condition, "scene": scene,
-                              "seed": str(seed), "settings": json.dumps(fixed + varied),
-                              "detectors": spec["detectors"], "frames": spec["frames"],
-                              "points": points})
+    for scene, name in zip(spec["scenes"], scene_names(spec["scenes"])):
+        for combo in itertools.product(*varied):
+            add(" ".join([name, *combo]), scene, fixed + list(combo))
     return tasks
 
 
@@ -207,11 +499,12 @@ def write_atomic(path, text):
     os.replace(tmp, path)
 
 
-def plan(spec, d, mvrp, force, tool=TOOL):
-    """Writes (or checks) DIR/tasks.csv for a campaign (load_spec's dict); returns the tasks. Every
-    setting is checked with `mvrp scene` first, so a typo fails before anything runs or is
-    written. The same campaign in DIR is resumed; a different one is replaced only with force."""
-    tasks = make_tasks(spec)
+def plan(spec, d, mvrp, force, tool=TOOL, where=None):
+    """Writes (or checks) DIR/tasks.csv for a campaign (load_spec's dict; `where` its file);
+    returns the tasks. Every setting is checked with `mvrp scene` first, so a typo fails before
+    anything runs or is written. The same campaign in DIR is resumed; a different one is replaced
+    only with force."""
+    tasks = make_tasks(spec, where, tool)
     text = tasks_csv(tasks)
     sweeplib.check_mvrp(tool, mvrp)
     checked = set()
@@ -985,7 +1278,7 @@ def run_preset(tool, spec, out, mvrp, force, jobs):
 
 def cmd_run(args):
     d = os.path.abspath(args.dir)
-    tasks = plan(load_spec(args.campaign), d, args.mvrp, args.force)
+    tasks = plan(load_spec(args.campaign), d, args.mvrp, args.force, where=args.campaign)
     left = run_local(d, tasks, args.mvrp, args.jobs, args.quiet)
     if left:
         n = report_failures(d, tasks)
@@ -996,7 +1289,7 @@ def cmd_run(args):
 
 def cmd_submit(args):
     d = os.path.abspath(args.dir)
-    tasks = plan(load_spec(args.campaign), d, args.mvrp, args.force)
+    tasks = plan(load_spec(args.campaign), d, args.mvrp, args.force, where=args.campaign)
     array_id, merge_id = submit(d, tasks, args.mvrp, args)
     print(json.dumps({"array": array_id, "merge": merge_id}))
 
@@ -1083,8 +1376,26 @@ def cmd_status(args):
     sys.exit(0 if not left else 1)
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse whose errors are one line (and exit status 2), not the usage and the error."""
+
+    def error(self, message):
+        sub = self.prog.removeprefix(TOOL).strip()
+        fail(f"{sub + ': ' if sub else ''}{message} (see {self.prog} --help)")
+
+
+def check_counts(args):
+    """The numeric options' ranges, before anything is read or written."""
+    for name, least, what in (("jobs", 1, "at least 1"), ("tasks_per_job", 1, "at least 1"),
+                              ("throttle", 0, "0 (no throttle) or more"),
+                              ("per", 1, "at least 1"), ("chunk", 0, "0 or more")):
+        v = getattr(args, name, None)
+        if v is not None and v < least:
+            fail(f"--{name.replace('_', '-')}: expected {what}, got {v}")
+
+
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
+    ap = Parser(description=__doc__.split("\n")[1])
     sub = ap.add_subparsers(dest="command", required=True)
     for name in ("run", "submit"):
         p = sub.add_parser(name)
@@ -1119,8 +1430,7 @@ def main():
     tp.add_argument("--chunk", type=int)
     tp.add_argument("--per", type=int, default=1)
     args = ap.parse_args()
-    if getattr(args, "jobs", 1) < 1 or getattr(args, "tasks_per_job", 1) < 1:
-        fail("--jobs and --tasks-per-job: expected at least 1")
+    check_counts(args)
     if hasattr(args, "mvrp"):
         args.mvrp = os.path.abspath(args.mvrp)
     {"run": cmd_run, "submit": cmd_submit, "status": cmd_status,

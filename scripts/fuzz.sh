@@ -3,7 +3,10 @@
 # for MVRP_FUZZ_SECONDS (default 30) on a copy of its seed corpus. Fails on any crash, sanitizer
 # report, leak, hang (an input running > 10 s), allocation > 512 MB or RSS > 2 GB; the input that
 # did it is kept in build-fuzz/artifacts/ and its start printed. Prints one summary line per target
-# with executions per second and total executions. Usage: scripts/fuzz.sh [TARGET...]
+# with executions per second and total executions. A target with a tests/fuzz/TARGET.py is a Python
+# fuzzer instead (fuzz_campaign: the campaign files of scripts/campaign.py), run for the same time
+# with no build; it fails on a traceback, a refusal that is not one line with exit status 2, an
+# input running > 5 s or RSS > 1 GB. Usage: scripts/fuzz.sh [TARGET...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${MVRP_JOBS:-$(nproc)}
@@ -11,11 +14,17 @@ launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 seconds=${MVRP_FUZZ_SECONDS:-30}
 targets=("$@")
-((${#targets[@]})) || targets=(fuzz_scene fuzz_trajectory_csv fuzz_gltf)
+((${#targets[@]})) || targets=(fuzz_scene fuzz_trajectory_csv fuzz_gltf fuzz_campaign)
+native=()
+for t in "${targets[@]}"; do
+  [[ -f tests/fuzz/$t.py ]] || native+=("$t")
+done
 
-cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
-  -DBUILD_TESTING=OFF -DMVRP_FUZZ=ON "${launcher[@]}" >/dev/null
-cmake --build build-fuzz -j"$jobs" --target "${targets[@]}"
+if ((${#native[@]})); then
+  cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DBUILD_TESTING=OFF -DMVRP_FUZZ=ON "${launcher[@]}" >/dev/null
+  cmake --build build-fuzz -j"$jobs" --target "${native[@]}"
+fi
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -28,6 +37,29 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN
 failed=()
 summary=()
 for t in "${targets[@]}"; do
+  if [[ -f tests/fuzz/$t.py ]]; then
+    # The Python fuzzer keeps its corpus in memory and prints its own summary line.
+    rm -f "$artifacts/$t-"*
+    log=$work/$t.log
+    echo "fuzz: $t for ${seconds} s" >&2
+    rc=0
+    timeout --kill-after=10 $((seconds + 120)) /usr/bin/python3 tests/fuzz/"$t".py "$seconds" \
+      --artifact-prefix "$artifacts/$t-" >"$log" 2>&1 || rc=$?
+    line=$(grep "^fuzz: $t: [0-9]* execs" "$log" | tail -1 || true)
+    if ((rc != 0)); then
+      failed+=("$t")
+      echo "fuzz: $t FAILED (exit $rc):" >&2
+      tail -20 "$log" >&2
+      for a in "$artifacts/$t-"*; do
+        [[ -f $a ]] || continue
+        echo "fuzz: reproducer $a ($(stat -c %s "$a") bytes):" >&2
+        od -An -c -N 1024 "$a" >&2 || true
+      done
+      line="${line%, *}, FAILED (exit $rc)"
+    fi
+    summary+=("${line:-fuzz: $t: ? execs, FAILED (exit $rc)}")
+    continue
+  fi
   corpus=$work/corpus_$t
   mkdir -p "$corpus" "$work/tmp_$t"
   cp tests/fuzz/corpus/"$t"/* "$corpus"/  # the committed seeds are never written to
@@ -65,6 +97,6 @@ for t in "${targets[@]}"; do
 done
 printf '%s\n' "${summary[@]}"
 if ((${#failed[@]})); then
-  echo "fuzz: failed: ${failed[*]} (reproducers in build-fuzz/artifacts/; rerun one with build-fuzz/tests/fuzz/TARGET FILE)" >&2
+  echo "fuzz: failed: ${failed[*]} (reproducers in build-fuzz/artifacts/; rerun one with build-fuzz/tests/fuzz/TARGET FILE, or /usr/bin/python3 tests/fuzz/TARGET.py --input FILE)" >&2
   exit 1
 fi

@@ -80,6 +80,9 @@ mvrp_script_test(scripts.Campaign "python;slow" scripts/campaign_test.py $<TARGE
 mvrp_script_test(scripts.PsfFrames "python;slow" scripts/psf_frames_test.py $<TARGET_FILE:mvrp>)
 # Issue 23: campaign statistics that count what they measured (identical sweeps, n_eff, budget).
 mvrp_script_test(scripts.CampaignStats "python;slow" scripts/campaign_stats_test.py $<TARGET_FILE:mvrp>)
+# Issue 21: campaign files through the seeded mutation fuzzer (tests/fuzz/fuzz_campaign.py, which
+# scripts/fuzz.sh runs for longer): 2000 inputs, no binary needed.
+mvrp_script_test(scripts.FuzzCampaign python fuzz/fuzz_campaign.py --runs 2000)
 # Issue 20: scripts/calibrate.py recovers known error models and writes a file scenes take.
 mvrp_script_test(scripts.Calibrate python scripts/calibrate_test.py $<TARGET_FILE:mvrp>)
 # Issue 10's promises through the real command line (signals, --force, disk full, drivers).
