@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "sim/scene/frame_cost.h"
 #include "sim/scene/scene.h"
 #include "util/output.h"
 
@@ -15,6 +16,13 @@ bool LoadSceneOrReport(const std::string& path, const std::vector<std::string>& 
   const std::string err = LoadScene(path.empty() ? DefaultScenePath() : path, scene, overrides);
   if (!err.empty()) std::cerr << "mvrp: " << err << "\n";
   return err.empty();
+}
+
+int CheckFrameCost(const char* cmd, const Scene& scene) {
+  if (std::string e = CheckFrameCostFits(scene); !e.empty()) return ReportBadInput(cmd, e);
+  if (std::string w = FrameCostWarning(scene); !w.empty())
+    std::cerr << "mvrp " << cmd << ": warning: " << w << "\n";
+  return 0;
 }
 
 int ReportBadInput(const char* cmd, const std::string& err) {

@@ -39,6 +39,9 @@ struct Scene;
 bool LoadSceneOrReport(const std::string& path, const std::vector<std::string>& overrides,
                        Scene* scene);
 // Prints "mvrp CMD: ERR" (one line); returns kExitBadInput.
+// The frame-cost check of the commands that render (sim/scene/frame_cost.h): 0 when the frames fit
+// in memory (a warning line first when they are large), else kExitBadInput after the line.
+int CheckFrameCost(const char* cmd, const Scene& scene);
 int ReportBadInput(const char* cmd, const std::string& err);
 // Prints "mvrp CMD: ERR" (one line); returns kExitFailure, or 128 + the signal when interrupted.
 int ReportRunFailure(const char* cmd, const std::string& err);

@@ -113,6 +113,7 @@ int RunRenderCommand(const RenderCommandOptions& o) {
   if (!LoadSceneOrReport(o.scene.scene, o.scene.overrides, &scene)) return kExitBadInput;
   if (std::string e = CheckRenderArgs(o, static_cast<int>(scene.trajectory.size())); !e.empty())
     return ReportBadInput("render", e);
+  if (int rc = CheckFrameCost("render", scene)) return rc;
   std::unique_ptr<StagedDir> staged;
   if (o.all) {
     staged = std::make_unique<StagedDir>(o.output.out, o.output.force);

@@ -63,6 +63,7 @@ int RunSweepCommand(const SweepCommandOptions& o) {
     err = ParseFrameRange(o.frames.text, static_cast<int>(scene.trajectory.size()), &frames);
   if (err.empty() && o.output.out.empty()) err = "--out DIR is required";
   if (!err.empty()) return ReportBadInput("sweep", err);
+  if (int rc = CheckFrameCost("sweep", scene)) return rc;
   frames = FramesOrAll(scene, frames);
   StagedDir staged(o.output.out, o.output.force);
   if (!staged.error().empty()) return ReportBadInput("sweep", staged.error());

@@ -18,10 +18,20 @@ double MeteredLevel(const cv::Mat& linear) {
   return n > 0 ? sum / n : 0.0;
 }
 
+double SettledExposureGain(const AutoExposureOptions& o, double exposure, double metered) {
+  const double level = std::max(exposure * metered, 1e-9);
+  return std::clamp(o.target / level, o.min_gain, o.max_gain);
+}
+
+int AutoExposureWindow(const AutoExposureOptions& o, double dt_s) {
+  if (!(o.time_constant_s > 0) || !(dt_s > 0)) return 1;
+  const double w = std::ceil(20.0 * o.time_constant_s / dt_s);
+  return w >= kMaxAutoExposureWindow ? kMaxAutoExposureWindow : std::max(1, static_cast<int>(w));
+}
+
 double NextExposureGain(const AutoExposureOptions& o, double exposure, double gain, double metered,
                         double dt_s) {
-  const double level = std::max(exposure * metered, 1e-9);
-  const double wanted = std::clamp(o.target / level, o.min_gain, o.max_gain);
+  const double wanted = SettledExposureGain(o, exposure, metered);
   const double a = o.time_constant_s > 0 ? 1.0 - std::exp(-dt_s / o.time_constant_s) : 1.0;
   const double g = std::exp(std::log(gain) + a * (std::log(wanted) - std::log(gain)));
   return std::clamp(g, o.min_gain, o.max_gain);

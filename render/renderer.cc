@@ -757,6 +757,11 @@ void Renderer::Render(const RenderView& view, const std::vector<Eigen::Vector3d>
     ReadColorPass(/*accumulate=*/false);
   }
   LinearStagePass(view, out->depth);
+  out->exposure_gain = view.exposure_gain;
+  if (view.meter_only) {  // auto-exposure's replay: the level before the gain is all it needs
+    out->metered = MeteredLevel(linear_);
+    return;
+  }
   if (!remap_.empty()) {  // the lens: the output image resampled from the pinhole one
     ApplyLensRemap(remap_, out->depth, /*nearest=*/true, &remapped_);
     cv::swap(out->depth, remapped_);

@@ -68,6 +68,9 @@ struct RenderView {
   std::vector<double> beacon_gain;  // radiance scale per beacon (0 = failed); empty = all 1
   std::vector<RenderLight> lights;  // distractor lights lit in this frame
   double exposure_gain = 1.0;       // auto-exposure's gain on top of sensor.exposure
+  // Only meter (RenderedFrame::metered, depth and beacon truth): the linear image is drawn, the
+  // sensor pass (gain, bloom, noise, JPEG) is skipped and `rgb` left as it was.
+  bool meter_only = false;
   // Movable parts (the boom, see Create): tanker_from_rest of each part, in Create's order; empty
   // = the rest pose. Which beacons they hide is the caller's geometric truth, beacon_occluded
   // (empty = none): the beacon truth's depth test sees the tanker alone, the parts are drawn after.
@@ -85,6 +88,7 @@ struct RenderedFrame {
   std::vector<double> beacon_depth;        // camera z of each beacon centre
   std::vector<bool> beacon_visible;        // drawn (see the header comment; a failed one is not)
   double metered = 0;  // mean linear level of the image before the gain (auto-exposure's input)
+  double exposure_gain = 1;  // the auto-exposure gain it was drawn with (RenderView's)
 };
 
 class Renderer {

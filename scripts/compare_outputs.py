@@ -2,7 +2,7 @@
 """Compares two output trees (scripts/reference_outputs.sh) byte for byte, timings aside: every
 file under OLD must exist under NEW with the same bytes, except that frames.csv, estimates.csv and
 summary.csv are compared without their timing columns (t_fe_ms, t_match_ms, t_lm_ms), summary.md
-without Table 2 (timings), and scene.json without git_commit and command_line (and with the
+without Table 2 and the acquisition times (timings), and scene.json without git_commit and command_line (and with the
 trees' own paths, which name the inputs of estimate and run, made equal). Exit 1 when a file
 differs, is missing or is extra.
 
@@ -10,7 +10,7 @@ differs, is missing or is extra.
 """
 import sys, os, re, csv, io
 A, B = sys.argv[1], sys.argv[2]
-TIMING = {'t_fe_ms', 't_match_ms', 't_lm_ms'}
+TIMING = {'t_fe_ms', 't_match_ms', 't_lm_ms', 't_acq_ms', 't_acq_median_ms', 't_acq_p99_ms'}
 def strip_csv(text):
     rows = list(csv.reader(io.StringIO(text)))
     if not rows: return rows
@@ -27,8 +27,16 @@ for root, _, files in os.walk(A):
         if f in ('frames.csv', 'estimates.csv', 'summary.csv'):
             if strip_csv(da.decode()) == strip_csv(db.decode()): continue
         if f == 'summary.md':
-            # Table 2 is timings
-            def t(x): return re.sub(r'## Table 2.*?## Table 3', '', x.decode(), flags=re.S)
+            # Table 2 is timings, and so are the Acquisition table's last two columns (t_acq).
+            def t(x):
+                x = re.sub(r'## Table 2.*?## Table 3', '', x.decode(), flags=re.S)
+                head, sep, acq = x.partition('## Acquisition')
+                rest = ''
+                if sep and '\n## ' in acq:
+                    acq, rest = acq.split('\n## ', 1)
+                    rest = '\n## ' + rest
+                acq = re.sub(r'\| [^|]* \| [^|]* \|$', '|', acq, flags=re.M)
+                return head + sep + acq + rest
             if t(da) == t(db): continue
         if f == 'scene.json':
             # The inputs of estimate and run lie in the tree itself: its root is a placeholder.

@@ -14,7 +14,7 @@ launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 seconds=${MVRP_FUZZ_SECONDS:-30}
 targets=("$@")
-((${#targets[@]})) || targets=(fuzz_scene fuzz_trajectory_csv fuzz_gltf fuzz_campaign)
+((${#targets[@]})) || targets=(fuzz_scene fuzz_trajectory_csv fuzz_gltf fuzz_calibration fuzz_points_csv fuzz_campaign)
 native=()
 for t in "${targets[@]}"; do
   [[ -f tests/fuzz/$t.py ]] || native+=("$t")

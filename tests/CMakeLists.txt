@@ -87,6 +87,9 @@ mvrp_script_test(scripts.FuzzCampaign python fuzz/fuzz_campaign.py --runs 2000)
 mvrp_script_test(scripts.Calibrate python scripts/calibrate_test.py $<TARGET_FILE:mvrp>)
 # Issue 10's promises through the real command line (signals, --force, disk full, drivers).
 mvrp_script_test(app.CliRobustness "cli;slow" app/cli_robustness_test.py $<TARGET_FILE:mvrp>)
+# Issue 21: run, estimate, compare, truth, scene and the labels refuse bad input in one line and
+# bounded memory (the campaign items in scripts.Campaign, the fork in python.Bindings).
+mvrp_script_test(app.NewSurfaces "cli;slow" app/new_surfaces_test.py $<TARGET_FILE:mvrp>)
 # Issue 14: labels, external points, compare, recorded frames, each against the sweep.
 mvrp_script_test(app.BringYourOwn "cli;slow" app/byo_test.py $<TARGET_FILE:mvrp>)
 # Issue 15: assets/make_tanker.py is deterministic, the committed assets are its output, the

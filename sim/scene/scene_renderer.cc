@@ -250,26 +250,36 @@ std::vector<Pose> RollingShutterPoses(const Scene& s, int index, const Pose& tru
 
 void SceneRenderer::Render(int index, const Pose& truth, RenderedFrame* out) {
   const Scene& s = *scene_;
+  RenderView v = View(index, truth);
+  if (s.render.auto_exposure.enabled) v.exposure_gain = ExposureGain(index, truth);
+  renderer_->Render(v, s.beacons, out);
+  ++renders_;
+  if (s.render.auto_exposure.enabled) metered_[index] = out->metered;
+}
+
+// Frame `frame`'s metered level (a frame before `index`): kept, or metered now.
+double SceneRenderer::Metered(int frame, const Pose& truth_of_index, int index) {
+  const auto it = metered_.find(frame);
+  if (it != metered_.end()) return it->second;
+  const int n = static_cast<int>(scene_->trajectory.size());
+  RenderView v =
+      View(frame, frame == index || frame >= n ? truth_of_index : scene_->trajectory[frame]);
+  v.meter_only = true;
+  renderer_->Render(v, scene_->beacons, &meter_frame_);
+  ++renders_;
+  return metered_[frame] = meter_frame_.metered;
+}
+
+double SceneRenderer::ExposureGain(int index, const Pose& truth) {
+  const Scene& s = *scene_;
   const AutoExposureOptions& ae = s.render.auto_exposure;
-  if (!ae.enabled) {
-    renderer_->Render(View(index, truth), s.beacons, out);
-    return;
-  }
-  // Run the loop from frame 0 up to `index` when frames come out of order.
-  const int n = static_cast<int>(s.trajectory.size());
-  if (index < ae_next_) {
-    ae_next_ = 0;
-    ae_gain_ = 1.0;
-  }
-  const double dt = 1.0 / s.render.frame_rate_hz;
-  while (ae_next_ <= index) {
-    const int f = ae_next_;
-    RenderView v = View(f, f == index || f >= n ? truth : s.trajectory[f]);
-    v.exposure_gain = ae_gain_;
-    renderer_->Render(v, s.beacons, out);
-    ae_gain_ = NextExposureGain(ae, s.render.sensor.exposure, ae_gain_, out->metered, dt);
-    ++ae_next_;
-  }
+  const double dt = 1.0 / s.render.frame_rate_hz, exposure = s.render.sensor.exposure;
+  const int start = std::max(0, index - AutoExposureWindow(ae, dt));
+  metered_.erase(metered_.begin(), metered_.lower_bound(start));  // bounded: the window's
+  double gain = start == 0 ? 1.0 : SettledExposureGain(ae, exposure, Metered(start, truth, index));
+  for (int f = start; f < index; ++f)
+    gain = NextExposureGain(ae, exposure, gain, Metered(f, truth, index), dt);
+  return gain;
 }
 
 }  // namespace mvrp

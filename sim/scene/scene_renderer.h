@@ -5,12 +5,15 @@
 // rate at the frame, by central differences, times offsets over the exposure), the distractor
 // lights lit at t (strobes), the faulty beacons' gains, and the auto-exposure gain.
 //
-// Auto-exposure makes a frame depend on the frames before it. The loop's state is kept here and
-// run from frame 0: rendering frame K after frame K - 1 costs one frame; rendering it out of order
-// first renders (and meters) the frames before it, so that `mvrp render --frame K` gives the bytes
-// of the K-th frame of `--all`.
+// Auto-exposure makes a frame depend on the frames before it: frame K's gain is settled over the
+// window of the W = AutoExposureWindow frames before it (render/auto_exposure.h), from their
+// metered levels, which are kept here. Rendering frame K after frame K - 1 costs one frame;
+// rendering it out of order first meters (a linear-only render, no sensor pass) those of the W
+// frames before it it has not seen, at most W, so `mvrp render --frame K` costs at most W + 1
+// renders for any K and gives the bytes of the K-th frame of `--all`.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -32,6 +35,9 @@ class SceneRenderer {
   // Renders frame `index` at pose `truth` (normally scene.trajectory[index]).
   void Render(int index, const Pose& truth, RenderedFrame* out);
 
+  // Renders so far (full and metering-only), for tests of what a frame costs.
+  long renders() const { return renders_; }
+
   // The view without the auto-exposure gain (1).
   RenderView View(int index, const Pose& truth) const;
   std::string ContextDescription() const { return context_->Description(); }
@@ -43,8 +49,12 @@ class SceneRenderer {
   MeshData mesh_;
   std::vector<MeshData> boom_parts_;  // sim/boom.h, when the scene has a boom
   std::unique_ptr<Renderer> renderer_;
-  int ae_next_ = 0;       // the frame whose gain ae_gain_ is
-  double ae_gain_ = 1.0;  // auto-exposure gain for frame ae_next_
+  // Auto-exposure: the metered level of each frame seen, those before the current window dropped.
+  std::map<int, double> metered_;
+  RenderedFrame meter_frame_;  // the metering renders' output (not the caller's frame)
+  long renders_ = 0;
+  double Metered(int frame, const Pose& truth_of_index, int index);
+  double ExposureGain(int index, const Pose& truth);
   Intrinsics
       pinhole_;  // the camera the GL draws (the scene's, or with a lens the one LensFor made)
 };

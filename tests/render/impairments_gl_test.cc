@@ -5,8 +5,10 @@
 // impairments gives the same bytes for the same seed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "render/auto_exposure.h"
 #include "render/haze.h"
 #include "render/renderer.h"
 #include "sim/scene/scene.h"
@@ -178,6 +180,55 @@ TEST(ImpairmentsGl, AutoExposureFrameAloneEqualsItsPlaceInTheRun) {
   EXPECT_EQ(cv::norm(g.rgb, first, cv::NORM_INF), 0.0);
   // The loop raised the gain in the dark: frame 8 is brighter than frame 0.
   EXPECT_GT(cv::mean(eighth)[1], cv::mean(first)[1] + 1);
+}
+
+// Issue 21 item 15: frame K's auto-exposure gain is settled over a window of W frames, so frame
+// K costs at most W + 1 renders, not K + 1. Checked against the loop over the whole history,
+// computed here from the metered levels with the documented formula: within 1e-6 relative (the
+// bound is exp(-20) times the start's log error), and identical for K <= W, where the window is the
+// whole history. Out of order equals in order, byte for byte.
+TEST(ImpairmentsGl, AutoExposureSettlesOverAWindowNotTheWholeHistory) {
+  // tau = 0.02 s at 25 Hz: W = ceil(20 * 0.02 * 25) = 10.
+  Scene s = Load(std::string(MVRP_SOURCE_DIR) + "/scenes/night.yaml",
+                 {"render.auto_exposure.time_constant_s=0.02"});
+  const AutoExposureOptions& ae = s.render.auto_exposure;
+  const double dt = 1.0 / s.render.frame_rate_hz;
+  ASSERT_EQ(AutoExposureWindow(ae, dt), 10);
+  std::string e;
+  auto seq = SceneRenderer::Create(s, &e);
+  ASSERT_TRUE(seq) << e;
+  RenderedFrame f;
+  std::vector<double> metered, used;
+  std::vector<cv::Mat> images;
+  for (int k = 0; k <= 30; ++k) {
+    seq->Render(k, s.trajectory[k], &f);
+    metered.push_back(f.metered);
+    used.push_back(f.exposure_gain);
+    images.push_back(f.rgb.clone());
+  }
+  EXPECT_EQ(seq->renders(), 31);  // in order: one render a frame
+  // The whole history, from gain 1 at frame 0.
+  const double a = 1 - std::exp(-dt / ae.time_constant_s);
+  double g = 1, worst = 0;
+  for (int k = 0; k <= 30; ++k) {
+    if (k <= 10)
+      EXPECT_EQ(used[k], g) << k;
+    else
+      worst = std::max(worst, std::fabs(used[k] / g - 1));
+    const double level = std::max(s.render.sensor.exposure * metered[k], 1e-9);
+    const double wanted = std::clamp(ae.target / level, ae.min_gain, ae.max_gain);
+    g = std::clamp(std::exp(std::log(g) + a * (std::log(wanted) - std::log(g))), ae.min_gain,
+                   ae.max_gain);
+  }
+  EXPECT_LT(worst, 1e-6);
+  // Frame 30 alone: at most W + 1 = 11 renders, and its bytes.
+  auto alone = SceneRenderer::Create(s, &e);
+  ASSERT_TRUE(alone) << e;
+  RenderedFrame h;
+  alone->Render(30, s.trajectory[30], &h);
+  EXPECT_LE(alone->renders(), 11);
+  EXPECT_EQ(h.exposure_gain, used[30]);
+  EXPECT_EQ(cv::norm(h.rgb, images[30], cv::NORM_INF), 0.0);
 }
 
 TEST(ImpairmentsGl, RealisticDaySameSeedSameBytesOtherSeedDiffers) {
