@@ -1,10 +1,12 @@
 #include "sim/scene/calibration.h"
 #include "util/format.h"
 #include "util/input_file.h"
+#include "util/text.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -12,6 +14,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <sstream>
+#include <stdexcept>
+#include <string_view>
 
 #include "sim/scene/scene.h"
 
@@ -47,21 +51,88 @@ std::string FromMatrix(const double* m, int width, int height, Intrinsics* k) {
   return k->Check();
 }
 
-std::string ReadOpenCvCalibration(const std::string& path, const std::string& text,
-                                  Calibration* out) {
+// OpenCV 4.6's YAML parser (persistence_yml.cpp) hangs or throws on layouts no OpenCV-written
+// file has, so those are refused here first, each with its line: "" or the error.
+//  - When the top-level collection ends, YAMLParser::parse skips 3 characters as if they were
+//    "---" or "...", and loops forever when it then finds a '-' that does not start "---"
+//    (" M: 1\n----\n#", "M: 1\n...\n-\n#"). A top level that is one block map starting at the
+//    line's start ends only at "..." or the end of the file; with nothing but comments after it,
+//    nothing is skipped blindly.
+//  - parseKey scans back from the ':' of an indented line that starts with one ("   : d") past
+//    the line's start and throws std::length_error building a key of negative length.
+std::string CheckOpenCvLayout(const std::string& path, const std::string& text) {
+  bool content = false, ended = false;
+  return ForEachLine(text, [&](int ln, std::string_view line) {
+    const size_t a = line.find_first_not_of(' ');
+    if (ln == 1 || a == std::string_view::npos || line[a] == '#') return std::string();
+    const auto bad = [&](const std::string& what) {
+      return Located(path, ln, static_cast<int>(a) + 1,
+                     what + ", got '" + ShownText(std::string(line)) + "'");
+    };
+    const std::string_view rest = line.substr(a);
+    if (ended) return bad("expected nothing but comments after '...' (the end of the document)");
+    if (rest.substr(0, 3) == "---") {
+      const size_t b = rest.find_first_not_of(' ', 3);
+      if (content || (b != std::string_view::npos && rest[b] != '#'))
+        return bad("expected '---' alone on its line, once, before the first key (one document)");
+      return std::string();
+    }
+    if (rest[0] == '%' && !content) return std::string();  // a directive
+    if (rest[0] == ':')
+      return bad("expected a key before ':' (an OpenCV FileStorage YAML file has no empty keys)");
+    if (rest.substr(0, 3) == "..." && a == 0 && content) {
+      ended = true;
+      return std::string();
+    }
+    if (!content &&
+        (a != 0 || !(std::isalnum(static_cast<unsigned char>(rest[0])) || rest[0] == '_')))
+      return bad(
+          "expected the first key (image_width, image_height, camera_matrix or "
+          "distortion_coefficients) at the start of its line: the top level is a block map");
+    content = true;
+    return std::string();
+  });
+}
+
+// "" when n is absent or an opencv-matrix of rows x cols <= max_values, else what is wrong.
+// cv::read allocates rows x cols before it looks at the data, so "cols: 2000000000" in a 300-byte
+// file would allocate gigabytes; "sizes" (an n-D matrix) is refused for the same reason.
+std::string CheckOpenCvMatrixNode(const cv::FileNode& n, int max_values) {
+  if (n.empty()) return "";
+  if (!n.isMap()) return "expected an opencv-matrix (a map of rows, cols, dt and data)";
+  if (!n["sizes"].empty()) return "expected a 2-D opencv-matrix (rows and cols, not sizes)";
+  int dims[2] = {0, 0};
+  const char* dim_keys[2] = {"rows", "cols"};
+  for (int i = 0; i < 2; ++i) {
+    const cv::FileNode v = n[dim_keys[i]];
+    if (!v.isInt() || static_cast<int>(v) < 1 || static_cast<int>(v) > max_values)
+      return std::string(dim_keys[i]) + ": expected a whole number in 1.." +
+             std::to_string(max_values);
+    dims[i] = static_cast<int>(v);
+  }
+  if (dims[0] * dims[1] > max_values)
+    return "expected at most " + std::to_string(max_values) + " values, got rows " +
+           std::to_string(dims[0]) + " x cols " + std::to_string(dims[1]);
+  if (!n["data"].isSeq()) return "expected a data list";
+  return "";
+}
+
+// May throw cv::Exception: OpenCV asserts on much of what it does not expect (FileNode::operator[]
+// on a node that is not a map, cv::read of a matrix that is not one), so the caller catches it.
+std::string ReadOpenCvCalibrationOrThrow(const std::string& path, const std::string& text,
+                                         Calibration* out) {
   auto fail = [&](const std::string& key, const std::string& what) {
     const auto [l, c] = KeyPosition(text, key);
     return Located(path, l, c, key + ": " + what);
   };
   cv::FileStorage fs;
-  try {
-    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY))
-      return Located(path, 1, 1, "expected an OpenCV FileStorage YAML file (cannot open it)");
-  } catch (const cv::Exception& e) {
-    std::string msg = e.what();
-    std::replace(msg.begin(), msg.end(), '\n', ' ');
-    return Located(path, 1, 1, "expected an OpenCV FileStorage YAML file (" + msg + ")");
-  }
+  if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY))
+    return Located(path, 1, 1, "expected an OpenCV FileStorage YAML file (cannot open it)");
+  // Kept though CheckOpenCvLayout already asks for a block map: fs[key] asserts isMap().
+  if (!fs.root().isMap())
+    return Located(path, 1, 1,
+                   "expected an OpenCV FileStorage YAML file whose top level is a map of "
+                   "image_width, image_height, camera_matrix and distortion_coefficients");
   int size[2] = {0, 0};
   const char* size_keys[2] = {"image_width", "image_height"};
   for (int i = 0; i < 2; ++i) {
@@ -74,7 +145,11 @@ std::string ReadOpenCvCalibration(const std::string& path, const std::string& te
   cv::Mat k, d;
   for (const auto& [key, m] : {std::pair{"camera_matrix", &k}, {"distortion_coefficients", &d}})
     try {
-      fs[key] >> *m;
+      const cv::FileNode n = fs[key];
+      if (std::string e = CheckOpenCvMatrixNode(n, std::strcmp(key, "camera_matrix") == 0 ? 9 : 14);
+          !e.empty())
+        return fail(key, e);
+      n >> *m;
     } catch (const cv::Exception&) {
       return fail(key, "expected an opencv-matrix of finite numbers");
     }
@@ -96,14 +171,31 @@ std::string ReadOpenCvCalibration(const std::string& path, const std::string& te
   return "";
 }
 
+std::string ReadOpenCvCalibration(const std::string& path, const std::string& text,
+                                  Calibration* out) {
+  if (std::string e = CheckOpenCvLayout(path, text); !e.empty()) return e;
+  try {
+    return ReadOpenCvCalibrationOrThrow(path, text, out);
+  } catch (const cv::Exception& e) {
+    return Located(
+        path, 1, 1,
+        "expected an OpenCV FileStorage YAML file (" + ShownText(OneLine(e.what()), 300) + ")");
+  } catch (const std::exception& e) {  // from inside OpenCV's parser (std::length_error, ...)
+    return Located(path, 1, 1,
+                   "expected an OpenCV FileStorage YAML file (OpenCV's parser failed: " +
+                       ShownText(OneLine(e.what()), 300) + ")");
+  }
+}
+
 std::string ReadRosCalibration(const std::string& path, const std::string& text, Calibration* out) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    return Located(path, e.mark.line + 1, e.mark.column + 1, "malformed YAML: " + e.msg);
+    return Located(path, e.mark.line + 1, e.mark.column + 1,
+                   "malformed YAML: " + ShownText(e.msg, 200));
   } catch (const YAML::Exception& e) {
-    return path + ": cannot read (" + e.msg + ")";
+    return path + ": cannot read (" + ShownText(e.msg, 200) + ")";
   }
   auto at = [&](const YAML::Node& n, const std::string& key, const std::string& what) {
     const YAML::Mark m = n.IsDefined() && !n.IsNull() ? n.Mark() : root.Mark();
@@ -125,7 +217,7 @@ std::string ReadRosCalibration(const std::string& path, const std::string& text,
     if (size[i] <= 0)
       return at(n, size_keys[i],
                 "expected a positive whole number of pixels, got '" +
-                    (n.IsScalar() ? n.Scalar() : std::string("?")) + "'");
+                    (n.IsScalar() ? ShownText(n.Scalar()) : std::string("?")) + "'");
   }
   auto numbers = [&](const YAML::Node& n, const std::string& key, std::vector<double>* v) {
     if (!n || !n.IsMap() || !n["data"] || !n["data"].IsSequence())
@@ -154,7 +246,7 @@ std::string ReadRosCalibration(const std::string& path, const std::string& text,
     model = m.IsScalar() ? m.Scalar() : "";
     if (model != "plumb_bob" && model != "rational_polynomial")
       return at(m, "distortion_model",
-                "expected plumb_bob or rational_polynomial, got '" + model + "'");
+                "expected plumb_bob or rational_polynomial, got '" + ShownText(model) + "'");
   }
   if (const YAML::Node dn = root["distortion_coefficients"]) {
     if (std::string e = numbers(dn, "distortion_coefficients", &d); !e.empty()) return e;

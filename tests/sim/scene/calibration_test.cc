@@ -7,9 +7,11 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <opencv2/core.hpp>
 
 #include "sim/scene/scene.h"
@@ -100,6 +102,77 @@ TEST_F(CameraCalibration, BadFilesAreOneLineNamingTheKey) {
                 .find("folds over"),
             std::string::npos);
   EXPECT_NE(LoadCameraCalibration((dir_ / "none.yaml").string(), &k).find("none.yaml"),
+            std::string::npos);
+}
+
+// Found by tests/fuzz/fuzz_calibration (seeds corpus/fuzz_calibration/regress_*.yaml): an OpenCV
+// file whose top level is a sequence made cv::FileStorage::operator[] throw (assert isMap()) out
+// of ReadCalibration, ending the process, as did the std::length_error OpenCV's parser throws on
+// an indented line starting with ':'; some layouts made OpenCV's parser loop forever; a ROS value
+// holding a line break, or a yaml-cpp message holding the byte it choked on, was quoted raw, so the
+// error was two lines; an opencv-matrix of "cols: 2000000000" made OpenCV allocate 16 GB. Each is
+// now one located line.
+TEST_F(CameraCalibration, MalformedFilesGiveOneLineNotACrash) {
+  const auto err = [&](const std::string& name, const std::string& text) {
+    const std::string p = Write(name, text);
+    Calibration c;
+    const std::string e = ReadCalibration(p, &c);
+    EXPECT_EQ(e.rfind(p + ":", 0), 0u) << e;
+    EXPECT_EQ(e.find_first_of("\r\n"), std::string::npos) << e;
+    Intrinsics k;
+    EXPECT_EQ(LoadCameraCalibration(p, &k), e);
+    return e.substr(std::min(e.size(), p.size() + 1));
+  };
+  const std::string first_key =
+      "expected the first key (image_width, image_height, camera_matrix or "
+      "distortion_coefficients) at the start of its line: the top level is a block map, got ";
+  EXPECT_EQ(err("cv_seq.yaml", "%YAML:1.0\n- 1\n"), "2:1: " + first_key + "'- 1'");
+  EXPECT_EQ(err("cv_dash.yaml", "%YAML:1.0\n--2\n"), "2:1: " + first_key + "'--2'");
+  // OpenCV's parser throws std::length_error on an indented line starting with ':'.
+  EXPECT_EQ(
+      err("cv_empty_key.yaml", "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   : d\n"),
+      "4:4: expected a key before ':' (an OpenCV FileStorage YAML file has no empty keys), got "
+      "'   : d'");
+  // ... and loops forever when, after the top-level map, it lands on a '-' that does not start
+  // "---": after an indented top level that ends at "----", or after "...". (Each ran forever.)
+  EXPECT_EQ(err("cv_hang_indented.yaml", "%YAML:1.0\n M: 1\n----\n#\n"),
+            "2:2: " + first_key + "' M: 1'");
+  EXPECT_EQ(err("cv_hang_dots.yaml", "%YAML:1.0\nimage_width: 1\n...\n-\n#\n"),
+            "4:1: expected nothing but comments after '...' (the end of the document), got '-'");
+  EXPECT_EQ(err("cv_two_docs.yaml", "%YAML:1.0\n---\nimage_width: 1\n---\n- 1\n"),
+            "4:1: expected '---' alone on its line, once, before the first key (one document), got "
+            "'---'");
+  // cv::read allocates rows x cols before reading the data: 16 GB for this 300-byte file. The size
+  // is checked first.
+  std::string wide;
+  {
+    std::ifstream in(std::string(MVRP_SOURCE_DIR) + "/scenes/cameras/wide_angle_opencv.yaml");
+    wide.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const size_t cols = wide.find("cols: 5");
+  ASSERT_NE(cols, std::string::npos);
+  EXPECT_EQ(err("cv_huge.yaml", wide.replace(cols, 7, "cols: 2000000000")),
+            "12:1: distortion_coefficients: cols: expected a whole number in 1..14");
+  EXPECT_NE(err("cv_sizes.yaml",
+                "%YAML:1.0\nimage_width: 64\nimage_height: 48\ncamera_matrix: !!opencv-nd-matrix\n"
+                "  sizes: [3, 3]\n  dt: d\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n")
+                .find("camera_matrix: expected a 2-D opencv-matrix"),
+            std::string::npos);
+  // Matrices that are not matrices: OpenCV's own asserts become the key's error.
+  EXPECT_NE(
+      err("cv_seq_k.yaml", "%YAML:1.0\nimage_width: 64\nimage_height: 48\ncamera_matrix: [1, 2]\n")
+          .find("camera_matrix: expected"),
+      std::string::npos);
+  // yaml-cpp reads "\xff\0" as UTF-16 and reports the line break as an "unknown escape
+  // character", raw, in its message.
+  EXPECT_EQ(err("ros_utf16.yaml", std::string("\xff\0\n", 3)),
+            "2:1: malformed YAML: unknown escape character: \\x0a");
+  EXPECT_EQ(err("ros_nl_width.yaml", "image_width: \"a\\nb\"\n"),
+            "1:14: image_width: expected a positive whole number of pixels, got 'a\\x0ab'");
+  EXPECT_NE(err("ros_nl_model.yaml",
+                "image_width: 640\nimage_height: 480\ncamera_matrix: {data: [500, 0, 320, 0, 500, "
+                "240, 0, 0, 1]}\ndistortion_model: \"x\\ny\"\n")
+                .find("distortion_model: expected plumb_bob or rational_polynomial, got 'x\\x0ay'"),
             std::string::npos);
 }
 
