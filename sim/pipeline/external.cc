@@ -169,10 +169,9 @@ std::string ReadVisibilityCsv(const std::string& path, int n_beacons, int n_fram
     if (f.size() != 6)
       return Located(path, ln, 1, "expected 6 columns, got " + std::to_string(f.size()));
     long frame = 0, beacon = 0;
-    if (!ParseWhole(f[0].text, &frame) || frame >= n_frames)
+    if (!ParseWhole(f[0].text, &frame))
       return Located(path, ln, f[0].column,
-                     "frame: expected a frame number within 0.." + std::to_string(n_frames - 1) +
-                         ", got '" + ShownText(f[0].text) + "'");
+                     "frame: expected a frame number, got '" + ShownText(f[0].text) + "'");
     if (!ParseWhole(f[1].text, &beacon) || beacon >= n_beacons)
       return Located(path, ln, f[1].column,
                      "beacon: expected a beacon of the scene (0.." + std::to_string(n_beacons - 1) +
@@ -180,6 +179,7 @@ std::string ReadVisibilityCsv(const std::string& path, int n_beacons, int n_fram
     if (f[5].text != "0" && f[5].text != "1")
       return Located(path, ln, f[5].column,
                      "visible: expected 0 or 1, got '" + ShownText(f[5].text) + "'");
+    if (frame >= n_frames) return std::string();  // beyond the run's frames: not kept
     auto& v = (*visible)[static_cast<int>(frame)];
     auto& rows = row_of[static_cast<int>(frame)];
     if (v.empty()) {

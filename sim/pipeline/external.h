@@ -41,8 +41,9 @@ constexpr long kMaxExternalPoints = 4L << 20;  // 4,194,304 rows: about 170 MB h
 constexpr size_t kMaxDetectorNameBytes = 100;
 
 // Reads the `visible` column of a truth.csv that `mvrp render --all` wrote: visible[frame][beacon]
-// for each frame it lists (frames 0..n_frames-1), every one with exactly one row for each of the
-// n_beacons beacons. "" or a located error.
+// for each frame it lists, every one with exactly one row for each of the n_beacons beacons. Rows
+// of frames beyond 0..n_frames-1 (a whole render's truth.csv for a shorter run) are checked but
+// not kept, so memory stays within the run's frames. "" or a located error.
 using Visibility = std::map<int, std::vector<bool>>;
 std::string ReadVisibilityCsv(const std::string& path, int n_beacons, int n_frames,
                               Visibility* visible);

@@ -207,10 +207,12 @@ TEST(VisibilityCsv, ADuplicatedRowIsNotAMissingOne) {
   EXPECT_EQ(ReadVisibilityCsv(p, 3, 10, &vis),
             p + ":3:3: beacon: frame 0 has a row for beacon 0 already (line 2); expected one row "
                 "per frame and beacon");
+  // Frames beyond the run's are not kept (a whole render's truth.csv for a shorter run).
   const std::string q =
-      WriteTemp("vis_far.csv", "frame,beacon,u,v,depth,visible\n999999,0,1,2,3,1\n");
-  EXPECT_EQ(ReadVisibilityCsv(q, 1, 10, &vis),
-            q + ":2:1: frame: expected a frame number within 0..9, got '999999'");
+      WriteTemp("vis_far.csv", "frame,beacon,u,v,depth,visible\n1,0,1,2,3,1\n999999,0,1,2,3,1\n");
+  ASSERT_EQ(ReadVisibilityCsv(q, 1, 10, &vis), "");
+  EXPECT_EQ(vis.size(), 1u);
+  EXPECT_EQ(vis.count(1), 1u);
 }
 
 // Issue 21 item 16: a 300-byte detector name is refused up front (it would name the TUM files).
