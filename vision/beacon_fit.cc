@@ -429,7 +429,11 @@ BeaconFitDetector::BeaconFitDetector(std::unique_ptr<Detector> base,
 
 void BeaconFitDetector::Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) {
   base_->Detect(v, out);
-  RefineBeaconFit(v, options_, out, frame_noise_dn());
+  Refine(v, out);
+}
+
+void BeaconFitDetector::Refine(const cv::Mat& v, std::vector<FeaturePoint>* points) {
+  RefineBeaconFit(v, options_, points, frame_noise_dn());
 }
 
 DetectorParams BeaconFitDetector::Params() const {

@@ -124,6 +124,8 @@ class BeaconFitDetector : public Detector {
   const std::string& name() const override { return name_; }
   void Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) override;
   DetectorParams Params() const override;
+  Detector* base() override { return base_.get(); }
+  void Refine(const cv::Mat& v, std::vector<FeaturePoint>* points) override;
 
  private:
   std::unique_ptr<Detector> base_;

@@ -1,6 +1,8 @@
 #include "vision/detector.h"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "vision/beacon_fit.h"
 #include "vision/fast.h"
@@ -194,9 +196,15 @@ DetectorParams ErrorModelParams(const ErrorModel& m) {
   return p;
 }
 
-void Detector::Extract(const cv::Mat& v, double noise_dn, std::vector<FeaturePoint>* out) {
+void Detector::Extract(const cv::Mat& v, double noise_dn, std::vector<FeaturePoint>* out,
+                       const std::vector<FeaturePoint>* base_points) {
   frame_noise_dn_ = noise_dn;
-  Detect(v, out);
+  if (base_points) {
+    *out = *base_points;
+    if (base()) Refine(v, out);
+  } else {
+    Detect(v, out);
+  }
   if (sigma_override_) {
     const float s2 = static_cast<float>(nominal_sigma_px_ * nominal_sigma_px_);
     for (FeaturePoint& p : *out) p.cov_uu = p.cov_vv = s2, p.cov_uv = 0;
@@ -206,6 +214,24 @@ void Detector::Extract(const cv::Mat& v, double noise_dn, std::vector<FeaturePoi
   // +fit stage's rejected fits have their own model.
   const bool fit_stage = EndsWith(name(), "+fit");
   AssignCovariances(v, noise_dn, model_, out, fit_stage ? 0.0 : DefaultSigmaPx(name()));
+}
+
+Detector* SharedBase(Detector& d) {
+  Detector* b = d.base();
+  if (!b) return &d;
+  return b->base() ? nullptr : b;
+}
+
+std::string SharedBaseKey(Detector& d) {
+  Detector* b = SharedBase(d);
+  if (!b) return "";
+  std::string key = b->name();
+  char num[40];
+  for (const auto& [k, v] : b->Params()) {
+    std::snprintf(num, sizeof num, "%.17g", v);
+    key += "|" + k + "=" + num;
+  }
+  return key;
 }
 
 // sigma_px and the error model are every detector's: taken out here, the rest goes to the

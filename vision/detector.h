@@ -48,10 +48,20 @@ class Detector {
   virtual void Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) = 0;
   // Every resolved option value (for printing the resolved scene).
   virtual DetectorParams Params() const = 0;
+  // A refinement stage (NAME+subpix, NAME+fit) starts from its base detector's points: base() is
+  // that detector (nullptr for a base detector), and Detect is base()->Detect then Refine.
+  virtual Detector* base() { return nullptr; }
+  virtual void Refine(const cv::Mat& v, std::vector<FeaturePoint>* points) {
+    (void)v, (void)points;
+  }
   // Detect, then every point's covariance (vision/point_uncertainty.h): from the error model, on
   // the frame's noise noise_dn (ImageNoiseDn of v; a refinement stage reads it as
   // frame_noise_dn()), or sigma_px² I when the detector was given `sigma_px`.
-  void Extract(const cv::Mat& v, double noise_dn, std::vector<FeaturePoint>* out);
+  // `base_points` (optional): the points SharedBaseKey's detector found on v, computed once per
+  // frame for every chain that shares them; then a base detector copies them and a stage refines
+  // a copy (the same points as Detect, without detecting again).
+  void Extract(const cv::Mat& v, double noise_dn, std::vector<FeaturePoint>* out,
+               const std::vector<FeaturePoint>* base_points = nullptr);
   // Nominal per-axis pixel noise of the points (px): the `sigma_px` option every detector accepts,
   // by default DefaultSigmaPx(name()); the estimator's noise for points without a covariance.
   double nominal_sigma_px() const { return nominal_sigma_px_; }
@@ -71,6 +81,13 @@ class Detector {
   ErrorModel model_;
   double frame_noise_dn_ = 0;
 };
+
+// The detector whose Detect gives the points `d` starts from, and a key that is equal for two
+// detectors exactly when that detection is the same (its name and every resolved option): a base
+// detector is its own; a stage over a base, that base; "" (nothing to share) for a stage over a
+// stage. Chains with equal keys can share one detection per frame (sim/pipeline/sweep.cc).
+std::string SharedBaseKey(Detector& d);
+Detector* SharedBase(Detector& d);
 
 // The default `sigma_px` of a registered name, from a table by name (measured on the paper scene;
 // README, "Integrity"); a name not in it falls back to the name without its last "+stage" suffix

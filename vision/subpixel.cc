@@ -79,7 +79,11 @@ SubpixelDetector::SubpixelDetector(std::unique_ptr<Detector> base, const Subpixe
 
 void SubpixelDetector::Detect(const cv::Mat& v, std::vector<FeaturePoint>* out) {
   base_->Detect(v, out);
-  RefineSubpixel(v, options_, out);
+  Refine(v, out);
+}
+
+void SubpixelDetector::Refine(const cv::Mat& v, std::vector<FeaturePoint>* points) {
+  RefineSubpixel(v, options_, points);
 }
 
 DetectorParams SubpixelDetector::Params() const {

@@ -197,7 +197,19 @@ const ChainFrame& DetectorChain::StepPoints(const std::vector<Eigen::Vector2d>& 
   return Estimate(truth);
 }
 
-const ChainFrame& DetectorChain::Step(const SourceFrame& in) {
+const ChainFrame& DetectorChain::Step(const SourceFrame& in) { return Step(in, nullptr, 0); }
+
+std::string DetectorChain::SharedBaseKey() const {
+  return impl_->detector ? mvrp::SharedBaseKey(*impl_->detector) : "";
+}
+
+Detector* DetectorChain::SharedBaseDetector() {
+  return impl_->detector ? SharedBase(*impl_->detector) : nullptr;
+}
+
+const ChainFrame& DetectorChain::Step(const SourceFrame& in,
+                                      const std::vector<FeaturePoint>* base_points,
+                                      double base_ms) {
   static const std::vector<Eigen::Vector2d> kNone;
   if (!in.bad.empty()) return StepPoints(kNone, in.truth);  // carried forward as a lost frame
   if (in.has_points) {
@@ -209,12 +221,13 @@ const ChainFrame& DetectorChain::Step(const SourceFrame& in) {
     impl_->scores.clear();
     return Estimate(in.truth);
   }
-  Extract(in.v, in.noise_dn, in.truth);
+  Extract(in.v, in.noise_dn, in.truth, base_points, base_ms);
   return Estimate(in.truth);
 }
 
 void DetectorChain::Extract(const cv::Mat& v, double noise_dn,
-                            const std::vector<BeaconTruth>& truth) {
+                            const std::vector<BeaconTruth>& truth,
+                            const std::vector<FeaturePoint>* base_points, double base_ms) {
   Impl& m = *impl_;
   ChainFrame& f = frame_;
   f.extracted.clear();
@@ -226,7 +239,7 @@ void DetectorChain::Extract(const cv::Mat& v, double noise_dn,
   if (m.detector) {
     const auto t0 = Clock::now();
     f.noise_dn = noise_dn >= 0 ? noise_dn : ImageNoiseDn(v);
-    m.detector->Extract(v, f.noise_dn, &m.points);
+    m.detector->Extract(v, f.noise_dn, &m.points, base_points);
     f.features = m.points;
     for (const auto& p : m.points) {
       f.extracted.emplace_back(p.pt.x, p.pt.y);
@@ -235,7 +248,7 @@ void DetectorChain::Extract(const cv::Mat& v, double noise_dn,
       f.point_cov.push_back(c);
     }
     if (m.undistort) UndistortWithCovariances(*m.undistort, &f.extracted, &f.point_cov);
-    f.t_fe_ms = Ms(Clock::now() - t0);
+    f.t_fe_ms = Ms(Clock::now() - t0) + (base_points ? base_ms : 0.0);
     if (m.acquirer) LightScores(v, m.points, &m.scores);
   } else if (!m.external) {
     for (const auto& t : truth)

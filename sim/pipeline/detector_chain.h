@@ -42,6 +42,8 @@
 
 namespace mvrp {
 
+class Detector;
+
 struct SourceFrame;
 
 // The §4.3 prior for the first frame: truth plus the scene's seeded GPS/INS noise.
@@ -97,6 +99,16 @@ class DetectorChain {
   // Runs one frame: its V channel (or given points), its truth (for the oracles and N_miss). A
   // frame marked bad is stepped without points (its estimate carried forward as a lost frame's).
   const ChainFrame& Step(const SourceFrame& frame);
+  // The same with the frame's base detection already made (by SharedBaseDetector, shared by every
+  // chain of the same SharedBaseKey): the chain copies or refines those points instead of detecting
+  // again. base_ms, the shared detection's time, is added to t_fe_ms, so each chain's t_fe_ms is
+  // its own stage's cost plus the shared base's (what it would cost alone, without the repeat).
+  const ChainFrame& Step(const SourceFrame& frame, const std::vector<FeaturePoint>* base_points,
+                         double base_ms);
+  // vision/detector.h SharedBaseKey of the chain's detector; "" when it has none to share (the
+  // oracles, external points).
+  std::string SharedBaseKey() const;
+  Detector* SharedBaseDetector();
   // The same on given points (pixels); t_fe_ms is reported as the extraction time.
   const ChainFrame& StepPoints(const std::vector<Eigen::Vector2d>& points,
                                const std::vector<BeaconTruth>& truth, double t_fe_ms = 0);
@@ -108,7 +120,8 @@ class DetectorChain {
   struct Impl;
   DetectorChain() = default;
   // noise_dn: the frame's pixel noise when its source measured it (< 0: measured here).
-  void Extract(const cv::Mat& v, double noise_dn, const std::vector<BeaconTruth>& truth);
+  void Extract(const cv::Mat& v, double noise_dn, const std::vector<BeaconTruth>& truth,
+               const std::vector<FeaturePoint>* base_points = nullptr, double base_ms = 0);
   // The acquisition rule above, after the tracked estimate of this frame.
   void MaybeAcquire();
   const ChainFrame& Estimate(const std::vector<BeaconTruth>& truth);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <map>
 #include <thread>
 
 #include "util/output.h"
@@ -18,7 +20,20 @@ class Blocks {
  public:
   Blocks(FrameSource* source, const std::vector<DetectorChain*>& chains, const MvrpOptions& options,
          const PipelineOptions& run)
-      : source_(source), chains_(chains), options_(options), run_(run), rows_(chains.size()) {}
+      : source_(source), chains_(chains), options_(options), run_(run), rows_(chains.size()) {
+    // Chains whose detectors start from the same base detection (harris, harris+subpix,
+    // harris+fit with the same harris options) form one group: the base is detected once a frame.
+    std::map<std::string, size_t> group_of;
+    for (size_t c = 0; c < chains.size(); ++c) {
+      const std::string key = chains[c]->SharedBaseKey();
+      if (key.empty() || !group_of.count(key)) {
+        if (!key.empty()) group_of[key] = groups_.size();
+        groups_.push_back({});
+      }
+      groups_[key.empty() ? groups_.size() - 1 : group_of[key]].push_back(c);
+    }
+    base_points_.resize(groups_.size());
+  }
 
   // Pulls up to kBlockFrames frames into *block; false with *error when the source failed.
   bool Pull(std::vector<SourceFrame>* block, std::string* error) {
@@ -31,16 +46,16 @@ class Blocks {
 
   // Steps every chain through the block; rows_[c] gets chain c's rows.
   void Step(const std::vector<SourceFrame>& block) {
-    const size_t workers = std::min<size_t>(run_.jobs, chains_.size());
+    const size_t workers = std::min<size_t>(run_.jobs, groups_.size());
     if (workers <= 1) {
-      for (size_t c = 0; c < chains_.size(); ++c) StepChain(c, block);
+      for (size_t g = 0; g < groups_.size(); ++g) StepGroup(g, block);
       return;
     }
     std::atomic<size_t> next{0};
     std::vector<std::thread> threads;
     for (size_t w = 0; w < workers; ++w)
       threads.emplace_back([&] {
-        for (size_t c; (c = next++) < chains_.size();) StepChain(c, block);
+        for (size_t g; (g = next++) < groups_.size();) StepGroup(g, block);
       });
     for (auto& t : threads) t.join();
   }
@@ -62,12 +77,28 @@ class Blocks {
   }
 
  private:
-  void StepChain(size_t c, const std::vector<SourceFrame>& block) {
-    rows_[c].clear();
+  // Steps a group's chains through the block, frame by frame: each frame's base detection once
+  // (for a group of one, inside the chain as before), then every chain on it, in order, so each
+  // chain still sees exactly the sequence of frames it would alone.
+  void StepGroup(size_t g, const std::vector<SourceFrame>& block) {
+    const std::vector<size_t>& members = groups_[g];
+    for (size_t c : members) rows_[c].clear();
+    Detector* base = members.size() > 1 ? chains_[members[0]]->SharedBaseDetector() : nullptr;
+    std::vector<FeaturePoint>& points = base_points_[g];
     for (const SourceFrame& f : block) {
       if (Interrupted()) return;  // a frame's latency, not a block's (RunPipeline emits nothing)
-      const ChainFrame& cf = chains_[c]->Step(f);
-      if (f.bad.empty()) AppendFrameRows(f, *chains_[c], cf, options_, &rows_[c], run_.points);
+      const bool shared = base && f.bad.empty() && !f.has_points;
+      double base_ms = 0;
+      if (shared) {
+        const auto t0 = std::chrono::steady_clock::now();
+        base->Detect(f.v, &points);
+        base_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                      .count();
+      }
+      for (size_t c : members) {
+        const ChainFrame& cf = chains_[c]->Step(f, shared ? &points : nullptr, base_ms);
+        if (f.bad.empty()) AppendFrameRows(f, *chains_[c], cf, options_, &rows_[c], run_.points);
+      }
     }
   }
 
@@ -77,6 +108,8 @@ class Blocks {
   const PipelineOptions& run_;
   std::vector<std::vector<FrameRow>> rows_;
   std::vector<FrameRow> frame_rows_;
+  std::vector<std::vector<size_t>> groups_;             // chain indices sharing a base detection
+  std::vector<std::vector<FeaturePoint>> base_points_;  // per group, reused
 };
 
 }  // namespace

@@ -227,6 +227,33 @@ TEST(Sweep, JobsDoNotChangeTheResults) {
   EXPECT_NE(RunSweep(scene, c, &three), "");
 }
 
+// Issue 22 item 1: harris, harris+subpix and harris+fit share one base detection per frame. Each
+// chain's rows are those it gives alone (where it detects for itself), timings aside, with
+// per-detector option overrides that make two bases differ (not shared) and two agree (shared).
+TEST(Sweep, SharedBaseDetectionGivesEachChainsRowsAlone) {
+  Scene scene = Paper();
+  scene.render.sensor.noise_sigma = 1.5;
+  scene.detectors["fast+fit"]["threshold"] = 30;  // another base than fast's: not shared
+  SweepConfig together;
+  together.detectors = {"harris", "harris+subpix", "harris+fit", "fast", "fast+fit", "oracle"};
+  ASSERT_EQ(ParseFrameRange("0:70:7", static_cast<int>(scene.trajectory.size()), &together.frames),
+            "");
+  SweepResult all;
+  ASSERT_EQ(RunSweep(scene, together, &all), "");
+  const size_t n = together.detectors.size();
+  for (size_t d = 0; d < n; ++d) {
+    SweepConfig alone = together;
+    alone.detectors = {together.detectors[d]};
+    SweepResult one;
+    ASSERT_EQ(RunSweep(scene, alone, &one), "");
+    std::vector<FrameRow> mine;
+    for (const FrameRow& r : all.rows)
+      if (r.detector == together.detectors[d]) mine.push_back(r);
+    EXPECT_EQ(WithoutTimings(FramesCsv(mine)), WithoutTimings(FramesCsv(one.rows)))
+        << together.detectors[d];
+  }
+}
+
 TEST(Sweep, SummaryHasThePapersRowsAndOneRowPerDetectorAndEstimator) {
   const Scene scene = Paper();
   SweepConfig c;
