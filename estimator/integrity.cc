@@ -1,4 +1,5 @@
 #include "estimator/integrity.h"
+#include "estimator/lm_pose.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -245,6 +246,60 @@ void RaiseBySeparation(const Pose& other, const Pose& pose, double pl_pos_m, dou
   r->pl_att_deg = std::max(r->pl_att_deg, d.tail<3>().norm() + pl_att_deg);
 }
 
+// The single-fault protection levels by the linearised downdate (see the header): the whitened
+// Jacobian and residuals at the full solution, each subset's covariance and solution from N minus
+// its pair's rows. Raises r's protection levels as the re-solved ones do.
+void LinearisedFaultProtectionLevels(const Intrinsics& K, double pitch_deg,
+                                     const std::vector<Eigen::Vector3d>& beacons_tanker,
+                                     const std::vector<Eigen::Vector2d>& extracted,
+                                     const IntegrityOptions& options,
+                                     const std::vector<Match>& pairs, const Pose& pose,
+                                     const PointWhitenings* whitenings, IntegrityResult* r) {
+  const int n = static_cast<int>(pairs.size());
+  std::vector<Eigen::Vector3d> used;
+  for (const Match& m : pairs) used.push_back(beacons_tanker.at(m.beacon));
+  Eigen::Matrix<double, Eigen::Dynamic, 6> J;
+  if (!ProjectionJacobian(K, pitch_deg, used, pose, &J)) {
+    r->pl_pos_m = r->pl_att_deg = kInf;
+    return;
+  }
+  // Columns in (m, deg), as PoseCovariance and PoseDifference; rows whitened (or / sigma_px).
+  Eigen::Matrix<double, 6, 1> scale;
+  scale << 1, 1, 1, DegToRad(1), DegToRad(1), DegToRad(1);
+  J = J * scale.asDiagonal();
+  Eigen::VectorXd res(2 * n);
+  const Eigen::Matrix4d camera_from_tanker = CameraFromTanker(pose, pitch_deg);
+  for (int i = 0; i < n; ++i) {
+    const Projection p = Project(K, camera_from_tanker, used[i]);
+    const Eigen::Vector2d e = p.uv - extracted.at(pairs[i].point);
+    const Eigen::Matrix2d W = whitenings ? whitenings->at(pairs[i].point)
+                                         : Eigen::Matrix2d::Identity() / options.sigma_px;
+    J.block<2, 6>(2 * i, 0) = (W * J.block<2, 6>(2 * i, 0)).eval();
+    res.segment<2>(2 * i) = W * e;
+  }
+  const Eigen::Matrix<double, 6, 6> N = J.transpose() * J;
+  const Eigen::Matrix<double, 6, 1> g = J.transpose() * res;
+  const double k2 = ChiSquareQuantile(1.0 - 0.5 * options.integrity_risk, 3);
+  for (int k = 0; k < n; ++k) {
+    ++r->fault_subsets;
+    const Eigen::Matrix<double, 2, 6> Jk = J.block<2, 6>(2 * k, 0);
+    const Eigen::Matrix<double, 6, 6> Nk = N - Jk.transpose() * Jk;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(Nk);
+    const Eigen::Matrix<double, 6, 1> lambda = eig.eigenvalues();  // ascending
+    if (eig.info() != Eigen::Success || !(lambda[5] > 0) || !(lambda[0] > 1e-12 * lambda[5])) {
+      r->pl_pos_m = r->pl_att_deg = kInf;  // a subset that cannot be solved bounds nothing
+      return;
+    }
+    const Eigen::Matrix<double, 6, 6> V = eig.eigenvectors();
+    const Eigen::Matrix<double, 6, 6> Pk = V * lambda.cwiseInverse().asDiagonal() * V.transpose();
+    const Eigen::Matrix<double, 6, 1> dx = -Pk * (g - Jk.transpose() * res.segment<2>(2 * k));
+    const double pl_pos = std::sqrt(k2 * std::max(0.0, LargestEigenvalue(Pk.block<3, 3>(0, 0))));
+    const double pl_att = std::sqrt(k2 * std::max(0.0, LargestEigenvalue(Pk.block<3, 3>(3, 3))));
+    r->pl_pos_m = std::max(r->pl_pos_m, dx.head<3>().norm() + pl_pos);
+    r->pl_att_deg = std::max(r->pl_att_deg, dx.tail<3>().norm() + pl_att);
+  }
+}
+
 // The single-fault protection levels (solution separation, see the header) of a solution whose
 // test passed; they only raise r's protection levels, and with them possibly its verdict.
 void FaultProtectionLevels(const Intrinsics& K, double pitch_deg,
@@ -255,6 +310,12 @@ void FaultProtectionLevels(const Intrinsics& K, double pitch_deg,
                            const PointWhitenings* whitenings, IntegrityResult* r) {
   const int n = static_cast<int>(pairs.size());
   if (!options.fault_pl || r->verdict != IntegrityVerdict::kPassed || n < 4) return;
+  if (!options.fault_pl_resolve) {
+    LinearisedFaultProtectionLevels(K, pitch_deg, beacons_tanker, extracted, options, pairs, pose,
+                                    whitenings, r);
+    SetVerdict(options, r);
+    return;
+  }
   for (int k = 0; k < n; ++k) {
     std::vector<Match> subset;
     for (int i = 0; i < n; ++i)

@@ -24,7 +24,14 @@
 //                bounds the error also when pair k is wrong (a wrong pair the test cannot see,
 //                e.g. a corner of the hull's texture a few pixels from a beacon, pulls the full
 //                solution away from the subset that lacks it). Each hypothesis gets the whole
-//                risk: no prior probability of a fault is assumed.
+//                risk: no prior probability of a fault is assumed. By default (`fault_pl_resolve`
+//                0) X(k) and P(k) are not re-solved but taken from the weighted least squares
+//                linearised at the full solution, as ARAIM does: with the whitened Jacobian J,
+//                residual r and N = J^T J, removing pair k's rows J_k, r_k gives
+//                    P(k) = (N - J_k^T J_k)^-1,  X(k) - X = -P(k) (J^T r - J_k^T r_k)
+//                (a rank-two downdate: no iteration, microseconds a subset). `fault_pl_resolve: 1`
+//                re-solves each subset with the full Levenberg-Marquardt instead, for checking
+//                (tests/estimator/integrity_test.cc compares the two on every shipped scene).
 //   after exclusion (the subset chosen, X_c): the fault-free subset passes the test with
 //                probability 1 - false_alarm, but it need not be the one chosen (the lowest T), so
 //                    PL_b = max(PL_b(c, single-fault), max_{k passing} ||X_b(c) - X_b(k)|| +
@@ -70,6 +77,7 @@ struct IntegrityOptions {
   double alert_limit_deg = 3.0;
   bool exclusion = true;
   bool fault_pl = true;
+  bool fault_pl_resolve = false;  // re-solve each subset (LM) instead of the linearised downdate
 
   // The scene keys (the estimator's section), each declared once: key, field, range (lower
   // bound, whether it is included, upper bound), meaning. The estimator's own table
@@ -87,6 +95,8 @@ struct IntegrityOptions {
     v("exclusion", o.exclusion, 0.0, true, 1.0, "fault detection and exclusion of one pair");
     v("fault_pl", o.fault_pl, 0.0, true, 1.0,
       "protection levels that also bound a single wrong pair (solution separation)");
+    v("fault_pl_resolve", o.fault_pl_resolve, 0.0, true, 1.0,
+      "solution separation by re-solving each subset (LM), not the linearised downdate");
   }
   // "" when valid, else the first problem ("expected ... for <key>, got ...").
   std::string Check() const;

@@ -36,6 +36,7 @@ void BM_Estimate(benchmark::State& state) {
 
   mvrp::MvrpOptions options;
   options.sigma_px = 0.5;  // the noise added above (the integrity check's nominal sigma)
+  options.monitor.fault_pl_resolve = state.range(0) != 0;  // 1: re-solved single-fault levels
   const mvrp::MvrpEstimator estimator(K, pitch_deg, beacons, options);
   int iterations = 0, pairs = 0, ok = 0;
   for (auto _ : state) {
@@ -49,6 +50,7 @@ void BM_Estimate(benchmark::State& state) {
   state.counters["pairs"] = pairs;
   state.counters["ok"] = ok;
 }
-BENCHMARK(BM_Estimate)->Unit(benchmark::kMicrosecond);
+// resolve:0 the linearised single-fault protection levels (the default), resolve:1 re-solved.
+BENCHMARK(BM_Estimate)->ArgName("resolve")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

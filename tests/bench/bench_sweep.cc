@@ -3,6 +3,7 @@
 // iteration is one whole sweep; the sweeps counter is sweeps per second.
 #include <benchmark/benchmark.h>
 
+#include "sim/pipeline/frame_source.h"
 #include "sim/pipeline/sweep.h"
 #include "sim/scene/scene.h"
 
@@ -34,5 +35,26 @@ BENCHMARK(BM_Sweep)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(3.0);
+
+// The same 71 frames rendered alone, as the sweep's source pulls them (V channel and CRB, no
+// detectors): the floor BM_Sweep is measured against (issue 22: jobs:2 <= 1.3x this).
+void BM_RenderAll(benchmark::State& state) {
+  mvrp::Scene scene;
+  std::string err = mvrp::LoadScene(MVRP_SOURCE_DIR "/scenes/paper.yaml", &scene);
+  if (!err.empty()) {
+    state.SkipWithError(err.c_str());
+    return;
+  }
+  for (auto _ : state) {
+    auto source = mvrp::RenderedSource::Create(scene, {}, &err);
+    if (!source) {
+      state.SkipWithError(err.c_str());
+      return;
+    }
+    mvrp::SourceFrame f;
+    while (source->Next(&f, &err)) benchmark::DoNotOptimize(f.v.data);
+  }
+}
+BENCHMARK(BM_RenderAll)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 }  // namespace

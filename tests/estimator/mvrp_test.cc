@@ -374,7 +374,7 @@ TEST(MvrpOptions, ValuesListEveryKeyAndRoundTrip) {
   o.integrity = false;
   o.monitor.alert_limit_m = 0.75;
   const auto values = MvrpOptionValues(o);
-  EXPECT_EQ(values.size(), 17u);
+  EXPECT_EQ(values.size(), 18u);
   MvrpOptions copy;
   for (const auto& [key, value] : values) EXPECT_EQ(SetMvrpOption(&copy, key, value), "") << key;
   EXPECT_EQ(MvrpOptionValues(copy), values);
