@@ -246,9 +246,42 @@ void RaiseBySeparation(const Pose& other, const Pose& pose, double pl_pos_m, dou
   r->pl_att_deg = std::max(r->pl_att_deg, d.tail<3>().norm() + pl_att_deg);
 }
 
-// The single-fault protection levels by the linearised downdate (see the header): the whitened
-// Jacobian and residuals at the full solution, each subset's covariance and solution from N minus
-// its pair's rows. Raises r's protection levels as the re-solved ones do.
+// The whitened normal equations of the pairs but `skip` at `pose`: N = J^T J and g = J^T r, with J
+// in (m, deg) columns (as PoseCovariance and PoseDifference) and the rows whitened (or / sigma_px).
+// false when a beacon is behind the camera.
+bool WhitenedNormalEquations(const Intrinsics& K, double pitch_deg,
+                             const std::vector<Eigen::Vector3d>& used,
+                             const std::vector<Eigen::Vector2d>& extracted,
+                             const std::vector<Match>& pairs, int skip, const Pose& pose,
+                             const IntegrityOptions& options, const PointWhitenings* whitenings,
+                             Eigen::Matrix<double, 6, 6>* N, Eigen::Matrix<double, 6, 1>* g) {
+  Eigen::Matrix<double, Eigen::Dynamic, 6> J;
+  if (!ProjectionJacobian(K, pitch_deg, used, pose, &J)) return false;
+  Eigen::Matrix<double, 6, 1> scale;
+  scale << 1, 1, 1, DegToRad(1), DegToRad(1), DegToRad(1);
+  const Eigen::Matrix4d camera_from_tanker = CameraFromTanker(pose, pitch_deg);
+  N->setZero();
+  g->setZero();
+  for (int i = 0; i < static_cast<int>(pairs.size()); ++i) {
+    if (i == skip) continue;
+    const Projection p = Project(K, camera_from_tanker, used[i]);
+    if (!p.in_front) return false;
+    const Eigen::Matrix2d W = whitenings ? whitenings->at(pairs[i].point)
+                                         : Eigen::Matrix2d::Identity() / options.sigma_px;
+    const Eigen::Matrix<double, 2, 6> Ji = W * J.block<2, 6>(2 * i, 0) * scale.asDiagonal();
+    const Eigen::Vector2d ri = W * (p.uv - extracted.at(pairs[i].point));
+    *N += Ji.transpose() * Ji;
+    *g += Ji.transpose() * ri;
+  }
+  return true;
+}
+
+// The single-fault protection levels without the full solver (see the header): each subset's
+// solution by Gauss-Newton on the whitened normal equations, starting at the full solution. Its
+// first step is the linearised rank-two downdate, X(k) - X = -(N - J_k^T J_k)^-1 (J^T r - J_k^T
+// r_k); up to four more relinearised steps follow it where the pair pulled the solution far enough
+// for the model to bend. P(k) is the inverse of the subset's N at its solution. Raises r's
+// protection levels as the re-solved ones do.
 void LinearisedFaultProtectionLevels(const Intrinsics& K, double pitch_deg,
                                      const std::vector<Eigen::Vector3d>& beacons_tanker,
                                      const std::vector<Eigen::Vector2d>& extracted,
@@ -258,45 +291,37 @@ void LinearisedFaultProtectionLevels(const Intrinsics& K, double pitch_deg,
   const int n = static_cast<int>(pairs.size());
   std::vector<Eigen::Vector3d> used;
   for (const Match& m : pairs) used.push_back(beacons_tanker.at(m.beacon));
-  Eigen::Matrix<double, Eigen::Dynamic, 6> J;
-  if (!ProjectionJacobian(K, pitch_deg, used, pose, &J)) {
-    r->pl_pos_m = r->pl_att_deg = kInf;
-    return;
-  }
-  // Columns in (m, deg), as PoseCovariance and PoseDifference; rows whitened (or / sigma_px).
-  Eigen::Matrix<double, 6, 1> scale;
-  scale << 1, 1, 1, DegToRad(1), DegToRad(1), DegToRad(1);
-  J = J * scale.asDiagonal();
-  Eigen::VectorXd res(2 * n);
-  const Eigen::Matrix4d camera_from_tanker = CameraFromTanker(pose, pitch_deg);
-  for (int i = 0; i < n; ++i) {
-    const Projection p = Project(K, camera_from_tanker, used[i]);
-    const Eigen::Vector2d e = p.uv - extracted.at(pairs[i].point);
-    const Eigen::Matrix2d W = whitenings ? whitenings->at(pairs[i].point)
-                                         : Eigen::Matrix2d::Identity() / options.sigma_px;
-    J.block<2, 6>(2 * i, 0) = (W * J.block<2, 6>(2 * i, 0)).eval();
-    res.segment<2>(2 * i) = W * e;
-  }
-  const Eigen::Matrix<double, 6, 6> N = J.transpose() * J;
-  const Eigen::Matrix<double, 6, 1> g = J.transpose() * res;
   const double k2 = ChiSquareQuantile(1.0 - 0.5 * options.integrity_risk, 3);
   for (int k = 0; k < n; ++k) {
     ++r->fault_subsets;
-    const Eigen::Matrix<double, 2, 6> Jk = J.block<2, 6>(2 * k, 0);
-    const Eigen::Matrix<double, 6, 6> Nk = N - Jk.transpose() * Jk;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(Nk);
-    const Eigen::Matrix<double, 6, 1> lambda = eig.eigenvalues();  // ascending
-    if (eig.info() != Eigen::Success || !(lambda[5] > 0) || !(lambda[0] > 1e-12 * lambda[5])) {
-      r->pl_pos_m = r->pl_att_deg = kInf;  // a subset that cannot be solved bounds nothing
+    Pose p = pose;
+    Eigen::Matrix<double, 6, 6> Pk;
+    bool solved = false;
+    for (int it = 0; it < 5; ++it) {
+      Eigen::Matrix<double, 6, 6> N;
+      Eigen::Matrix<double, 6, 1> g;
+      if (!WhitenedNormalEquations(K, pitch_deg, used, extracted, pairs, k, p, options, whitenings,
+                                   &N, &g))
+        break;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(N);
+      const Eigen::Matrix<double, 6, 1> lambda = eig.eigenvalues();  // ascending
+      if (eig.info() != Eigen::Success || !(lambda[5] > 0) || !(lambda[0] > 1e-12 * lambda[5]))
+        break;
+      const Eigen::Matrix<double, 6, 6> V = eig.eigenvectors();
+      Pk = V * lambda.cwiseInverse().asDiagonal() * V.transpose();
+      const Eigen::Matrix<double, 6, 1> step = -Pk * g;
+      if (!step.allFinite()) break;
+      p = Pose::FromVector(p.Vector() + step);
+      solved = true;
+      if (step.head<3>().norm() < 1e-7 && step.tail<3>().norm() < 1e-7) break;
+    }
+    if (!solved) {  // a subset that cannot be solved bounds nothing: no protection
+      r->pl_pos_m = r->pl_att_deg = kInf;
       return;
     }
-    const Eigen::Matrix<double, 6, 6> V = eig.eigenvectors();
-    const Eigen::Matrix<double, 6, 6> Pk = V * lambda.cwiseInverse().asDiagonal() * V.transpose();
-    const Eigen::Matrix<double, 6, 1> dx = -Pk * (g - Jk.transpose() * res.segment<2>(2 * k));
     const double pl_pos = std::sqrt(k2 * std::max(0.0, LargestEigenvalue(Pk.block<3, 3>(0, 0))));
     const double pl_att = std::sqrt(k2 * std::max(0.0, LargestEigenvalue(Pk.block<3, 3>(3, 3))));
-    r->pl_pos_m = std::max(r->pl_pos_m, dx.head<3>().norm() + pl_pos);
-    r->pl_att_deg = std::max(r->pl_att_deg, dx.tail<3>().norm() + pl_att);
+    RaiseBySeparation(p, pose, pl_pos, pl_att, r);
   }
 }
 

@@ -25,13 +25,15 @@
 //                e.g. a corner of the hull's texture a few pixels from a beacon, pulls the full
 //                solution away from the subset that lacks it). Each hypothesis gets the whole
 //                risk: no prior probability of a fault is assumed. By default (`fault_pl_resolve`
-//                0) X(k) and P(k) are not re-solved but taken from the weighted least squares
-//                linearised at the full solution, as ARAIM does: with the whitened Jacobian J,
-//                residual r and N = J^T J, removing pair k's rows J_k, r_k gives
-//                    P(k) = (N - J_k^T J_k)^-1,  X(k) - X = -P(k) (J^T r - J_k^T r_k)
-//                (a rank-two downdate: no iteration, microseconds a subset). `fault_pl_resolve: 1`
-//                re-solves each subset with the full Levenberg-Marquardt instead, for checking
-//                (tests/estimator/integrity_test.cc compares the two on every shipped scene).
+//                0) X(k) and P(k) come from Gauss-Newton on the whitened normal equations started
+//                at the full solution, without the full solver: the first step is the linearised
+//                rank-two downdate ARAIM uses (J the whitened Jacobian, r the residual, N = J^T J,
+//                pair k's rows J_k, r_k),
+//                    X(k) - X = -(N - J_k^T J_k)^-1 (J^T r - J_k^T r_k),
+//                and up to four relinearised steps follow it where the model bends; P(k) is the
+//                inverse of the subset's N at X(k). `fault_pl_resolve: 1` re-solves each subset
+//                with the estimator's Levenberg-Marquardt instead, for checking
+//                (tests/sim/pipeline/fault_pl_test.cc compares the two on every shipped scene).
 //   after exclusion (the subset chosen, X_c): the fault-free subset passes the test with
 //                probability 1 - false_alarm, but it need not be the one chosen (the lowest T), so
 //                    PL_b = max(PL_b(c, single-fault), max_{k passing} ||X_b(c) - X_b(k)|| +

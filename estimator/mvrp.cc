@@ -281,7 +281,12 @@ FrameEstimate SolvePnpEstimate(const Intrinsics& K, double pitch_deg,
   const SubsetSolver solve = [&](const std::vector<Match>& subset, Pose* p) {
     return SolvePnpPose(K, pitch_deg, beacons, extracted, subset, *p, p);
   };
-  Finish(K, pitch_deg, beacons, extracted, initial, o, frames_since_trusted, solve, w, &out);
+  // solvePnP's solve is unweighted: its subsets' solutions are solvePnP's, not the weighted least
+  // squares the linearised single-fault levels compute, so they are re-solved (estimator/
+  // integrity.h fault_pl_resolve).
+  MvrpOptions resolved = o;
+  resolved.monitor.fault_pl_resolve = true;
+  Finish(K, pitch_deg, beacons, extracted, initial, resolved, frames_since_trusted, solve, w, &out);
   out.t_lm_ms = MsSince(t0);
   return out;
 }

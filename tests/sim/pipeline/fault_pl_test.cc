@@ -2,7 +2,7 @@
 // against the re-solved ones (`fault_pl_resolve: 1`) on every shipped scene: its camera, beacons
 // and trajectory (every 2nd frame), with each visible beacon's truth projection plus seeded
 // Gaussian noise of 0.3 px as the points (so the frames pass the test and the levels run). The
-// stated tolerance: 2 % of the re-solved level plus 1 mm / 0.001 degree.
+// stated tolerance: 0.1 % of the re-solved level plus 0.1 mm / 0.0001 degree (measured: 2e-7).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,8 +47,8 @@ TEST(FaultProtectionLevels, LinearisedAgreesWithReSolvedOnEveryShippedScene) {
       ASSERT_EQ(x.integrity.fault_subsets, y.integrity.fault_subsets) << e.path() << " " << f;
       const double dp = std::fabs(x.integrity.pl_pos_m - y.integrity.pl_pos_m);
       const double da = std::fabs(x.integrity.pl_att_deg - y.integrity.pl_att_deg);
-      EXPECT_LE(dp, 0.02 * y.integrity.pl_pos_m + 1e-3) << e.path() << " frame " << f;
-      EXPECT_LE(da, 0.02 * y.integrity.pl_att_deg + 1e-3) << e.path() << " frame " << f;
+      EXPECT_LE(dp, 1e-3 * y.integrity.pl_pos_m + 1e-4) << e.path() << " frame " << f;
+      EXPECT_LE(da, 1e-3 * y.integrity.pl_att_deg + 1e-4) << e.path() << " frame " << f;
       worst_pos = std::max(worst_pos, dp / y.integrity.pl_pos_m);
       worst_att = std::max(worst_att, da / y.integrity.pl_att_deg);
       ++compared;
