@@ -34,6 +34,16 @@ export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0${ASAN_OPTIONS:+:
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 
+# Prints each reproducer the last run of target $1 kept (its size and first 1 KiB).
+print_reproducers() {
+  local a
+  for a in "$artifacts/$1-"*; do
+    [[ -f $a ]] || continue
+    echo "fuzz: reproducer $a ($(stat -c %s "$a") bytes):" >&2
+    od -An -c -N 1024 "$a" >&2 || true
+  done
+}
+
 failed=()
 summary=()
 for t in "${targets[@]}"; do
@@ -50,11 +60,7 @@ for t in "${targets[@]}"; do
       failed+=("$t")
       echo "fuzz: $t FAILED (exit $rc):" >&2
       tail -20 "$log" >&2
-      for a in "$artifacts/$t-"*; do
-        [[ -f $a ]] || continue
-        echo "fuzz: reproducer $a ($(stat -c %s "$a") bytes):" >&2
-        od -An -c -N 1024 "$a" >&2 || true
-      done
+      print_reproducers "$t"
       line="${line%, *}, FAILED (exit $rc)"
     fi
     summary+=("${line:-fuzz: $t: ? execs, FAILED (exit $rc)}")
@@ -85,11 +91,7 @@ for t in "${targets[@]}"; do
     echo "fuzz: $t FAILED (exit $rc):" >&2
     grep -E 'ERROR:|SUMMARY:|==ERROR|runtime error|out-of-memory|malloc\(|timeout|leak' "$log" | head -20 >&2 || true
     tail -60 "$log" >&2
-    for a in "$artifacts/$t-"*; do
-      [[ -f $a ]] || continue
-      echo "fuzz: reproducer $a ($(stat -c %s "$a") bytes):" >&2
-      od -An -c -N 1024 "$a" >&2 || true
-    done
+    print_reproducers "$t"
   fi
   status=ok
   ((rc == 0)) || status="FAILED (exit $rc)"
