@@ -1,5 +1,6 @@
 #include "sim/pipeline/external.h"
 #include "sim/scene/scene.h"
+#include "util/format.h"
 #include "util/input_file.h"
 
 #include <cctype>
@@ -54,8 +55,73 @@ bool ParseWhole(const std::string& s, long* v) {
   return true;
 }
 
-std::string Located(const std::string& path, int line, int col, const std::string& what) {
-  return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what;
+const char* kPointShapes =
+    "frame,u,v[,score][,sigma_u,sigma_v] (3, 4 or 6 columns; a header may name 5: "
+    "frame,u,v,sigma_u,sigma_v)";
+
+// The column names of a header row, or {} when it is not one of the shapes ReadPointsCsv takes.
+std::vector<std::string> PointHeaderNames(const std::vector<Field>& fields) {
+  std::string shape;
+  for (const auto& f : fields) shape += (shape.empty() ? "" : ",") + f.text;
+  for (const char* ok : {"frame,u,v", "frame,u,v,score", "frame,u,v,score,sigma_u,sigma_v",
+                         "frame,u,v,sigma_u,sigma_v"})
+    if (shape == ok) {
+      std::vector<std::string> names;
+      for (const auto& f : fields) names.push_back(f.text);
+      return names;
+    }
+  return {};
+}
+
+// One data row of a points CSV, its columns named by the header (`names`) or by their count. ""
+// with *frame and *p, or the located error.
+std::string ParsePointRow(const std::string& path, int ln, const std::vector<Field>& fields,
+                          const std::vector<std::string>& names, int n_frames, long* frame,
+                          ExternalPoint* p, bool* has_score) {
+  const auto positional = [](size_t n) -> std::vector<std::string> {
+    if (n == 3) return {"frame", "u", "v"};
+    if (n == 4) return {"frame", "u", "v", "score"};
+    if (n == 6) return {"frame", "u", "v", "score", "sigma_u", "sigma_v"};
+    return {};
+  };
+  // With a header, a row may leave out trailing columns (a missing score is 0; points without
+  // both sigmas leave the frame's points without covariances).
+  std::vector<std::string> cols = names.empty() ? positional(fields.size()) : names;
+  if (!names.empty() && fields.size() >= 3 && fields.size() < cols.size())
+    cols.resize(fields.size());
+  if (cols.empty() || cols.size() != fields.size())
+    return Located(path, ln, 1,
+                   "expected " +
+                       (names.empty() ? std::string(kPointShapes)
+                                      : std::to_string(names.size()) + " columns as the header") +
+                       ", got " + std::to_string(fields.size()));
+  if (!ParseWhole(fields[0].text, frame) || *frame >= n_frames)
+    return Located(path, ln, fields[0].column,
+                   "frame: expected a frame number within 0.." + std::to_string(n_frames - 1) +
+                       ", got '" + ShownText(fields[0].text) + "'");
+  for (size_t k = 1; k < fields.size(); ++k) {
+    double v = 0;
+    if (!ParseDecimal(fields[k].text, &v))
+      return Located(
+          path, ln, fields[k].column,
+          cols[k] + ": expected a finite number, got '" + ShownText(fields[k].text) + "'");
+    const bool sigma = cols[k] == "sigma_u" || cols[k] == "sigma_v";
+    if (sigma && !(v > 0 && v <= 1000))
+      return Located(path, ln, fields[k].column,
+                     cols[k] + ": expected a standard deviation in (0, 1000] px, got '" +
+                         fields[k].text + "'");
+    if (cols[k] == "u") p->uv.x() = v;
+    if (cols[k] == "v") p->uv.y() = v;
+    if (cols[k] == "score") p->score = v;
+    if (cols[k] == "sigma_u") p->sigma_u = v;
+    if (cols[k] == "sigma_v") p->sigma_v = v;
+    if (cols[k] == "score" && has_score) *has_score = true;
+  }
+  if ((p->sigma_u > 0) != (p->sigma_v > 0))
+    return Located(path, ln, 1,
+                   std::string(p->sigma_u > 0 ? "sigma_v" : "sigma_u") + ": missing (" +
+                       (p->sigma_u > 0 ? "sigma_u" : "sigma_v") + " given; a point has both)");
+  return "";
 }
 
 }  // namespace
@@ -66,79 +132,30 @@ std::string ReadPointsCsv(const std::string& path, int n_frames,
   if (has_score) *has_score = false;
   // The columns: by the header when there is one, else by their count (3, 4 or 6).
   std::vector<std::string> names;
-  const auto positional = [](size_t n) -> std::vector<std::string> {
-    if (n == 3) return {"frame", "u", "v"};
-    if (n == 4) return {"frame", "u", "v", "score"};
-    if (n == 6) return {"frame", "u", "v", "score", "sigma_u", "sigma_v"};
-    return {};
-  };
-  const char* kShapes =
-      "frame,u,v[,score][,sigma_u,sigma_v] (3, 4 or 6 columns; a header may name 5: "
-      "frame,u,v,sigma_u,sigma_v)";
   long total = 0;
   return ForEachInputLine(path, kMaxCsvFileBytes, [&](int ln, std::string_view view) {
     if (IsBlankLine(view) || view[0] == '#') return std::string();
     const std::string line(view);
     const auto fields = SplitCsv(line);
     if (fields[0].text == "frame" && points->empty() && names.empty()) {  // a header
-      std::string shape;
-      for (const auto& f : fields) shape += (shape.empty() ? "" : ",") + f.text;
-      for (const char* ok : {"frame,u,v", "frame,u,v,score", "frame,u,v,score,sigma_u,sigma_v",
-                             "frame,u,v,sigma_u,sigma_v"})
-        if (shape == ok)
-          for (const auto& f : fields) names.push_back(f.text);
+      names = PointHeaderNames(fields);
       if (names.empty())
         return Located(
             path, ln, 1,
-            std::string("expected the header ") + kShapes + ", got '" + ShownText(line) + "'");
+            std::string("expected the header ") + kPointShapes + ", got '" + ShownText(line) + "'");
       return std::string();
     }
-    // With a header, a row may leave out trailing columns (a missing score is 0; points without
-    // both sigmas leave the frame's points without covariances).
-    std::vector<std::string> cols = names.empty() ? positional(fields.size()) : names;
-    if (!names.empty() && fields.size() >= 3 && fields.size() < cols.size())
-      cols.resize(fields.size());
-    if (cols.empty() || cols.size() != fields.size())
-      return Located(path, ln, 1,
-                     "expected " +
-                         (names.empty() ? std::string(kShapes)
-                                        : std::to_string(names.size()) + " columns as the header") +
-                         ", got " + std::to_string(fields.size()));
     long frame = 0;
-    if (!ParseWhole(fields[0].text, &frame) || frame >= n_frames)
-      return Located(path, ln, fields[0].column,
-                     "frame: expected a frame number within 0.." + std::to_string(n_frames - 1) +
-                         ", got '" + ShownText(fields[0].text) + "'");
     ExternalPoint p;
-    for (size_t k = 1; k < fields.size(); ++k) {
-      double v = 0;
-      if (!ParseDecimal(fields[k].text, &v))
-        return Located(
-            path, ln, fields[k].column,
-            cols[k] + ": expected a finite number, got '" + ShownText(fields[k].text) + "'");
-      const bool sigma = cols[k] == "sigma_u" || cols[k] == "sigma_v";
-      if (sigma && !(v > 0 && v <= 1000))
-        return Located(path, ln, fields[k].column,
-                       cols[k] + ": expected a standard deviation in (0, 1000] px, got '" +
-                           fields[k].text + "'");
-      if (cols[k] == "u") p.uv.x() = v;
-      if (cols[k] == "v") p.uv.y() = v;
-      if (cols[k] == "score") p.score = v;
-      if (cols[k] == "sigma_u") p.sigma_u = v;
-      if (cols[k] == "sigma_v") p.sigma_v = v;
-      if (cols[k] == "score" && has_score) *has_score = true;
-    }
-    if ((p.sigma_u > 0) != (p.sigma_v > 0))
-      return Located(path, ln, 1,
-                     std::string(p.sigma_u > 0 ? "sigma_v" : "sigma_u") + ": missing (" +
-                         (p.sigma_u > 0 ? "sigma_u" : "sigma_v") + " given; a point has both)");
+    if (std::string e = ParsePointRow(path, ln, fields, names, n_frames, &frame, &p, has_score);
+        !e.empty())
+      return e;
     auto& frame_points = (*points)[static_cast<int>(frame)];
     if (frame_points.size() >= static_cast<size_t>(kMaxExternalPointsPerFrame))
       return Located(path, ln, 1,
                      "frame " + std::to_string(frame) + ": more than " +
                          std::to_string(kMaxExternalPointsPerFrame) +
-                         " points (the most a frame "
-                         "may have)");
+                         " points (the most a frame may have)");
     if (++total > kMaxExternalPoints)
       return Located(path, ln, 1,
                      "more than " + std::to_string(kMaxExternalPoints) +
